@@ -1,0 +1,29 @@
+"""footfall: put the missing ground translation back into BVH motion.
+
+    motion = footfall.load("walk_in_place.bvh")
+    result = footfall.ground(motion)          # translation, contacts, flights, diagnostics
+    footfall.save(result, "walk.bvh")
+"""
+
+from __future__ import annotations
+
+import os
+
+from .bvh import BvhError, Motion, load, parse_bvh
+from .pipeline import Options, Result, ground_motion
+
+__all__ = ["BvhError", "Motion", "Options", "Result", "ground", "load", "parse_bvh", "save"]
+__version__ = "0.1.0"
+
+
+def ground(motion: Motion, **options) -> Result:
+    """Ground a loaded motion. Options: see ``footfall.Options`` (method, joint, up, units,
+    fps, ground, contacts, tpose)."""
+    return ground_motion(motion, Options(**options))
+
+
+def save(result: Result, path: str | os.PathLike) -> None:
+    """Write a grounded result (atomically: a temporary file renamed into place)."""
+    from .bvh import write_atomic
+
+    write_atomic(result.to_bytes(), path)

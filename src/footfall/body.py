@@ -1,0 +1,322 @@
+"""What footfall infers about the body: carrier joint, T-pose frame, feet, contact
+points, up axis, units, and the centre of mass.
+
+Input of the grounding stage. Positions come from kinematics (file axes and units,
+carrier translation left out); ``BodyModel.canonical`` turns them into the frame the
+grounding works in: metres, +Y up, X and Z horizontal. Frames are 0-based.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .bvh import POSITION_CHANNELS, Motion, Skeleton
+from .kinematics import forward_kinematics
+
+UNITS_TO_M = {"mm": 0.001, "cm": 0.01, "in": 0.0254, "cmu": 0.0254 / 0.45, "m": 1.0}
+UNIT_NAMES = {"mm": "millimetres", "cm": "centimetres", "in": "inches",
+              "cmu": "CMU-ASF units (1/0.45 in = 5.644 cm)", "m": "metres"}
+TYPICAL_HIP_HEIGHT_M = 0.92  # standing adult, hip joint above the sole
+UP_AXES = {"y": 1, "z": 2, "x": 0}
+
+_FOOT_NAME = re.compile(r"foot|toe|ankle|heel|ball", re.IGNORECASE)
+_HAND_NAME = re.compile(r"hand|finger|thumb|index|middle|ring|pinky|wrist|palm", re.IGNORECASE)
+
+# de Leva (1996) segment mass fractions (male), matched to joint names
+_SEGMENT_CLASSES = [
+    ("foot", re.compile(r"foot|ankle|toe", re.I), 0.0137),
+    ("hand", re.compile(r"hand|wrist|finger|thumb|index|middle|ring|pinky", re.I), 0.0061),
+    ("forearm", re.compile(r"forearm|elbow|lowerarm", re.I), 0.0162),
+    ("upper arm", re.compile(r"arm|shldr|shoulder", re.I), 0.0271),
+    ("shank", re.compile(r"leg|shin|calf|knee", re.I), 0.0433),
+    ("thigh", re.compile(r"thigh|upleg|femur", re.I), 0.1416),
+    ("head", re.compile(r"head|neck|eye|jaw", re.I), 0.0694),
+]
+_TRUNK_FRACTION = 0.4346
+
+
+@dataclass(frozen=True)
+class ContactPoint:
+    name: str
+    joint: int  # the joint (or End Site) it is attached to
+    local_offset: np.ndarray  # (3,) in that joint's frame, file units (zero: the joint itself)
+    foot: int  # which foot (index into BodyModel.feet); -1 for none
+    kind: str  # "toe tip", "toe", "ankle", "heel", "end site", ...
+
+
+@dataclass(frozen=True)
+class Inferred:
+    value: object
+    how: str  # one line: how it was found (or "given")
+
+
+@dataclass(frozen=True)
+class BodyModel:
+    carrier: Inferred  # joint index
+    tpose_frame: Inferred  # 0 when frame 0 is a reference pose, else None
+    up: Inferred  # "y", "z" or "x"
+    units: Inferred  # metres per file unit (float)
+    unit_name: str
+    feet: tuple[tuple[int, ...], ...]  # per foot: joints from the ankle to the end site
+    contact_points: tuple[ContactPoint, ...]
+    segment_masses: tuple[tuple[int, int, float], ...]  # (joint, child, mass fraction)
+    warnings: tuple[str, ...] = ()
+
+    @property
+    def canonical(self) -> np.ndarray:
+        """3x3 matrix: file axes -> canonical (+Y up), already scaled to metres."""
+        return _axes_to_canonical(self.up.value) * float(self.units.value)
+
+
+def _axes_to_canonical(up: str) -> np.ndarray:
+    if up == "y":
+        return np.eye(3)
+    if up == "z":  # Z up, Y forward: canonical (x, y, z) = (x, z, -y)
+        return np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])
+    if up == "x":
+        return np.array([[0.0, 1, 0], [1, 0, 0], [0, 0, -1]])
+    raise ValueError(f"unknown up axis {up!r}; use one of: y, z, x")
+
+
+# ----------------------------------------------------------------------------- carrier
+
+
+def choose_carrier(skeleton: Skeleton, values: np.ndarray, name: str | None = None) -> Inferred:
+    """The joint whose position channels carry the body's translation."""
+    if name:
+        return Inferred(skeleton.index(name), "given (--joint)")
+    root = skeleton.joints[0]
+    root_columns = [root.channel_column(n) for n in POSITION_CHANNELS if n in root.channels]
+    if root_columns and np.ptp(values[:, root_columns], axis=0).max() > 0:
+        return Inferred(0, f"the ROOT '{root.name}' has moving position channels")
+    index = 0
+    while True:  # a static ROOT with a single child chain: e.g. joint_Root above Hips
+        kids = [c for c in skeleton.children(index) if not skeleton.joints[c].is_end_site]
+        if len(kids) != 1:
+            break
+        index = kids[0]
+        if any(n in skeleton.joints[index].channels for n in POSITION_CHANNELS):
+            return Inferred(index, f"the ROOT '{root.name}' is static; '{skeleton.joints[index].name}' "
+                                   "below it has position channels")
+    how = "the ROOT" + (" (no position channels: they will be added)" if not root_columns else "")
+    return Inferred(0, how)
+
+
+# ----------------------------------------------------------------------------- T-pose
+
+
+def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
+    """Frame 0 is a reference pose (e.g. cgspeed's T-pose) when it jumps far from frame 1."""
+    if values.shape[0] < 3:
+        return Inferred(None, "too few frames to tell")
+    columns = [j.first_channel + k for j in skeleton.joints for k, c in enumerate(j.channels)
+               if c.endswith("rotation")]
+    if not columns:
+        return Inferred(None, "no rotation channels")
+    rotations = values[:, columns]
+    step = np.abs((np.diff(rotations[: min(len(rotations), 600)], axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
+    first, typical = step[0], np.median(step[1:])
+    integers = np.all(np.abs(rotations[0] - np.round(rotations[0])) < 1e-9)
+    if first > max(15.0 * typical, 1.0):
+        why = "integer angles, " if integers else ""
+        return Inferred(0, f"frame 0 is a reference pose ({why}{first:.1f} deg mean jump to frame 1, "
+                           f"typical step {typical:.2f} deg): it is left out of the grounding")
+    return Inferred(None, "frame 0 is motion")
+
+
+# ----------------------------------------------------------------------------- feet
+
+
+def _end_sites_below(skeleton: Skeleton, carrier: int) -> list[int]:
+    return [i for i, j in enumerate(skeleton.joints) if j.is_end_site and skeleton.is_descendant(i, carrier)]
+
+
+def find_feet(skeleton: Skeleton, carrier: int, positions: np.ndarray) -> tuple[tuple[int, ...], ...]:
+    """Per foot, the joints from the ankle down to the end site (by name, else by geometry)."""
+    feet = []
+    for end in _end_sites_below(skeleton, carrier):
+        chain = skeleton.ancestors(end)
+        chain = chain[: chain.index(carrier)]  # end site .. just below carrier
+        names = " ".join(skeleton.joints[j].name for j in chain[:4])
+        if _FOOT_NAME.search(names) and not _HAND_NAME.search(names):
+            foot_joints = [j for j in chain if _FOOT_NAME.search(skeleton.joints[j].name)]
+            ankle = foot_joints[-1] if foot_joints else chain[min(2, len(chain) - 1)]
+            feet.append(tuple(reversed(chain[: chain.index(ankle) + 1])))
+    if feet:
+        return tuple(feet)
+    # geometry: the two end sites farthest below the carrier on average, on different branches
+    ends = _end_sites_below(skeleton, carrier)
+    if not ends:
+        return ()
+    median = np.nanmedian(positions[:, ends], axis=0)
+    spread = np.abs(median).max(axis=0)
+    up = int(np.argmax(spread))
+    order = np.argsort(median[:, up] * -np.sign(np.sum(median[:, up]) or 1.0))[::-1]
+    chosen = [ends[k] for k in order[:2]]
+    out = []
+    for end in chosen:
+        chain = skeleton.ancestors(end)
+        chain = chain[: chain.index(carrier)]
+        out.append(tuple(reversed(chain[: min(3, len(chain))])))
+    return tuple(out)
+
+
+def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_index: int,
+                   mode: str = "feet") -> tuple[ContactPoint, ...]:
+    """Candidate contact points. ``mode``: 'feet' (toe tip, toes, ankle, virtual heel),
+    'ends' (every End Site, as the paper), or 'all' (feet plus knees and hands)."""
+    points: list[ContactPoint] = []
+    if mode == "ends":
+        for i, j in enumerate(skeleton.joints):
+            if j.is_end_site:
+                points.append(ContactPoint(j.name, i, np.zeros(3), -1, "end site"))
+        return tuple(points)
+    for f, chain in enumerate(feet):
+        ankle, end = chain[0], chain[-1]
+        for j in chain:
+            kind = "toe tip" if j == end else ("ankle" if j == ankle else "toe")
+            points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, kind))
+        # virtual heel: below the ankle, level with the lowest foot point of the rest pose
+        drop = rest_positions[ankle, up_index] - rest_positions[list(chain), up_index].min()
+        if drop > 0:
+            offset = np.zeros(3)
+            offset[up_index] = -drop
+            points.append(ContactPoint(skeleton.joints[ankle].name + ".heel", ankle, offset, f, "heel"))
+    if mode == "all":
+        for f, chain in enumerate(feet):
+            knee = skeleton.joints[chain[0]].parent
+            if knee >= 0:
+                points.append(ContactPoint(skeleton.joints[knee].name, knee, np.zeros(3), -1, "knee"))
+        for i, j in enumerate(skeleton.joints):
+            if j.is_end_site and _HAND_NAME.search(skeleton.joints[j.parent].name):
+                points.append(ContactPoint(j.name, i, np.zeros(3), -1, "hand"))
+    return tuple(points)
+
+
+# ----------------------------------------------------------------------------- axes and units
+
+
+def infer_up(positions: np.ndarray, carrier: int, feet, frames: slice) -> Inferred:
+    if not feet:
+        return Inferred("y", "assumed: no feet found to tell")
+    ends = [chain[-1] for chain in feet]
+    legs = positions[frames, carrier][:, None, :] - positions[frames][:, ends]
+    direction = np.nanmedian(legs.reshape(-1, 3), axis=0)
+    axis = int(np.argmax(np.abs(direction)))
+    share = np.abs(direction[axis]) / (np.linalg.norm(direction) + 1e-12)
+    name = "xyz"[axis]
+    sign = "+" if direction[axis] > 0 else "-"
+    if sign == "-":
+        return Inferred("y", f"the feet are above the hips along {name} ({sign}{name}); assumed y")
+    return Inferred(name, f"hips above feet along +{name.upper()} ({share:.0%} of the leg direction)")
+
+
+def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_index: int) -> tuple[Inferred, str]:
+    if not feet:
+        return Inferred(UNITS_TO_M["cm"], "assumed cm: no feet found to measure"), "cm"
+    drops = [rest_positions[carrier, up_index] - rest_positions[list(chain), up_index].min() for chain in feet]
+    lengths = [np.linalg.norm(np.diff(rest_positions[[carrier, *chain]], axis=0), axis=1).sum() for chain in feet]
+    height = float(np.median(drops)) if np.median(drops) > 0 else float(np.median(lengths))
+    if height <= 0:
+        return Inferred(UNITS_TO_M["cm"], "assumed cm: the skeleton has no leg length"), "cm"
+    scores = {u: abs(np.log(height * s / TYPICAL_HIP_HEIGHT_M)) for u, s in UNITS_TO_M.items()}
+    best = min(scores, key=scores.get)
+    how = (f"rest-pose hip height {height:.4g} file units = {height * UNITS_TO_M[best]:.2f} m in {best}"
+           f" (a standing adult's is ~{TYPICAL_HIP_HEIGHT_M} m)")
+    return Inferred(UNITS_TO_M[best], how), best
+
+
+# ----------------------------------------------------------------------------- mass
+
+
+def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, float], ...]:
+    """(joint, child, mass fraction) per segment, from de Leva (1996) by joint name.
+
+    A segment runs from a joint to its child; a class found on several segments shares
+    its fraction; the trunk fraction goes to segments that match no class."""
+    segments = []
+    for child, spec in enumerate(skeleton.joints):
+        parent = spec.parent
+        if parent < 0 or not skeleton.is_descendant(child, carrier) and child != carrier:
+            continue
+        if np.linalg.norm(spec.offset) == 0 and not spec.channels:
+            continue
+        name = skeleton.joints[parent].name
+        label = next((label for label, pattern, _ in _SEGMENT_CLASSES if pattern.search(name)), "trunk")
+        side = "l" if re.search(r"^l|left", name, re.I) else ("r" if re.search(r"^r|right", name, re.I) else "")
+        segments.append((parent, child, label, side))
+    fractions = {label: f for label, _, f in _SEGMENT_CLASSES}
+    fractions["trunk"] = _TRUNK_FRACTION
+    groups: dict[tuple[str, str], int] = {}
+    for _, _, label, side in segments:
+        groups[(label, side)] = groups.get((label, side), 0) + 1
+    sides = {label: len({s for (l, s) in groups if l == label}) for label, _ in groups}
+    out = []
+    for parent, child, label, side in segments:
+        per_side = fractions[label] * (1 if label in ("trunk", "head") else 2) / max(sides[label], 1)
+        out.append((parent, child, per_side / groups[(label, side)]))
+    total = sum(m for _, _, m in out) or 1.0
+    return tuple((p, c, m / total) for p, c, m in out)
+
+
+def centre_of_mass(positions: np.ndarray, masses) -> np.ndarray:
+    com = np.zeros((positions.shape[0], 3))
+    for parent, child, mass in masses:
+        com += mass * 0.5 * (positions[:, parent] + positions[:, child])
+    return com
+
+
+# ----------------------------------------------------------------------------- all together
+
+
+def _rest_positions(motion: Motion, carrier: int) -> np.ndarray:
+    rest = motion.with_values(np.zeros((1, motion.skeleton.n_channels)))
+    return forward_kinematics(rest, carrier).positions[0]
+
+
+def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = None,
+               units: str | float | None = None, contacts: str = "feet",
+               tpose: bool | None = None, positions: np.ndarray | None = None) -> BodyModel:
+    """Infer everything the grounding needs; each given option overrides its inference."""
+    skeleton, values = motion.skeleton, motion.values
+    warnings = []
+    carrier = choose_carrier(skeleton, values, joint)
+    if tpose is None:
+        reference = find_reference_frame(skeleton, values)
+    else:
+        reference = Inferred(0 if tpose else None, "given (--tpose)" if tpose else "given (--no-tpose)")
+    if positions is None:
+        positions = forward_kinematics(motion, carrier.value).positions
+    rest = _rest_positions(motion, carrier.value)
+    feet = find_feet(skeleton, carrier.value, positions)
+    if not feet:
+        warnings.append("no feet found (no End Site below the carrier named foot/toe/ankle): "
+                        "every End Site is a contact candidate")
+    first = 1 if reference.value == 0 else 0
+    if up:
+        if up not in UP_AXES:
+            raise ValueError(f"unknown up axis {up!r}; use one of: y, z")
+        up_axis = Inferred(up, "given (--up)")
+    else:
+        up_axis = infer_up(positions, carrier.value, feet, slice(first, None))
+    up_index = UP_AXES[up_axis.value]
+    if units is None or units == "auto":
+        scale, unit_name = infer_units(rest, carrier.value, feet, up_index)
+    elif isinstance(units, str) and units in UNITS_TO_M:
+        scale, unit_name = Inferred(UNITS_TO_M[units], "given (--units)"), units
+    else:
+        try:
+            value = float(units)
+        except (TypeError, ValueError):
+            raise ValueError(f"unknown units {units!r}; use one of: {', '.join(UNITS_TO_M)}, auto, "
+                             "or metres per file unit as a number") from None
+        if not value > 0:
+            raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
+        scale, unit_name = Inferred(value, "given (--units)"), f"{value:g} m"
+    points = contact_points(skeleton, feet, rest, up_index, "ends" if not feet else contacts)
+    return BodyModel(carrier=carrier, tpose_frame=reference, up=up_axis, units=scale, unit_name=unit_name,
+                     feet=feet, contact_points=points, segment_masses=segment_masses(skeleton, carrier.value),
+                     warnings=tuple(warnings))

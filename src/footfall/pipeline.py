@@ -1,0 +1,173 @@
+"""footfall end to end on one Motion: kinematics -> body model -> grounding -> BVH bytes.
+
+Data flows one way. File units and axes at both ends; the grounding in between works in
+the canonical frame (metres, +Y up). Frames are 0-based.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import bvh
+from .body import BodyModel, Inferred, centre_of_mass, choose_carrier, infer_body
+from .bvh import POSITION_CHANNELS, Motion
+from .grounding import GRAVITY, GroundingInput, GroundingResult, ground as solve
+from .kinematics import forward_kinematics
+
+
+@dataclass(frozen=True)
+class Options:
+    method: str = "footfall"
+    joint: str | None = None  # carrier joint name; default inferred
+    up: str | None = None  # "y" | "z"; default inferred
+    units: str | float | None = None  # "cm" | "m" | "in" | "cmu" | "mm" | metres per unit | None/"auto"
+    fps: float | None = None  # overrides the header's Frame Time
+    ground: float = 0.0  # floor height in metres
+    contacts: str = "feet"  # "feet" | "ends" | "all"
+    tpose: bool | None = None  # frame 0 is a reference pose; default inferred
+
+
+@dataclass
+class Result:
+    source: Motion
+    body: BodyModel
+    grounding: GroundingResult
+    translation: np.ndarray  # (frames, 3) the carrier's new local position channels, file units
+    frame_time: float  # seconds, as used (after --fps)
+    fps_how: str
+    seconds: float = 0.0
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def carrier(self) -> int:
+        return int(self.body.carrier.value)
+
+    def to_bytes(self) -> bytes:
+        return bvh.render(self.source, self.carrier, self.translation)
+
+    @property
+    def motion(self) -> Motion:
+        """The grounded motion, as footfall.load would read the written file."""
+        return bvh.parse_bvh(self.to_bytes(), path=None)
+
+    def summary(self) -> dict:
+        scale = float(self.body.units.value)
+        world = self.grounding.translation
+        first = self.body.tpose_frame.value == 0
+        steps = np.linalg.norm(np.diff(world[int(first):, [0, 2]], axis=0), axis=1)
+        contacts = _contact_phases(self.grounding, self.body)
+        return {
+            "file": self.source.path,
+            "frames": self.source.n_frames,
+            "fps": round(1.0 / self.frame_time, 3),
+            "fps_how": self.fps_how,
+            "duration_s": round(self.source.n_frames * self.frame_time, 3),
+            "units": self.body.unit_name,
+            "metres_per_unit": scale,
+            "units_how": self.body.units.how,
+            "up": self.body.up.value,
+            "up_how": self.body.up.how,
+            "carrier": self.source.skeleton.joints[self.carrier].name,
+            "carrier_how": self.body.carrier.how,
+            "reference_frame": self.body.tpose_frame.value,
+            "reference_how": self.body.tpose_frame.how,
+            "method": self.grounding.method,
+            "contact_phases": contacts,
+            "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
+            "distance_m": round(float(steps.sum()), 4),
+            "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
+            "implied_gravity": None if self.grounding.implied_gravity is None else round(self.grounding.implied_gravity, 2),
+            "warnings": list(self.warnings),
+            "seconds": round(self.seconds, 4),
+        }
+
+
+def _contact_phases(grounding: GroundingResult, body: BodyModel) -> dict[str, list[list[int]]]:
+    """Per foot, the [start, end) frame ranges in which it is planted."""
+    out = {}
+    for f, chain in enumerate(body.feet):
+        columns = [k for k, p in enumerate(body.contact_points) if p.foot == f]
+        if not columns:
+            continue
+        planted = grounding.contact[:, columns].max(axis=1) > 0.5
+        planted &= ~grounding.airborne
+        edges = np.diff(np.concatenate(([0], planted.astype(np.int8), [0])))
+        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+        name = body.contact_points[columns[0]].name
+        out[name] = [[int(a), int(b)] for a, b in zip(starts, ends) if b - a >= 2]
+    return out
+
+
+def body_relative_points(motion: Motion, body: BodyModel, positions: np.ndarray,
+                         rotations: dict[int, np.ndarray]) -> np.ndarray:
+    """(frames, points, 3) contact points in the canonical frame, carrier translation left out."""
+    canonical = body.canonical
+    out = np.empty((motion.n_frames, len(body.contact_points), 3))
+    for k, point in enumerate(body.contact_points):
+        position = positions[:, point.joint]
+        if np.any(point.local_offset):
+            position = position + rotations[point.joint] @ point.local_offset
+        out[:, k] = position @ canonical.T
+    return out
+
+
+def ground_motion(motion: Motion, options: Options = Options()) -> Result:
+    started = time.perf_counter()
+    carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
+    pose = forward_kinematics(motion, carrier.value)
+    body = infer_body(motion, joint=options.joint, up=options.up, units=options.units,
+                      contacts=options.contacts, tpose=options.tpose, positions=pose.positions)
+    if options.fps is not None:
+        if not options.fps > 0:
+            raise ValueError(f"--fps must be positive, not {options.fps}")
+        frame_time, fps_how = 1.0 / options.fps, "given (--fps)"
+    else:
+        frame_time, fps_how = motion.frame_time, "from the header's Frame Time"
+    offset_joints = sorted({p.joint for p in body.contact_points if np.any(p.local_offset)})
+    rotations = {}
+    if offset_joints:  # world rotations of the few joints that carry offset points (heels): their chains only
+        rotations = forward_kinematics(motion, carrier.value, joints=offset_joints,
+                                       keep_rotations=tuple(offset_joints)).rotations
+    points = body_relative_points(motion, body, pose.positions, rotations)
+    com = centre_of_mass(pose.positions, body.segment_masses) @ body.canonical.T
+    first = 1 if body.tpose_frame.value == 0 else 0
+    data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
+                          gravity=GRAVITY, point_feet=np.array([p.foot for p in body.contact_points]))
+    grounding = solve(data, options.method)
+    world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
+    local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
+    warnings = list(body.warnings) + list(grounding.warnings)
+    if grounding.implied_gravity is not None and options.fps is None:
+        ratio = grounding.implied_gravity / GRAVITY
+        if not 0.7 < ratio < 1.4:
+            likely = (1.0 / frame_time) / np.sqrt(ratio)
+            warnings.append(f"the flights imply gravity {grounding.implied_gravity:.1f} m/s^2, not 9.81: the frame "
+                            f"rate may be wrong; {1 / frame_time:g} fps in the header, ~{likely:.0f} fps fits "
+                            f"(try --fps {likely:.0f})")
+    result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
+                    fps_how=fps_how, warnings=warnings)
+    result.seconds = time.perf_counter() - started
+    return result
+
+
+def strip_bytes(motion: Motion, *, keep_height: bool = False, drop_channels: bool = False,
+                joint: str | None = None, up: str | None = None) -> bytes:
+    """The file with the carrier's translation removed (zeroed, vertical kept, or channels dropped)."""
+    carrier = choose_carrier(motion.skeleton, motion.values, joint).value
+    spec = motion.skeleton.joints[carrier]
+    columns = [spec.channel_column(n) for n in POSITION_CHANNELS]
+    if any(c is None for c in columns):
+        raise bvh.BvhError(f"joint '{spec.name}' has no position channels to strip")
+    translation = np.zeros((motion.n_frames, 3))
+    if keep_height:
+        body = infer_body(motion, joint=joint, up=up)
+        axis = "xyz".index(body.up.value)
+        translation[:, axis] = motion.values[:, columns[axis]]
+    if drop_channels:
+        if carrier != 0:
+            raise bvh.BvhError("--drop-channels removes a ROOT's position channels; the carrier is not the ROOT")
+        return bvh.render_without_positions(motion, carrier)
+    return bvh.render(motion, carrier, translation)
