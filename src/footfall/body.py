@@ -164,7 +164,19 @@ def find_feet(skeleton: Skeleton, carrier: int, positions: np.ndarray) -> tuple[
     return tuple(out)
 
 
-def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_index: int,
+def rest_up(rest_positions: np.ndarray, carrier: int, feet) -> np.ndarray:
+    """Unit axis pointing from the feet to the hips in the rest pose (zero angles), where every
+    joint's frame is the file's frame. It may differ from the motion's up (a rotated static ROOT)."""
+    if not feet:
+        return np.array([0.0, 1.0, 0.0])
+    legs = rest_positions[carrier] - rest_positions[[chain[-1] for chain in feet]].mean(axis=0)
+    axis = int(np.argmax(np.abs(legs)))
+    out = np.zeros(3)
+    out[axis] = 1.0 if legs[axis] >= 0 else -1.0
+    return out
+
+
+def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vector: np.ndarray,
                    mode: str = "feet") -> tuple[ContactPoint, ...]:
     """Candidate contact points. ``mode``: 'feet' (toe tip, toes, ankle, virtual heel),
     'ends' (every End Site, as the paper), or 'all' (feet plus knees and hands)."""
@@ -180,10 +192,10 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_inde
             kind = "toe tip" if j == end else ("ankle" if j == ankle else "toe")
             points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, kind))
         # virtual heel: below the ankle, level with the lowest foot point of the rest pose
-        drop = rest_positions[ankle, up_index] - rest_positions[list(chain), up_index].min()
+        heights = rest_positions[list(chain)] @ up_vector
+        drop = heights[0] - heights.min()
         if drop > 0:
-            offset = np.zeros(3)
-            offset[up_index] = -drop
+            offset = -drop * up_vector
             points.append(ContactPoint(skeleton.joints[ankle].name + ".heel", ankle, offset, f, "heel"))
     if mode == "all":
         for f, chain in enumerate(feet):
@@ -214,10 +226,11 @@ def infer_up(positions: np.ndarray, carrier: int, feet, frames: slice) -> Inferr
     return Inferred(name, f"hips above feet along +{name.upper()} ({share:.0%} of the leg direction)")
 
 
-def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_index: int) -> tuple[Inferred, str]:
+def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.ndarray) -> tuple[Inferred, str]:
     if not feet:
         return Inferred(UNITS_TO_M["cm"], "assumed cm: no feet found to measure"), "cm"
-    drops = [rest_positions[carrier, up_index] - rest_positions[list(chain), up_index].min() for chain in feet]
+    heights = rest_positions @ up_vector
+    drops = [heights[carrier] - heights[list(chain)].min() for chain in feet]
     lengths = [np.linalg.norm(np.diff(rest_positions[[carrier, *chain]], axis=0), axis=1).sum() for chain in feet]
     height = float(np.median(drops)) if np.median(drops) > 0 else float(np.median(lengths))
     if height <= 0:
@@ -240,7 +253,7 @@ def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, fl
     segments = []
     for child, spec in enumerate(skeleton.joints):
         parent = spec.parent
-        if parent < 0 or not skeleton.is_descendant(child, carrier) and child != carrier:
+        if parent < 0 or child == carrier or not skeleton.is_descendant(child, carrier):
             continue
         if np.linalg.norm(spec.offset) == 0 and not spec.channels:
             continue
@@ -302,9 +315,9 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         up_axis = Inferred(up, "given (--up)")
     else:
         up_axis = infer_up(positions, carrier.value, feet, slice(first, None))
-    up_index = UP_AXES[up_axis.value]
+    up_in_rest = rest_up(rest, carrier.value, feet)
     if units is None or units == "auto":
-        scale, unit_name = infer_units(rest, carrier.value, feet, up_index)
+        scale, unit_name = infer_units(rest, carrier.value, feet, up_in_rest)
     elif isinstance(units, str) and units in UNITS_TO_M:
         scale, unit_name = Inferred(UNITS_TO_M[units], "given (--units)"), units
     else:
@@ -316,7 +329,7 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         if not value > 0:
             raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
         scale, unit_name = Inferred(value, "given (--units)"), f"{value:g} m"
-    points = contact_points(skeleton, feet, rest, up_index, "ends" if not feet else contacts)
+    points = contact_points(skeleton, feet, rest, up_in_rest, "ends" if not feet else contacts)
     return BodyModel(carrier=carrier, tpose_frame=reference, up=up_axis, units=scale, unit_name=unit_name,
                      feet=feet, contact_points=points, segment_masses=segment_masses(skeleton, carrier.value),
                      warnings=tuple(warnings))

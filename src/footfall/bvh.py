@@ -540,3 +540,29 @@ def write_atomic(data: bytes, path: str | os.PathLike) -> None:
         except FileNotFoundError:
             pass
         raise
+
+
+def format_bvh(skeleton: Skeleton, values: np.ndarray, frame_time: float, decimals: int = 6) -> bytes:
+    """A new BVH file (tab-indented, LF) for a skeleton and motion table: for files made
+    from scratch. Loading and saving an existing file goes through ``render`` instead."""
+    lines: list[str] = ["HIERARCHY"]
+
+    def emit(index: int, depth: int) -> None:
+        spec = skeleton.joints[index]
+        pad = "\t" * depth
+        keyword = "End Site" if spec.is_end_site else ("ROOT " if spec.parent < 0 else "JOINT ") + spec.name
+        lines.append(pad + keyword)
+        lines.append(pad + "{")
+        lines.append(pad + "\tOFFSET " + " ".join(repr(float(v)) for v in spec.offset))
+        if not spec.is_end_site:
+            lines.append(pad + f"\tCHANNELS {len(spec.channels)} " + " ".join(spec.channels))
+        for child in skeleton.children(index):
+            emit(child, depth + 1)
+        lines.append(pad + "}")
+
+    emit(0, 0)
+    lines += ["MOTION", f"Frames: {len(values)}", f"Frame Time: {frame_time!r}"]
+    header = ("\n".join(lines) + "\n").encode()
+    tokens = np.array(format_values(np.asarray(values, dtype=np.float64), decimals), dtype=object)
+    rows = tokens.reshape(len(values), skeleton.n_channels)
+    return header + b"".join(b" ".join(row) + b"\n" for row in rows.tolist())

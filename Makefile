@@ -1,0 +1,37 @@
+# footfall: `make demo` grounds a bundled sample, `make test` runs the suite; both set up from nothing.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+SHARED ?= ../shared/data
+
+.PHONY: demo test fuzz eval bench clean setup
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+
+$(VENV)/.installed: pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test]'
+	touch $@
+
+setup: $(VENV)/.installed
+
+demo: $(VENV)/.installed
+	@mkdir -p out
+	$(BIN)/footfall ground data/sample_walk_in_place.bvh -o out/sample_walk_grounded.bvh --force
+	@echo "grounded clip written to out/sample_walk_grounded.bvh"
+
+test: $(VENV)/.installed
+	$(BIN)/python -m pytest -q
+
+fuzz: $(VENV)/.installed
+	FOOTFALL_FUZZ_EXAMPLES=10000 $(BIN)/python -m pytest -q tests/test_fuzz.py
+
+eval: $(VENV)/.installed
+	$(BIN)/python benchmarks/accuracy.py $(SHARED) docs/accuracy.md
+
+bench: $(VENV)/.installed
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[bench]'
+	$(BIN)/python benchmarks/speed.py
+
+clean:
+	rm -rf $(VENV) out .pytest_cache

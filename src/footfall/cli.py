@@ -1,0 +1,436 @@
+"""footfall's command line (typer). Thin: it parses options, calls the library, reports.
+
+Human-readable messages go to stderr, so ``-o -`` can stream BVH on stdout.
+Exit codes: 0 done, 1 a file could not be processed, 2 usage error.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+import tomllib
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from . import __version__, bvh
+from .body import UNITS_TO_M
+from .bvh import BvhError
+from .grounding import METHODS
+from .pipeline import Options, ground_motion, strip_bytes
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    rich_markup_mode="rich",
+    context_settings={"help_option_names": ["-h", "--help"]},
+    help="Put the missing ground translation back into BVH motion.\n\n"
+         "footfall finds what touches the floor, pins it so it does not slide, carries the body "
+         "through jumps ballistically, and writes the root translation channels.\n\n"
+         "Example: [bold]footfall ground walk_in_place.bvh -o walk.bvh[/bold]",
+)
+
+UNITS_HELP = f"File units: {'|'.join(UNITS_TO_M)}|auto, or metres per file unit (e.g. 0.01)."
+
+
+def _err(message: str) -> None:
+    sys.stderr.write(message.rstrip("\n") + "\n")
+
+
+def _fail(message: str, code: int = 1) -> "typer.Exit":
+    _err(f"footfall: {message}")
+    return typer.Exit(code)
+
+
+def _config_defaults() -> dict:
+    """Options from footfall.toml or [tool.footfall] in pyproject.toml (working folder); flags win."""
+    for name, section in (("footfall.toml", None), ("pyproject.toml", ("tool", "footfall"))):
+        path = Path(name)
+        if not path.is_file():
+            continue
+        try:
+            data = tomllib.loads(path.read_text())
+        except (tomllib.TOMLDecodeError, OSError, UnicodeDecodeError) as error:
+            raise _fail(f"{name}: cannot read the configuration: {error}", 2)
+        for key in section or ():
+            data = data.get(key, {})
+        if data:
+            table = {k.replace("-", "_"): v for k, v in data.items() if not isinstance(v, dict)}
+            out = {command: dict(table) for command in ("ground", "eval", "info", "strip")}
+            for command, sub in data.items():
+                if isinstance(sub, dict):
+                    out.setdefault(command, {}).update({k.replace("-", "_"): v for k, v in sub.items()})
+            return out
+    return {}
+
+
+@app.callback()
+def main(ctx: typer.Context,
+         version: bool = typer.Option(False, "--version", help="Print the version and exit.")) -> None:
+    if version:
+        typer.echo(f"footfall {__version__}")
+        raise typer.Exit(0)
+    ctx.default_map = {**_config_defaults(), **(ctx.default_map or {})}
+
+
+def _read(path: str, debug: bool = False) -> bvh.Motion:
+    if path == "-":
+        return bvh.parse_bvh(sys.stdin.buffer.read(), path="<stdin>")
+    return bvh.load(path)
+
+
+def _options(method, joint, up, units, fps, ground_height, contacts, tpose) -> Options:
+    if method not in METHODS:
+        raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
+    if up is not None and up not in ("y", "z", "x"):
+        raise _fail(f"unknown --up {up!r}; use y or z", 2)
+    if contacts not in ("feet", "ends", "all"):
+        raise _fail(f"unknown --contacts {contacts!r}; use feet, ends or all", 2)
+    if units is not None and units != "auto" and units not in UNITS_TO_M:
+        try:
+            if float(units) <= 0:
+                raise ValueError
+        except ValueError:
+            raise _fail(f"unknown --units {units!r}; use {'|'.join(UNITS_TO_M)}|auto or metres per unit", 2)
+    if fps is not None and fps <= 0:
+        raise _fail("--fps must be positive", 2)
+    return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
+                   ground=ground_height, contacts=contacts, tpose=tpose)
+
+
+def _describe(summary: dict, output: str) -> str:
+    phases = sum(len(v) for v in summary["contact_phases"].values())
+    lines = [
+        f"{summary['file']} -> {output}",
+        f"  frames      {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s; {summary['fps_how']})",
+        f"  units       {summary['units']}: {summary['units_how']}",
+        f"  up axis     +{summary['up'].upper()}: {summary['up_how']}",
+        f"  carrier     {summary['carrier']}: {summary['carrier_how']}",
+    ]
+    if summary["reference_frame"] is not None:
+        lines.append(f"  reference   {summary['reference_how']}")
+    lines += [
+        f"  method      {summary['method']}",
+        f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"
+        + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
+           f"{', ...' if len(summary['flights']) > 6 else ''})" if summary["flights"] else ""),
+        f"  travelled   {summary['distance_m']:.2f} m along the path, {summary['net_displacement_m']:.2f} m net",
+        f"  time        {summary['seconds']:.3f} s",
+    ]
+    lines += [f"  warning     {w}" for w in summary["warnings"]]
+    return "\n".join(lines)
+
+
+def _ground_one(source: str, target: str, options: Options, force: bool, in_place: bool) -> dict:
+    """Ground one file; returns its summary (raises BvhError/OSError/ValueError on failure)."""
+    started = time.perf_counter()
+    motion = _read(source)
+    result = ground_motion(motion, options)
+    data = result.to_bytes()
+    if target == "-":
+        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.flush()
+    else:
+        if source != "-" and os.path.exists(target) and os.path.samefile(source, target) and not in_place:
+            raise ValueError(f"{target}: the output is the input; footfall never overwrites its input "
+                             "unless --in-place is given")
+        if os.path.exists(target) and not force and not in_place:
+            raise ValueError(f"{target} exists; add --force to replace it")
+        Path(target).parent.mkdir(parents=True, exist_ok=True)
+        bvh.write_atomic(data, target)
+    summary = result.summary()
+    summary["file"] = source
+    summary["output"] = target
+    summary["seconds"] = round(time.perf_counter() - started, 4)
+    return summary
+
+
+def _batch_job(args):
+    source, target, options, force = args
+    try:
+        return source, _ground_one(source, target, options, force, False), None
+    except (BvhError, OSError, ValueError, KeyError) as error:
+        return source, None, _one_line(error, source)
+
+
+def _one_line(error: BaseException, source: str) -> str:
+    if isinstance(error, BvhError):
+        return error.describe() if error.path else f"{source}: {error.describe()}"
+    if isinstance(error, OSError):
+        return f"{error.filename or source}: {error.strerror or error}"
+    text = str(error).strip("'\"")
+    return text if text.startswith(source) else f"{source}: {text}"
+
+
+def _expand(inputs: list[str]) -> list[tuple[str, str]]:
+    """(file, path relative to its input root) for files, folders (recursive) and globs."""
+    import glob
+
+    out = []
+    for item in inputs:
+        matches = [item] if os.path.exists(item) else sorted(glob.glob(item, recursive=True))
+        if not matches:
+            raise _fail(f"{item}: no such file or folder", 1)
+        for match in matches:
+            if os.path.isdir(match):
+                for path in sorted(Path(match).rglob("*")):
+                    if path.suffix.lower() == ".bvh" and path.is_file():
+                        out.append((str(path), str(path.relative_to(match))))
+            else:
+                out.append((match, os.path.basename(match)))
+    return out
+
+
+@app.command(epilog="Examples:\n\n  footfall ground walk_in_place.bvh -o walk.bvh\n\n"
+                    "  footfall ground captures/ -o grounded/ --jobs 4 --report report.jsonl\n\n"
+                    "  cat a.bvh | footfall ground - -o - > b.bvh\n\n"
+                    "  footfall ground take.bvh -o out.bvh --units cm --up z --fps 30")
+def ground(
+    inputs: List[str] = typer.Argument(..., help="BVH files, folders (searched recursively), globs, or - for stdin."),
+    output: Optional[str] = typer.Option(None, "-o", "--output", help="Output file (one input), folder (several), or - for stdout."),
+    method: str = typer.Option("footfall", "--method", "-m", help=f"Grounding method: {', '.join(METHODS)} (the paper's two are references)."),
+    joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation (default: the ROOT, or the child below a static ROOT)."),
+    up: Optional[str] = typer.Option(None, "--up", help="Up axis of the file: y or z (default: inferred from the legs)."),
+    units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length."),
+    fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong."),
+    ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres."),
+    contacts: str = typer.Option("feet", "--contacts", help="Contact points: feet (toes, ankles, heels), ends (every End Site), all (feet, knees, hands)."),
+    tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected)."),
+    force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
+    in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
+    jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
+    report: Optional[Path] = typer.Option(None, "--report", help="Write one JSON object per file to this .jsonl file."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Also draw the result to this PNG (needs matplotlib)."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors."),
+    debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
+) -> None:
+    """Ground BVH files: fill in the carrier joint's translation so the body travels over the floor."""
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose)
+    if output is None and not in_place:
+        raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
+    single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))
+    if single:
+        source = inputs[0]
+        target = source if in_place and output is None else output
+        try:
+            summary = _ground_one(source, target, options, force, in_place)
+        except (BvhError, OSError, ValueError, KeyError) as error:
+            if debug:
+                raise
+            raise _fail(_one_line(error, source), 1)
+        if plot:
+            _plot(target if target != "-" else None, None, plot, summary)
+        if not quiet:
+            _err(_describe(summary, target))
+        if report:
+            _write_report(report, [summary])
+        return
+    if output is None or output == "-":
+        raise _fail("several inputs need an output folder: -o OUTDIR", 2)
+    files = _expand(inputs)
+    if not files:
+        raise _fail("no .bvh files found in the inputs", 1)
+    _run_batch(files, Path(output), options, force, jobs or os.cpu_count() or 1, report, quiet)
+
+
+def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, report, quiet: bool) -> None:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+    from rich.table import Table
+
+    console = Console(stderr=True, quiet=quiet)
+    tasks = [(source, str(outdir / relative), options, force) for source, relative in files]
+    done, failed, rows = 0, 0, []
+    started = time.perf_counter()
+    with Progress(TextColumn("grounding"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[failed]} failed"),
+                  TimeRemainingColumn(), console=console, transient=True) as progress:
+        bar = progress.add_task("ground", total=len(tasks), failed=0)
+        results = []
+        if jobs > 1 and len(tasks) > 1:
+            with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
+                futures = [pool.submit(_batch_job, task) for task in tasks]
+                for future in as_completed(futures):
+                    results.append(future.result())
+                    failed += results[-1][2] is not None
+                    progress.update(bar, advance=1, failed=failed)
+        else:
+            for task in tasks:
+                results.append(_batch_job(task))
+                failed += results[-1][2] is not None
+                progress.update(bar, advance=1, failed=failed)
+    order = {source: k for k, (source, _) in enumerate(files)}
+    results.sort(key=lambda r: order[r[0]])
+    table = Table(title=f"footfall: {len(tasks)} files, {failed} failed, {time.perf_counter() - started:.1f} s")
+    for column in ("file", "frames", "units", "flights", "distance m", "status"):
+        table.add_column(column)
+    for source, summary, error in results:
+        if error:
+            _err(f"footfall: {error}")
+            rows.append({"file": source, "error": error})
+            table.add_row(source, "-", "-", "-", "-", "[red]failed[/red]")
+        else:
+            rows.append(summary)
+            table.add_row(source, str(summary["frames"]), summary["units"], str(len(summary["flights"])),
+                          f"{summary['distance_m']:.2f}", "ok")
+    console.print(table)
+    if report:
+        _write_report(report, rows)
+    if failed:
+        raise typer.Exit(1)
+
+
+def _write_report(path: Path, rows: list[dict]) -> None:
+    text = "".join(json.dumps(row, default=float) + "\n" for row in rows)
+    bvh.write_atomic(text.encode(), path)
+
+
+def _plot(output: str | None, truth: str | None, png: Path, summary: dict) -> None:
+    try:
+        from .plot import plot_files
+    except ImportError as error:
+        raise _fail(f"--plot needs matplotlib: pip install 'footfall[plot]' ({error})", 1)
+    if output:
+        plot_files(output, truth, png)
+
+
+@app.command(epilog="Example:\n\n  footfall info take.bvh")
+def info(
+    path: str = typer.Argument(..., help="A BVH file, or - for stdin."),
+    joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation."),
+    up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON instead of text."),
+    debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
+) -> None:
+    """What footfall sees in a file: joints, channels, frames, units, up axis, carrier, contacts."""
+    from .body import infer_body
+
+    try:
+        motion = _read(path)
+        body = infer_body(motion, joint=joint, up=up, units=None if units == "auto" else units)
+    except (BvhError, OSError, ValueError, KeyError) as error:
+        if debug:
+            raise
+        raise _fail(_one_line(error, path), 1)
+    skeleton = motion.skeleton
+    joints = [j for j in skeleton.joints if not j.is_end_site]
+    orders = sorted({"".join(c[0] for c in j.channels if c.endswith("rotation")) for j in joints} - {""})
+    data = {
+        "file": path,
+        "joints": len(joints),
+        "end_sites": len(skeleton.joints) - len(joints),
+        "channels": skeleton.n_channels,
+        "rotation_orders": orders,
+        "position_channels_on": [j.name for j in joints if any(c.endswith("position") for c in j.channels)],
+        "frames": motion.n_frames,
+        "frame_time": motion.frame_time,
+        "fps": round(1 / motion.frame_time, 3),
+        "duration_s": round(motion.n_frames * motion.frame_time, 3),
+        "units": body.unit_name, "units_how": body.units.how, "metres_per_unit": body.units.value,
+        "up": body.up.value, "up_how": body.up.how,
+        "carrier": skeleton.joints[body.carrier.value].name, "carrier_how": body.carrier.how,
+        "reference_frame": body.tpose_frame.value, "reference_how": body.tpose_frame.how,
+        "feet": [" > ".join(skeleton.joints[j].name for j in chain) for chain in body.feet],
+        "contact_points": [f"{p.name} ({p.kind})" for p in body.contact_points],
+        "warnings": list(body.warnings),
+    }
+    if as_json:
+        typer.echo(json.dumps(data, indent=2, default=float))
+        return
+    width = max(len(k) for k in data)
+    for key, value in data.items():
+        if isinstance(value, list):
+            value = ", ".join(map(str, value)) or "-"
+        typer.echo(f"{key.replace('_', ' '):<{width}}  {value}")
+
+
+@app.command(epilog="Examples:\n\n  footfall strip capture.bvh -o in_place.bvh\n\n"
+                    "  footfall strip capture.bvh -o rotations_only.bvh --drop-channels")
+def strip(
+    path: str = typer.Argument(..., help="A BVH file with translation, or - for stdin."),
+    output: str = typer.Option(..., "-o", "--output", help="Output file, or - for stdout."),
+    keep_height: bool = typer.Option(False, "--keep-height", help="Keep the vertical channel, zero the horizontal ones."),
+    drop_channels: bool = typer.Option(False, "--drop-channels", help="Remove the ROOT's position channels (a 3-channel ROOT)."),
+    joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation."),
+    up: Optional[str] = typer.Option(None, "--up", help="Up axis for --keep-height: y or z."),
+    force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
+    debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
+) -> None:
+    """Remove the carrier's translation (everything else byte-identical): test inputs for footfall."""
+    try:
+        motion = _read(path)
+        data = strip_bytes(motion, keep_height=keep_height, drop_channels=drop_channels, joint=joint, up=up)
+        if output == "-":
+            sys.stdout.buffer.write(data)
+            return
+        if path != "-" and os.path.exists(output) and os.path.samefile(path, output):
+            raise ValueError(f"{output}: the output is the input; footfall never overwrites its input")
+        if os.path.exists(output) and not force:
+            raise ValueError(f"{output} exists; add --force to replace it")
+        bvh.write_atomic(data, output)
+    except (BvhError, OSError, ValueError, KeyError) as error:
+        if debug:
+            raise
+        raise _fail(_one_line(error, path), 1)
+
+
+@app.command(name="eval", epilog="Examples:\n\n  footfall eval captures/ --json scores.json\n\n"
+                                 "  footfall eval walk.bvh run.bvh --method footfall --method paper-pin")
+def eval_command(
+    inputs: List[str] = typer.Argument(..., help="Ground-truth BVH files (with real translation) or folders."),
+    method: List[str] = typer.Option(["footfall", "paper-pin", "paper-inertia", "oracle"], "--method", "-m",
+                                     help="Methods to score (repeat): footfall, paper-pin, paper-inertia, oracle."),
+    json_path: Optional[Path] = typer.Option(None, "--json", help="Write every number to this JSON file."),
+    markdown: Optional[Path] = typer.Option(None, "--markdown", help="Write the tables to this Markdown file."),
+    classes: Optional[Path] = typer.Option(None, "--classes", help="CSV of file,class (walk/run/jump/dance/other)."),
+    fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the headers are wrong."),
+    units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
+    up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
+) -> None:
+    """Strip real captures, ground them with each method, and score against the truth."""
+    from . import evaluate
+
+    for name in method:
+        if name not in METHODS + ("oracle",):
+            raise _fail(f"unknown --method {name!r}; use: {', '.join(METHODS + ('oracle',))}", 2)
+    try:
+        files = evaluate.collect(inputs)
+    except FileNotFoundError as error:
+        raise _fail(str(error), 1)
+    if not files:
+        raise _fail("no .bvh files found", 1)
+    info_rows = evaluate.manifest_for(files, str(classes) if classes else None)
+    options = _options("footfall", None, up, units, fps, 0.0, "feet", None)
+    rows, failures = [], 0
+    for path in files:
+        try:
+            rows.append(evaluate.evaluate_file(path, list(method), options, info_rows.get(path.name)))
+        except (BvhError, OSError, ValueError, KeyError) as error:
+            if debug:
+                raise
+            failures += 1
+            _err(f"footfall: {_one_line(error, str(path))}")
+    if not rows:
+        raise typer.Exit(1)
+    summary = evaluate.summarise(rows, list(method))
+    tables = evaluate.markdown_tables(rows, summary, list(method))
+    typer.echo(tables)
+    if json_path:
+        bvh.write_atomic(json.dumps({"clips": rows, "summary": summary}, indent=1, default=float).encode(), json_path)
+    if markdown:
+        bvh.write_atomic((tables + "\n").encode(), markdown)
+    if failures:
+        raise typer.Exit(1)
+
+
+def run() -> None:
+    app()
+
+
+if __name__ == "__main__":
+    run()

@@ -1,0 +1,252 @@
+"""Score reconstructed trajectories against real captures that have true translation.
+
+Canonical frame (metres, seconds, +Y up). Each ground-truth file is stripped of its
+carrier's translation, grounded by each method, and compared with the original.
+The first motion frame (after a reference pose) is aligned horizontally, not vertically.
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import bvh
+from .body import centre_of_mass, infer_body
+from .bvh import POSITION_CHANNELS
+from .grounding import GRAVITY, GroundingResult
+from .kinematics import forward_kinematics
+from .pipeline import Options, body_relative_points, ground_motion, strip_bytes
+
+CLASSES = ("walk", "run", "jump", "dance", "other")
+REFERENCE_METHODS = ("footfall", "paper-pin", "paper-inertia")
+CONTACT_HEIGHT = 0.03  # m above the capture's floor: a point this low ...
+CONTACT_SPEED = 0.5  # m/s ... and this slow is in true contact
+PENETRATION_DEPTH = 0.02  # m below the floor
+
+
+@dataclass(frozen=True)
+class Truth:
+    translation: np.ndarray  # (frames, 3) world translation, canonical
+    points: np.ndarray  # (frames, points, 3) body-relative foot points, canonical
+    carrier: np.ndarray  # (frames, 3) body-relative carrier position, canonical
+    first: int
+    frame_time: float
+    floor: float  # the capture's floor level under the lowest points, metres
+    flights: list[tuple[int, int]]
+
+
+def classify(name: str) -> str:
+    lowered = name.lower()
+    for word, label in (("jump", "jump"), ("run", "run"), ("jog", "run"), ("dance", "dance"),
+                        ("walk", "walk")):
+        if word in lowered:
+            return label
+    return "other"
+
+
+def read_manifest(path: Path) -> dict[str, dict]:
+    """manifest.csv rows by file name (class, flight frame ranges), when a folder has one."""
+    rows = {}
+    with open(path, newline="") as handle:
+        for row in csv.DictReader(handle):
+            flights = []
+            for part in filter(None, (row.get("flight_frames") or "").split(";")):
+                a, b = part.split("-")
+                flights.append((int(a), int(b)))
+            kind = (row.get("motion_type") or "").lower()
+            label = "other" if kind.startswith("odd") else classify(kind or row["file"])
+            rows[row["file"]] = {"class": label, "flights": flights}
+    return rows
+
+
+def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Truth, object]:
+    body = infer_body(motion, joint=options.joint, up=options.up, units=options.units)
+    carrier = int(body.carrier.value)
+    pose = forward_kinematics(motion, carrier)
+    spec = motion.skeleton.joints[carrier]
+    local = np.zeros((motion.n_frames, 3))
+    for axis, name in enumerate(POSITION_CHANNELS):
+        column = spec.channel_column(name)
+        local[:, axis] = motion.values[:, column] if column is not None else spec.offset[axis]
+    world_file = np.einsum("fij,fj->fi", pose.carrier_parent_rotation, local)
+    canonical = body.canonical
+    translation = world_file @ canonical.T
+    foot_points = [k for k, p in enumerate(body.contact_points) if p.kind != "heel"] or list(
+        range(len(body.contact_points)))
+    offset_joints = sorted({p.joint for p in body.contact_points if np.any(p.local_offset)})
+    rotations = forward_kinematics(motion, carrier, joints=offset_joints,
+                                   keep_rotations=tuple(offset_joints)).rotations if offset_joints else {}
+    points = body_relative_points(motion, body, pose.positions, rotations)[:, foot_points]
+    first = 1 if body.tpose_frame.value == 0 else 0
+    frame_time = 1.0 / options.fps if options.fps else motion.frame_time
+    lowest = (points[..., 1] + translation[:, None, 1]).min(axis=1)[first:]
+    floor = float(np.percentile(lowest, 5))
+    if flights is None:  # detect: the lowest foot point well above the floor for >= 3 frames
+        up = np.zeros(motion.n_frames, bool)
+        up[first:] = lowest > floor + CONTACT_HEIGHT
+        flights = [(a, b) for a, b in _runs(up) if b - a >= 3]
+    carrier_position = pose.positions[:, carrier] @ canonical.T
+    return Truth(translation, points, carrier_position, first, frame_time, floor, list(flights)), body
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
+    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
+
+
+def oracle_translation(truth: Truth) -> np.ndarray:
+    """Pinning with perfect contact knowledge: each frame pins the foot point that truly moves
+    least (toe tip, toe, foot joint); the height is the true height. Needs the ground truth."""
+    world = truth.points + truth.translation[:, None, :]
+    world_step = np.linalg.norm(np.diff(world[..., [0, 2]], axis=0), axis=2)  # (F-1, K)
+    pinned = np.argmin(world_step, axis=1)
+    rows = np.arange(len(pinned))
+    delta = truth.points[1:, :, [0, 2]][rows, pinned] - truth.points[:-1, :, [0, 2]][rows, pinned]
+    step = -delta
+    step[: truth.first] = 0
+    out = truth.translation.copy()
+    out[:, [0, 2]] = 0
+    out[1:, [0, 2]] = np.cumsum(step, axis=0)
+    return out
+
+
+def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
+    """Every metric for one reconstruction (see README "Accuracy" for the definitions)."""
+    f = truth.first
+    gt, rec = truth.translation[f:], translation[f:].copy()
+    rec[:, [0, 2]] += gt[0, [0, 2]] - rec[0, [0, 2]]
+    horizontal_error = np.linalg.norm(rec[:, [0, 2]] - gt[:, [0, 2]], axis=1)
+    path = float(np.linalg.norm(np.diff(gt[:, [0, 2]], axis=0), axis=1).sum())
+    vertical_error = rec[:, 1] - gt[:, 1]
+    out = {
+        "frames": int(len(gt)),
+        "path_m": path,
+        "rec_path_m": float(np.linalg.norm(np.diff(rec[:, [0, 2]], axis=0), axis=1).sum()),
+        "h_rmse_m": float(np.sqrt(np.mean(horizontal_error ** 2))),
+        "final_h_err_m": float(horizontal_error[-1]),
+        "drift_pct": float(100.0 * horizontal_error[-1] / path) if path > 0 else float("nan"),
+        "v_rmse_m": float(np.sqrt(np.mean(vertical_error ** 2))),
+        "seconds": float(seconds),
+    }
+    flight_frames = np.zeros(len(truth.translation), bool)
+    apex_errors = []
+    height_gt = truth.translation[:, 1] + truth.carrier[:, 1]
+    height_rec = translation[:, 1] + truth.carrier[:, 1]
+    for a, b in truth.flights:
+        flight_frames[a:b] = True
+        apex_errors.append(abs(height_rec[a:b].max() - height_gt[a:b].max()))
+    if flight_frames.any():
+        error = height_rec[flight_frames] - height_gt[flight_frames]
+        out["flight_v_rmse_m"] = float(np.sqrt(np.mean(error ** 2)))
+        out["apex_err_m"] = float(np.mean(apex_errors))
+    else:
+        out["flight_v_rmse_m"] = out["apex_err_m"] = None
+    world_gt = truth.points[f:] + gt[:, None, :]
+    world_rec = truth.points[f:] + rec[:, None, :]
+    speed_gt = np.linalg.norm(np.diff(world_gt[..., [0, 2]], axis=0), axis=2) / truth.frame_time
+    speed_rec = np.linalg.norm(np.diff(world_rec[..., [0, 2]], axis=0), axis=2) / truth.frame_time
+    low = np.maximum(world_gt[1:, :, 1], world_gt[:-1, :, 1]) < truth.floor + CONTACT_HEIGHT
+    in_contact = low & (speed_gt < CONTACT_SPEED)
+    out["skate_mps"] = float(speed_rec[in_contact].mean()) if in_contact.any() else None
+    out["skate_truth_mps"] = float(speed_gt[in_contact].mean()) if in_contact.any() else None
+    out["penetration_frac"] = float(np.mean((world_rec[..., 1] < -PENETRATION_DEPTH).any(axis=1)))
+    return out
+
+
+def evaluate_file(path: Path, methods: list[str], options: Options, info: dict | None = None) -> dict:
+    motion = bvh.load(path)
+    truth, body = truth_from(motion, options, flights=(info or {}).get("flights") or None)
+    stripped = bvh.parse_bvh(strip_bytes(motion, joint=options.joint), path=str(path))
+    row = {"file": path.name, "class": (info or {}).get("class") or classify(path.name),
+           "frames": motion.n_frames, "flights_true": [list(f) for f in truth.flights],
+           "units": body.unit_name, "up": body.up.value, "methods": {}}
+    for method in methods:
+        started = time.perf_counter()
+        if method == "oracle":
+            translation = oracle_translation(truth)
+            found: list = []
+        else:
+            result = ground_motion(stripped, Options(**{**options.__dict__, "method": method}))
+            translation = result.grounding.translation
+            found = [list(f) for f in result.grounding.flights]
+        seconds = time.perf_counter() - started
+        scores = score(truth, translation, seconds)
+        scores["flights_found"] = len(found)
+        row["methods"][method] = scores
+    return row
+
+
+def collect(paths: list[str]) -> list[Path]:
+    files = []
+    for item in paths:
+        p = Path(item)
+        if p.is_dir():
+            files.extend(sorted(q for q in p.rglob("*") if q.suffix.lower() == ".bvh"))
+        elif p.exists():
+            files.append(p)
+        else:
+            raise FileNotFoundError(f"{item}: no such file or folder")
+    return files
+
+
+def manifest_for(files: list[Path], classes_csv: str | None = None) -> dict[str, dict]:
+    info: dict[str, dict] = {}
+    for folder in sorted({f.parent for f in files}):
+        if (folder / "manifest.csv").exists():
+            info.update(read_manifest(folder / "manifest.csv"))
+    if classes_csv:
+        with open(classes_csv, newline="") as handle:
+            for row in csv.reader(handle):
+                if len(row) >= 2 and row[1] in CLASSES:
+                    info.setdefault(row[0], {})["class"] = row[1]
+    return info
+
+
+SUMMARY_METRICS = [("drift_pct", "drift %", 1), ("h_rmse_m", "h RMSE m", 3), ("v_rmse_m", "v RMSE m", 3),
+                   ("flight_v_rmse_m", "flight v RMSE m", 3), ("apex_err_m", "apex err m", 3),
+                   ("skate_mps", "skate m/s", 3), ("penetration_frac", "penetration", 3)]
+
+
+def summarise(rows: list[dict], methods: list[str]) -> dict:
+    """Median of each metric per motion class and method."""
+    out: dict = {}
+    for label in CLASSES + ("all",):
+        members = [r for r in rows if label == "all" or r["class"] == label]
+        if not members:
+            continue
+        out[label] = {"clips": len(members)}
+        for method in methods:
+            metrics = {}
+            for key, _, _ in SUMMARY_METRICS + [("skate_truth_mps", "", 3), ("seconds", "", 4)]:
+                values = [r["methods"][method][key] for r in members if r["methods"][method].get(key) is not None]
+                metrics[key] = float(np.median(values)) if values else None
+            out[label][method] = metrics
+    return out
+
+
+def _fmt(value, digits: int) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def markdown_tables(rows: list[dict], summary: dict, methods: list[str]) -> str:
+    lines = ["| class (clips) | method | " + " | ".join(title for _, title, _ in SUMMARY_METRICS) + " |",
+             "|---|---|" + "---|" * len(SUMMARY_METRICS)]
+    for label, block in summary.items():
+        for method in methods:
+            m = block[method]
+            cells = [_fmt(m[key], d) for key, _, d in SUMMARY_METRICS]
+            lines.append(f"| {label} ({block['clips']}) | {method} | " + " | ".join(cells) + " |")
+    lines += ["", "Per clip (drift % / vertical RMSE m; path length m true -> reconstructed by footfall):", "",
+              "| clip | class | path m | " + " | ".join(methods) + " |",
+              "|---|---|---|" + "---|" * len(methods)]
+    for r in rows:
+        main = r["methods"].get("footfall") or r["methods"][methods[0]]
+        cells = [f"{r['methods'][m]['drift_pct']:.1f} / {r['methods'][m]['v_rmse_m']:.3f}" for m in methods]
+        lines.append(f"| {r['file'].removesuffix('.bvh')} | {r['class']} | {main['path_m']:.2f} -> "
+                     f"{main['rec_path_m']:.2f} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -1,0 +1,74 @@
+"""Inference of units, up axis, carrier joint and reference frame, on real clips and on
+real clips transformed into other conventions (metres, Z-up, a static ROOT above Hips)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from footfall import bvh
+from footfall.body import infer_body
+from footfall.pipeline import ground_motion
+
+from conftest import BUNDLED
+
+WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
+DAZ = next(p for p in BUNDLED if "daz" in p.name)
+
+
+def scaled(motion: bvh.Motion, factor: float) -> bvh.Motion:
+    """The same capture in other units: offsets and position channels times ``factor``."""
+    joints = tuple(replace(j, offset=j.offset * factor) for j in motion.skeleton.joints)
+    skeleton = replace(motion.skeleton, joints=joints)
+    values = motion.values.copy()
+    for j in joints:
+        for k, name in enumerate(j.channels):
+            if name.endswith("position"):
+                values[:, j.first_channel + k] *= factor
+    return bvh.parse_bvh(bvh.format_bvh(skeleton, values, motion.frame_time))
+
+
+def z_up_under_static_root(path) -> bytes:
+    """The clip re-rooted under a static 'joint_Root' turned +90 deg about X (so +Y becomes +Z)."""
+    motion = bvh.load(path)
+    header = b"".join(motion.text.header_lines)
+    start = header.index(b"ROOT")
+    end = header.index(b"MOTION")
+    body = header[start:end].replace(b"ROOT", b"JOINT", 1)
+    wrapped = (b"HIERARCHY\nROOT joint_Root\n{\n\tOFFSET 0 0 0\n"
+               b"\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n" + body + b"}\n")
+    lines = [b"0 0 0 0 0 90 " + line for line in motion.text.frames_block.splitlines()]
+    return wrapped + header[end:] + b"\n".join(lines) + b"\n"
+
+
+def test_units_of_the_real_clips():
+    assert infer_body(bvh.load(WALK)).unit_name == "cmu"
+    assert infer_body(bvh.load(DAZ)).unit_name == "cm"
+
+
+@pytest.mark.parametrize("factor,unit", [(0.0254 / 0.45, "m"), (25.4 / 0.45, "mm"), (1 / 0.45, "in")])
+def test_units_of_a_rescaled_capture(factor, unit):
+    assert infer_body(scaled(bvh.load(WALK), factor)).unit_name == unit
+
+
+def test_units_override():
+    body = infer_body(bvh.load(WALK), units="cm")
+    assert body.units.value == 0.01 and "given" in body.units.how
+
+
+def test_reference_pose_detected_only_where_there_is_one():
+    assert infer_body(bvh.load(WALK)).tpose_frame.value == 0
+    assert infer_body(bvh.load(DAZ)).tpose_frame.value is None
+
+
+def test_z_up_and_static_root_give_the_same_ground_path():
+    plain = ground_motion(bvh.load(WALK))
+    wrapped_motion = bvh.parse_bvh(z_up_under_static_root(WALK))
+    wrapped = ground_motion(wrapped_motion)
+    assert wrapped.body.up.value == "z"
+    assert wrapped_motion.skeleton.joints[wrapped.carrier].name == "Hips"
+    assert np.abs(wrapped.grounding.translation - plain.grounding.translation).max() < 1e-6
+    # the Hips' local channels live under the rotated root: written back they must rebuild the world path
+    assert np.abs(wrapped.translation - plain.translation).max() < 1e-6  # Rx(90)^T undoes the Z-up turn
