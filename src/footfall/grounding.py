@@ -50,8 +50,9 @@ def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
         result = _paper_inertia(data)
     else:
         raise ValueError(f"unknown method {method!r}; use one of: {', '.join(METHODS)}")
-    if data.first > 0:
+    if data.first > 0:  # a reference pose: stands on the floor where the motion starts
         result.translation[: data.first] = result.translation[data.first]
+        result.translation[: data.first, 1] = data.ground - data.points[: data.first, :, 1].min(axis=1)
         result.airborne[: data.first] = False
     return result
 

@@ -1,0 +1,130 @@
+"""The console script as a user runs it: real files in, real files out."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from footfall import bvh
+
+from conftest import BUNDLED, DATA
+
+FOOTFALL = str(Path(sys.executable).with_name("footfall"))
+WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
+SAMPLE = DATA / "sample_walk_in_place.bvh"
+
+
+def run(*args, stdin: bytes | None = None, cwd=None):
+    return subprocess.run([FOOTFALL, *map(str, args)], input=stdin, capture_output=True, cwd=cwd, timeout=120)
+
+
+def test_ground_writes_a_travelling_clip_and_reports(tmp_path):
+    out = tmp_path / "walk.bvh"
+    done = run("ground", SAMPLE, "-o", out)
+    assert done.returncode == 0, done.stderr
+    report = done.stderr.decode()
+    for word in ("frames", "units", "cmu", "up axis", "flights", "travelled", "time"):
+        assert word in report
+    grounded = bvh.load(out)
+    assert np.linalg.norm(grounded.values[-1, [0, 2]] - grounded.values[1, [0, 2]]) * 0.0564 > 2.5  # metres
+
+
+def test_sample_is_the_stripped_walk():
+    sample, walk = bvh.load(SAMPLE), bvh.load(WALK)
+    assert np.array_equal(sample.values[:, 3:], walk.values[:, 3:])
+    assert np.all(sample.values[:, :3] == 0)
+
+
+def test_existing_output_needs_force_and_input_is_never_overwritten(tmp_path):
+    clip = tmp_path / "in.bvh"
+    shutil.copy(SAMPLE, clip)
+    before = clip.read_bytes()
+    same = run("ground", clip, "-o", clip)
+    assert same.returncode == 1 and b"input" in same.stderr and clip.read_bytes() == before
+    out = tmp_path / "out.bvh"
+    out.write_bytes(b"keep me")
+    refused = run("ground", clip, "-o", out)
+    assert refused.returncode == 1 and b"--force" in refused.stderr and out.read_bytes() == b"keep me"
+    assert run("ground", clip, "-o", out, "--force").returncode == 0
+    assert bvh.load(out).n_frames == bvh.load(clip).n_frames
+    assert run("ground", clip, "--in-place").returncode == 0 and clip.read_bytes() != before
+
+
+def test_pipe_through_stdin_and_stdout():
+    done = run("ground", "-", "-o", "-", stdin=SAMPLE.read_bytes())
+    assert done.returncode == 0, done.stderr
+    grounded = bvh.parse_bvh(done.stdout)
+    assert grounded.n_frames == 344 and np.ptp(grounded.values[:, 2]) > 10
+
+
+def test_usage_errors_exit_2():
+    assert run("ground", SAMPLE, "-o", "x.bvh", "--method", "magic").returncode == 2
+    assert run("ground", SAMPLE, "-o", "x.bvh", "--units", "furlong").returncode == 2
+    assert run("ground", SAMPLE).returncode == 2
+
+
+def test_info_tells_units_axis_carrier_and_reference():
+    done = run("info", WALK, "--json")
+    assert done.returncode == 0
+    data = json.loads(done.stdout)
+    assert data["units"] == "cmu" and data["up"] == "y" and data["carrier"] == "Hips"
+    assert data["reference_frame"] == 0 and data["frames"] == 344 and data["rotation_orders"] == ["ZYX"]
+
+
+def test_strip_variants(tmp_path):
+    zeroed, height, dropped = tmp_path / "a.bvh", tmp_path / "b.bvh", tmp_path / "c.bvh"
+    assert run("strip", WALK, "-o", zeroed).returncode == 0
+    assert run("strip", WALK, "-o", height, "--keep-height").returncode == 0
+    assert run("strip", WALK, "-o", dropped, "--drop-channels").returncode == 0
+    walk = bvh.load(WALK)
+    assert np.all(bvh.load(zeroed).values[:, :3] == 0)
+    kept = bvh.load(height).values
+    assert np.all(kept[:, [0, 2]] == 0) and np.allclose(kept[:, 1], walk.values[:, 1])
+    three = bvh.load(dropped)
+    assert three.skeleton.joints[0].channels == ("Zrotation", "Yrotation", "Xrotation")
+    grounded = tmp_path / "d.bvh"
+    assert run("ground", dropped, "-o", grounded).returncode == 0  # a 3-channel ROOT gains positions
+    assert bvh.load(grounded).skeleton.joints[0].channels[:3] == ("Xposition", "Yposition", "Zposition")
+
+
+def test_eval_scores_a_bundled_clip(tmp_path):
+    scores = tmp_path / "scores.json"
+    done = run("eval", WALK, "--json", scores, "-m", "footfall", "-m", "paper-pin")
+    assert done.returncode == 0, done.stderr
+    assert b"drift %" in done.stdout
+    data = json.loads(scores.read_text())
+    clip = data["clips"][0]
+    assert clip["class"] == "walk" and set(clip["methods"]) == {"footfall", "paper-pin"}
+    assert 0 <= clip["methods"]["footfall"]["drift_pct"] < 100
+
+
+def test_batch_with_one_broken_file(tmp_path):
+    inputs = tmp_path / "in"
+    (inputs / "nested").mkdir(parents=True)
+    shutil.copy(SAMPLE, inputs / "a.bvh")
+    shutil.copy(next(p for p in BUNDLED if "09_06" in p.name), inputs / "nested" / "b.bvh")
+    (inputs / "broken.bvh").write_bytes(SAMPLE.read_bytes()[:-4000])
+    report = tmp_path / "report.jsonl"
+    done = run("ground", inputs, "-o", tmp_path / "out", "--jobs", "2", "--report", report)
+    assert done.returncode == 1
+    errors = [l for l in done.stderr.decode().splitlines() if l.startswith("footfall:")]
+    assert len(errors) == 1 and "broken.bvh" in errors[0] and "Traceback" not in done.stderr.decode()
+    assert (tmp_path / "out" / "a.bvh").exists() and (tmp_path / "out" / "nested" / "b.bvh").exists()
+    assert not (tmp_path / "out" / "broken.bvh").exists()
+    lines = [json.loads(l) for l in report.read_text().splitlines()]
+    assert len(lines) == 3 and sum("error" in l for l in lines) == 1
+
+
+def test_config_file_sets_defaults_and_flags_win(tmp_path):
+    (tmp_path / "footfall.toml").write_text('units = "cm"\n')
+    done = run("ground", SAMPLE, "-o", tmp_path / "o.bvh", cwd=tmp_path)
+    assert done.returncode == 0 and b"given (--units)" in done.stderr
+    flag = run("ground", SAMPLE, "-o", tmp_path / "p.bvh", "--units", "auto", cwd=tmp_path)
+    assert flag.returncode == 0 and b"cmu" in flag.stderr

@@ -1,0 +1,61 @@
+"""The metric code on cases with known answers, on a real capture's truth."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from footfall import bvh
+from footfall.evaluate import classify, oracle_translation, score, truth_from
+from footfall.pipeline import Options
+
+from conftest import BUNDLED, flights_of, manifest
+
+JUMP = next(p for p in BUNDLED if "02_04_jump" in p.name)
+
+
+@pytest.fixture(scope="module")
+def truth():
+    return truth_from(bvh.load(JUMP), Options(), flights=flights_of(manifest()[JUMP.name]))[0]
+
+
+def test_the_truth_scores_zero(truth):
+    s = score(truth, truth.translation, 0.0)
+    for key in ("h_rmse_m", "final_h_err_m", "drift_pct", "v_rmse_m", "flight_v_rmse_m", "apex_err_m"):
+        assert s[key] == pytest.approx(0.0, abs=1e-12), key
+    assert s["skate_mps"] == pytest.approx(s["skate_truth_mps"])
+    assert s["rec_path_m"] == pytest.approx(s["path_m"])
+
+
+def test_a_horizontal_offset_is_aligned_away_and_a_vertical_one_is_not(truth):
+    moved = truth.translation + [3.0, 0.0, -2.0]
+    assert score(truth, moved, 0)["h_rmse_m"] == pytest.approx(0.0, abs=1e-12)
+    lifted = truth.translation + [0.0, 0.05, 0.0]
+    s = score(truth, lifted, 0)
+    assert s["v_rmse_m"] == pytest.approx(0.05) and s["apex_err_m"] == pytest.approx(0.05)
+
+
+def test_a_known_drift_gives_the_known_numbers(truth):
+    n = len(truth.translation)
+    ramp = np.clip((np.arange(n) - truth.first) / (n - 1 - truth.first), 0, 1)
+    drifted = truth.translation.copy()
+    drifted[:, 0] += 0.2 * ramp
+    s = score(truth, drifted, 0)
+    assert s["final_h_err_m"] == pytest.approx(0.2)
+    assert s["drift_pct"] == pytest.approx(100 * 0.2 / s["path_m"])
+    assert s["h_rmse_m"] == pytest.approx(0.2 * np.sqrt(np.mean(ramp[truth.first:] ** 2)))
+
+
+def test_penetration_counts_frames_below_the_floor(truth):
+    sunk = truth.translation - [0.0, 1.0, 0.0]
+    assert score(truth, sunk, 0)["penetration_frac"] == 1.0
+
+
+def test_oracle_is_close_but_not_the_truth(truth):
+    s = score(truth, oracle_translation(truth), 0)
+    assert s["v_rmse_m"] == 0.0 and 0 < s["h_rmse_m"] < 0.2
+
+
+def test_classes_from_names():
+    assert [classify(n) for n in ("x_walk.bvh", "run_jog", "jump_shot", "dance", "bend_over")] == \
+        ["walk", "run", "jump", "dance", "other"]
