@@ -47,12 +47,14 @@ def _lowest_foot_height(result) -> np.ndarray:
 def test_jump_leaves_the_floor_in_its_flight_frames():
     (a, b), = flights_of(manifest()[JUMP.name])
     clip = stripped(JUMP)
-    ours = _lowest_foot_height(ground_motion(clip))
+    result = ground_motion(clip)
+    ours = result.grounding.clearance  # the lowest foot pad (heel, ball, toe) above the floor
     glued = _lowest_foot_height(ground_motion(clip, Options(method="paper-pin")))
     middle = slice(a + (b - a) // 4, b - (b - a) // 4)
     assert ours[middle].min() > 0.05  # airborne: feet at least 5 cm up through the middle half
     assert np.abs(glued[middle]).max() < 1e-6  # the paper's pinning keeps a foot on the floor
-    assert np.abs(ours[a - 30:a - 10]).max() < 0.01  # on the floor before take-off
+    assert np.abs(ours[a - 30:a - 10]).max() < 0.005  # on the floor before take-off
+    assert result.grounding.airborne[middle].all()
 
 
 def test_run_flights_are_found_where_the_capture_has_them():

@@ -44,7 +44,8 @@ class ContactPoint:
     joint: int  # the joint (or End Site) it is attached to
     local_offset: np.ndarray  # (3,) in that joint's frame, file units (zero: the joint itself)
     foot: int  # which foot (index into BodyModel.feet); -1 for none
-    kind: str  # "toe tip", "toe", "ankle", "heel", "end site", ...
+    kind: str  # "toe tip", "toe", "ankle", "end site", ...
+    radius: float = 0.0  # file units: the sole/pad below the joint centre that touches the floor
 
 
 @dataclass(frozen=True)
@@ -178,8 +179,11 @@ def rest_up(rest_positions: np.ndarray, carrier: int, feet) -> np.ndarray:
 
 def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vector: np.ndarray,
                    mode: str = "feet") -> tuple[ContactPoint, ...]:
-    """Candidate contact points. ``mode``: 'feet' (toe tip, toes, ankle, virtual heel),
-    'ends' (every End Site, as the paper), or 'all' (feet plus knees and hands)."""
+    """Candidate contact points. ``mode``: 'feet' (toe tip, toes, ankle),
+    'ends' (every End Site, as the paper), or 'all' (feet plus knees and hands).
+
+    Each point is the centre of a sphere whose radius (the sole, heel pad or toe pad below
+    the joint) the grounding calibrates per kind; see grounding.calibrate_feet."""
     points: list[ContactPoint] = []
     if mode == "ends":
         for i, j in enumerate(skeleton.joints):
@@ -188,15 +192,11 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
         return tuple(points)
     for f, chain in enumerate(feet):
         ankle, end = chain[0], chain[-1]
-        for j in chain:
+        rest_heights = rest_positions[list(chain)] @ up_vector
+        for j, height in zip(chain, rest_heights):
             kind = "toe tip" if j == end else ("ankle" if j == ankle else "toe")
-            points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, kind))
-        # virtual heel: below the ankle, level with the lowest foot point of the rest pose
-        heights = rest_positions[list(chain)] @ up_vector
-        drop = heights[0] - heights.min()
-        if drop > 0:
-            offset = -drop * up_vector
-            points.append(ContactPoint(skeleton.joints[ankle].name + ".heel", ankle, offset, f, "heel"))
+            radius = float(height - rest_heights.min())  # the rest pose stands flat on its lowest foot point
+            points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, kind, radius))
     if mode == "all":
         for f, chain in enumerate(feet):
             knee = skeleton.joints[chain[0]].parent

@@ -88,7 +88,7 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose) -> O
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
     if up is not None and up not in ("y", "z", "x"):
         raise _fail(f"unknown --up {up!r}; use y or z", 2)
-    if contacts not in ("feet", "ends", "all"):
+    if contacts not in (None, "feet", "ends", "all"):
         raise _fail(f"unknown --contacts {contacts!r}; use feet, ends or all", 2)
     if units is not None and units != "auto" and units not in UNITS_TO_M:
         try:
@@ -198,7 +198,7 @@ def ground(
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length."),
     fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong."),
     ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres."),
-    contacts: str = typer.Option("feet", "--contacts", help="Contact points: feet (toes, ankles, heels), ends (every End Site), all (feet, knees, hands)."),
+    contacts: Optional[str] = typer.Option(None, "--contacts", help="Contact points: feet (ankle, toe and toe tip pads), ends (every End Site: the paper's default), all (feet, knees, hands). Default: feet; ends for the paper methods."),
     tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected)."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
@@ -405,7 +405,7 @@ def eval_command(
     if not files:
         raise _fail("no .bvh files found", 1)
     info_rows = evaluate.manifest_for(files, str(classes) if classes else None)
-    options = _options("footfall", None, up, units, fps, 0.0, "feet", None)
+    options = _options("footfall", None, up, units, fps, 0.0, None, None)
     rows, failures = [], 0
     for path in files:
         try:

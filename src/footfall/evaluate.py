@@ -76,12 +76,7 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
     world_file = np.einsum("fij,fj->fi", pose.carrier_parent_rotation, local)
     canonical = body.canonical
     translation = world_file @ canonical.T
-    foot_points = [k for k, p in enumerate(body.contact_points) if p.kind != "heel"] or list(
-        range(len(body.contact_points)))
-    offset_joints = sorted({p.joint for p in body.contact_points if np.any(p.local_offset)})
-    rotations = forward_kinematics(motion, carrier, joints=offset_joints,
-                                   keep_rotations=tuple(offset_joints)).rotations if offset_joints else {}
-    points = body_relative_points(motion, body, pose.positions, rotations)[:, foot_points]
+    points = body_relative_points(motion, body, pose.positions)[0]
     first = 1 if body.tpose_frame.value == 0 else 0
     frame_time = 1.0 / options.fps if options.fps else motion.frame_time
     lowest = (points[..., 1] + translation[:, None, 1]).min(axis=1)[first:]

@@ -28,6 +28,9 @@ class GroundingInput:
     ground: float = 0.0  # floor height, metres
     gravity: float = GRAVITY
     point_feet: np.ndarray | None = None  # (points,) foot index per point, -1 for none
+    point_rotations: np.ndarray | None = None  # (frames, points, 3, 3) world rotation of each point's joint
+    point_kinds: tuple[str, ...] | None = None  # "ankle", "toe", "toe tip", ...
+    radii: np.ndarray | None = None  # (points,) metres: the pad below each joint centre that touches the floor
 
 
 @dataclass
@@ -39,6 +42,8 @@ class GroundingResult:
     method: str
     warnings: list[str] = field(default_factory=list)
     implied_gravity: float | None = None
+    radii: np.ndarray | None = None  # (points,) contact pad radii used, metres
+    clearance: np.ndarray | None = None  # (frames,) height of the lowest contact pad above the floor, metres
 
 
 def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
@@ -139,35 +144,79 @@ def despike(series: np.ndarray, threshold: float) -> np.ndarray:
     return np.where(np.abs(series - smooth) > threshold, smooth, series)
 
 
-def _ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: int,
-                       min_gap: float, min_duration: float) -> list[tuple[int, int]]:
-    """Take-off when a ballistic continuation would keep the body above the floor;
-    landing when the ballistic path meets the floor again. Returns [k, n): frames
-    k+1..n-1 airborne, k the last contact frame, n the first contact frame after."""
+def _takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int) -> float:
+    """Velocity at frame k from the frames up to k only (a straight line over ~50 ms): at
+    take-off the velocity is continuous, and later frames already belong to the flight."""
+    span = max(2, int(round(0.05 / dt)))
+    start = max(first, k - span)
+    if k - start < 2:
+        return float((series[k] - series[max(first, k - 1)]) / dt) if k > first else 0.0
+    t = (np.arange(start, k + 1) - k) * dt
+    return float(np.polyfit(t, series[start:k + 1], 1)[0])
+
+
+def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: int = 0,
+                      tolerance: float = 0.0015, min_lift: float = 0.01) -> list[tuple[int, int]]:
+    """Flights as [k, n): k the last frame on the floor, n the first frame back on it.
+
+    The supported centre of mass ``com_glued`` (the height with the lowest contact on the
+    floor) is physical while it does not fall faster than gravity. Take-off is the first
+    frame after which it would (its next height is below the ballistic continuation by more
+    than ``tolerance``, the capture's jitter); the body then keeps its take-off velocity
+    (continuous: there is no impulse at take-off) under gravity until that parabola meets
+    the supported height again, the landing (where an impact may change the velocity).
+    Lifts below ``min_lift`` are jitter, not flights."""
     n_frames = len(com_glued)
     flights = []
-    i = first + 2
-    while i < n_frames - 1:
-        v = (com_glued[i] - com_glued[i - 2]) / (2 * dt)
-        predicted = com_glued[i] + v * dt - 0.5 * gravity * dt * dt
-        if predicted <= com_glued[i + 1]:
-            i += 1
+    k = first + 2
+    on_floor_since = first  # velocities come from frames on the floor only
+    g_step = 0.5 * gravity * dt * dt
+    while k < n_frames - 2:
+        v = _takeoff_velocity(com_glued, k, dt, on_floor_since)
+        if com_glued[k + 1] >= com_glued[k] + v * dt - g_step - tolerance:
+            k += 1
             continue
-        k, max_gap, n = i, 0.0, None
-        for m in range(i + 1, n_frames):
+        start_height = com_glued[k]
+        landing, lift = None, 0.0
+        for m in range(k + 1, n_frames):
             t = (m - k) * dt
-            ballistic = com_glued[k] + v * t - 0.5 * gravity * t * t
-            gap = ballistic - com_glued[m]
-            if gap <= 0:
-                n = m
+            ballistic = start_height + v * t - 0.5 * gravity * t * t
+            if ballistic <= com_glued[m]:
+                landing = m
                 break
-            max_gap = max(max_gap, gap)
-        if n is None:
-            break  # still airborne at the end of the clip: leave it glued
-        if max_gap >= min_gap and (n - k) * dt >= min_duration:
-            flights.append((k, n))
-        i = n if n > i + 1 else i + 1
+            lift = max(lift, ballistic - com_glued[m])
+        if landing is None:
+            break  # airborne to the end of the clip: leave it supported
+        if lift >= min_lift and landing - k >= 2:
+            flights.append((k, landing))
+            on_floor_since = landing
+            k = landing + max(3, int(round(0.04 / dt)))  # the impact; no stance is shorter than ~40 ms
+        else:
+            k += 1
     return flights
+
+
+def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float, first: int,
+                  earliest: int, latest: int, tolerance: float = 0.0015) -> tuple[int, int, float]:
+    """Take-off and landing frames near (k, n) for which the parabola through both contact
+    ends takes off at the velocity the body had on the floor (continuity: no impulse at
+    take-off) and keeps the feet above the floor in between. Returns (k, n, velocity error)."""
+    span = max(3, int(round(0.04 / dt)))
+    best = (k, n, np.inf)
+    for k2 in range(max(earliest, k - span), min(k + 2 * span, n - 2) + 1):
+        v_floor = _takeoff_velocity(com_glued, k2, dt, first)
+        for n2 in range(max(k2 + 3, n - span), min(latest, n + max(3 * span, (n - k) // 2)) + 1):
+            duration = (n2 - k2) * dt
+            v0 = (com_glued[n2] - com_glued[k2]) / duration + 0.5 * gravity * duration
+            error = abs(v0 - v_floor)
+            if error >= best[2]:
+                continue
+            t = np.arange(n2 - k2 + 1) * dt
+            path = com_glued[k2] + v0 * t - 0.5 * gravity * t * t
+            if np.min(path - com_glued[k2:n2 + 1]) < -tolerance:
+                continue
+            best = (k2, n2, error)
+    return best
 
 
 def _refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float) -> np.ndarray:
@@ -178,13 +227,71 @@ def _refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: fl
     return com_glued[k] + v0 * t - 0.5 * gravity * t * t
 
 
-def _pinning_steps(points: np.ndarray, heights_world: np.ndarray, dt: float,
+ANKLE_RADII = np.arange(0.0, 0.0801, 0.005)
+_CALIBRATION_FRAMES = 24000
+
+
+def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, gravity: float, first: int,
+                   start: np.ndarray, stance: np.ndarray | None = None) -> np.ndarray:
+    """The foot's contact geometry: the radius of the pad below each contact joint.
+
+    Joint centres sit above the floor by different amounts (heel pad under the ankle, ball
+    under the toe joint); a skeleton's rest pose does not say how much when loaded. With the
+    wrong geometry the supported body bobs as contact rolls from heel to ball to toe, faster
+    than gravity allows. The heel pad chosen leaves the least physically impossible motion:
+    the smallest total of (smoothed) downward acceleration of the supported centre of mass
+    beyond g, counted over the ``stance`` frames (flights break the rule whatever the feet).
+    A grid search, shared by both feet, from ``start`` (the rest-pose radii); the toe joints
+    keep their rest-pose radii (freeing them too overfits: measured in README "Accuracy")."""
+    radii = np.asarray(start, float).copy()
+    ankles = [k for k, x in enumerate(kinds or ()) if x == "ankle"]
+    if not ankles:
+        return radii
+    frames = slice(first, None)
+    heights, com = points[frames, :, 1], com_y[frames]
+    counted = np.ones(len(heights), bool) if stance is None else stance[frames].copy()
+    if len(heights) > _CALIBRATION_FRAMES:  # the middle of a long take is enough
+        middle = slice((len(heights) - _CALIBRATION_FRAMES) // 2, (len(heights) + _CALIBRATION_FRAMES) // 2)
+        heights, com, counted = heights[middle], com[middle], counted[middle]
+    counted = counted[1:-1]
+    limit = -gravity * dt * dt
+
+    def impossible(candidate: np.ndarray) -> float:
+        glued = com - (heights - candidate).min(axis=1)
+        second = np.diff(_smoothed(glued, dt, 0), n=2)
+        return float(np.maximum(limit - second, 0.0)[counted].sum())
+
+    best_cost = impossible(radii)
+    for radius in ANKLE_RADII:
+        trial = radii.copy()
+        trial[ankles] = radius
+        cost = impossible(trial)
+        if cost < best_cost - 1e-12:
+            radii, best_cost = trial, cost
+    return radii
+
+
+def contact_displacements(points: np.ndarray, rotations: np.ndarray | None, radii: np.ndarray) -> np.ndarray:
+    """(frames-1, points, 3) body-relative motion of the material point at the bottom of each
+    sphere: a sphere that rolls without slipping moves its centre by r * rotation, which a pinned
+    joint centre misses (the heel-to-toe roll of a foot)."""
+    delta = np.diff(points, axis=0)
+    if rotations is None or not np.any(radii):
+        return delta
+    up = np.array([0.0, 1.0, 0.0])
+    below = -radii[None, :, None] * up  # contact point relative to the centre at frame i
+    relative = np.einsum("fkij,fklj->fkil", rotations[1:], rotations[:-1])  # R(i+1) R(i)^T
+    carried = np.einsum("fkij,fkj->fki", relative, np.broadcast_to(below, delta.shape))
+    return delta + carried - below
+
+
+def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float,
                    height_scale: float = 0.02, speed_scale: float = 0.15, iterations: int = 3):
     """Per frame transition (i-1 -> i), the horizontal body step that keeps planted points still.
 
     Soft weights: a point counts by how near the floor it is (both frames) and, robustly,
     by how well it agrees with the consensus step (points sliding against it count less)."""
-    delta = points[1:][..., [0, 2]] - points[:-1][..., [0, 2]]  # (F-1, K, 2) body-relative motion
+    delta = delta3[..., [0, 2]]  # (F-1, K, 2) body-relative motion of the contact points
     low = np.maximum(heights_world[1:], heights_world[:-1])
     weight = np.exp(-0.5 * (np.maximum(low, 0.0) / height_scale) ** 2) + 1e-12
     step = -(weight[..., None] * delta).sum(axis=1) / weight.sum(axis=1, keepdims=True)
@@ -200,18 +307,34 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     points = despike(data.points, 0.03)
     com = despike(data.com, 0.03)
     n_frames = points.shape[0]
-    heights = points[..., 1]
-    glued_y = data.ground - heights.min(axis=1)
-    com_glued = com[:, 1] + glued_y
-    flights = _ballistic_flights(com_glued, dt, g, first, min_gap=0.01, min_duration=0.03)
+    radii = np.zeros(points.shape[1]) if data.radii is None else np.asarray(data.radii, float)
+    rest_radii = radii
+    stance = None
+    margin = max(3, int(round(0.04 / dt)))
+    for _ in range(2):  # calibrate the feet on stance frames, find the flights, again
+        radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance)
+        heights = points[..., 1] - radii  # the bottom of each contact pad
+        glued_y = data.ground - heights.min(axis=1)
+        com_glued = com[:, 1] + glued_y
+        flights = ballistic_flights(com_glued, dt, g, first)
+        stance = np.ones(n_frames, bool)
+        for k, n in flights:
+            stance[max(0, k - margin):n + margin + 1] = False
+    refined = []
+    for index, (k, n) in enumerate(flights):
+        earliest = refined[-1][1] + 1 if refined else first
+        latest = flights[index + 1][0] - 1 if index + 1 < len(flights) else n_frames - 1
+        k2, n2, _ = refine_flight(com_glued, k, n, dt, g, first, earliest, latest)
+        refined.append((k2, n2) if np.isfinite(_) else (k, n))
+    flights = refined
     y = glued_y.copy()
     airborne = np.zeros(n_frames, bool)
-    for k, n in flights:
+    for k, n in flights:  # the parabola through both contact ends: no pop at landing
         com_y = _refine_flight(com_glued, k, n, dt, g)
         y[k:n + 1] = np.maximum(com_y - com[k:n + 1, 1], glued_y[k:n + 1])
         airborne[k + 1:n] = True
     heights_world = heights + y[:, None]
-    step, weights = _pinning_steps(points, heights_world, dt)
+    step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, radii), heights_world, dt)
     contact = np.zeros(heights.shape)
     contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
     step[:first] = 0.0
@@ -237,7 +360,23 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     translation = np.column_stack([horizontal[:, 0], y, horizontal[:, 1]])
     result = GroundingResult(translation, contact, airborne, [(k + 1, n) for k, n in flights], "footfall")
     result.implied_gravity = _implied_gravity(com_glued, flights, dt)
+    result.radii = radii
+    result.clearance = heights_world.min(axis=1) - data.ground
     return result
+
+
+SMOOTHING_SECONDS = 0.075  # capture jitter swamps per-frame accelerations; physics holds over ~75 ms
+
+
+def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
+    """Savitzky-Golay (quadratic) over ~75 ms: keeps parabolas exact, removes jitter."""
+    from scipy.signal import savgol_filter
+
+    window = int(round(SMOOTHING_SECONDS / dt)) | 1
+    out = series.copy()
+    if window >= 5 and len(series) - first > window:
+        out[first:] = savgol_filter(series[first:], window, 2, mode="interp")
+    return out
 
 
 def _velocity(track: np.ndarray, dt: float) -> np.ndarray | None:

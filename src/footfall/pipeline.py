@@ -26,8 +26,9 @@ class Options:
     units: str | float | None = None  # "cm" | "m" | "in" | "cmu" | "mm" | metres per unit | None/"auto"
     fps: float | None = None  # overrides the header's Frame Time
     ground: float = 0.0  # floor height in metres
-    contacts: str = "feet"  # "feet" | "ends" | "all"
+    contacts: str | None = None  # "feet" | "ends" | "all"; default: feet, or ends for the paper's methods
     tpose: bool | None = None  # frame 0 is a reference pose; default inferred
+    sole: float = 0.0  # metres of sole below the rest pose's lowest foot point
 
 
 @dataclass
@@ -102,40 +103,53 @@ def _contact_phases(grounding: GroundingResult, body: BodyModel) -> dict[str, li
 
 
 def body_relative_points(motion: Motion, body: BodyModel, positions: np.ndarray,
-                         rotations: dict[int, np.ndarray]) -> np.ndarray:
-    """(frames, points, 3) contact points in the canonical frame, carrier translation left out."""
+                         rotations: dict[int, np.ndarray] | None = None):
+    """Contact points in the canonical frame (metres, +Y up), carrier translation left out:
+    (frames, points, 3) centres and, when ``rotations`` has their joints, (frames, points, 3, 3)
+    world rotations of the joints they ride on (for the rolling contact)."""
     canonical = body.canonical
-    out = np.empty((motion.n_frames, len(body.contact_points), 3))
+    axes = canonical / float(body.units.value)  # the rotation part alone
+    centres = np.empty((motion.n_frames, len(body.contact_points), 3))
+    frames = None
+    if rotations is not None and all(p.joint in rotations for p in body.contact_points):
+        frames = np.empty((motion.n_frames, len(body.contact_points), 3, 3))
     for k, point in enumerate(body.contact_points):
         position = positions[:, point.joint]
         if np.any(point.local_offset):
             position = position + rotations[point.joint] @ point.local_offset
-        out[:, k] = position @ canonical.T
-    return out
+        centres[:, k] = position @ canonical.T
+        if frames is not None:
+            frames[:, k] = axes @ rotations[point.joint] @ axes.T
+    return centres, frames
+
+
+def _contact_rotations(motion: Motion, carrier: int, body: BodyModel) -> dict[int, np.ndarray]:
+    joints = sorted({p.joint for p in body.contact_points})
+    return forward_kinematics(motion, carrier, joints=joints, keep_rotations=tuple(joints)).rotations
 
 
 def ground_motion(motion: Motion, options: Options = Options()) -> Result:
     started = time.perf_counter()
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
     pose = forward_kinematics(motion, carrier.value)
+    contacts = options.contacts or ("ends" if options.method.startswith("paper") else "feet")
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units,
-                      contacts=options.contacts, tpose=options.tpose, positions=pose.positions)
+                      contacts=contacts, tpose=options.tpose, positions=pose.positions)
     if options.fps is not None:
         if not options.fps > 0:
             raise ValueError(f"--fps must be positive, not {options.fps}")
         frame_time, fps_how = 1.0 / options.fps, "given (--fps)"
     else:
         frame_time, fps_how = motion.frame_time, "from the header's Frame Time"
-    offset_joints = sorted({p.joint for p in body.contact_points if np.any(p.local_offset)})
-    rotations = {}
-    if offset_joints:  # world rotations of the few joints that carry offset points (heels): their chains only
-        rotations = forward_kinematics(motion, carrier.value, joints=offset_joints,
-                                       keep_rotations=tuple(offset_joints)).rotations
-    points = body_relative_points(motion, body, pose.positions, rotations)
+    rotations = _contact_rotations(motion, carrier.value, body) if options.method == "footfall" else None
+    points, point_rotations = body_relative_points(motion, body, pose.positions, rotations)
     com = centre_of_mass(pose.positions, body.segment_masses) @ body.canonical.T
     first = 1 if body.tpose_frame.value == 0 else 0
     data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
-                          gravity=GRAVITY, point_feet=np.array([p.foot for p in body.contact_points]))
+                          gravity=GRAVITY, point_feet=np.array([p.foot for p in body.contact_points]),
+                          point_rotations=point_rotations, point_kinds=tuple(p.kind for p in body.contact_points),
+                          radii=np.array([p.radius * float(body.units.value) + options.sole
+                                          for p in body.contact_points]))
     grounding = solve(data, options.method)
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
