@@ -72,11 +72,20 @@ def test_reference_pose_does_not_throw_the_body():
     assert np.linalg.norm(t[2, [0, 2]] - t[1, [0, 2]]) < 0.02  # 2 cm at most between two motion frames
 
 
-@pytest.mark.parametrize("method", METHODS)
-def test_every_method_runs_and_keeps_the_feet_out_of_the_floor(method):
+def test_footfall_keeps_every_contact_pad_out_of_the_floor():
+    result = ground_motion(stripped(RUN))
+    assert result.grounding.clearance.min() > -1e-9
+    assert _lowest_foot_height(result).min() > -0.005  # joint centres too (pads are >= 0)
+
+
+@pytest.mark.parametrize("method", ["paper-pin", "paper-inertia"])
+def test_paper_methods_keep_their_end_site_pivots_out_of_the_floor(method):
     result = ground_motion(stripped(RUN), Options(method=method))
-    lowest = _lowest_foot_height(result)
-    assert lowest.min() > -0.02
+    grounded = result.motion
+    from footfall.kinematics import forward_kinematics
+    ends = [i for i, j in enumerate(grounded.skeleton.joints) if j.is_end_site]
+    world = forward_kinematics(grounded, carrier=-1).positions[:, ends] @ result.body.canonical.T
+    assert world[..., 1].min(axis=1).min() > -1e-6
 
 
 def test_footfall_beats_the_paper_on_the_run():
