@@ -85,7 +85,9 @@ def test_paper_methods_keep_their_end_site_pivots_out_of_the_floor(method):
     from footfall.kinematics import forward_kinematics
     ends = [i for i, j in enumerate(grounded.skeleton.joints) if j.is_end_site]
     world = forward_kinematics(grounded, carrier=-1).positions[:, ends] @ result.body.canonical.T
-    assert world[..., 1].min(axis=1).min() > -1e-6
+    # with two End Sites down (within 1 cm), the paper pins the one still down in the next
+    # frame, so the other may be up to that tolerance below the floor
+    assert world[..., 1].min(axis=1).min() > -0.0101
 
 
 def test_footfall_beats_the_paper_on_the_run():
