@@ -41,7 +41,6 @@ class GroundingResult:
     flights: list[tuple[int, int]]  # [take-off frame, landing frame): airborne frames
     method: str
     warnings: list[str] = field(default_factory=list)
-    implied_gravity: float | None = None
     radii: np.ndarray | None = None  # (points,) contact pad radii used, metres
     clearance: np.ndarray | None = None  # (frames,) height of the lowest contact pad above the floor, metres
 
@@ -144,15 +143,15 @@ def despike(series: np.ndarray, threshold: float) -> np.ndarray:
     return np.where(np.abs(series - smooth) > threshold, smooth, series)
 
 
-def _takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int) -> float:
+def _takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int, degree: int = 1) -> float:
     """Velocity at frame k from the frames up to k only (a straight line over ~50 ms): at
     take-off the velocity is continuous, and later frames already belong to the flight."""
     span = max(2, int(round(0.05 / dt)))
     start = max(first, k - span)
-    if k - start < 2:
+    if k - start < degree + 1:
         return float((series[k] - series[max(first, k - 1)]) / dt) if k > first else 0.0
     t = (np.arange(start, k + 1) - k) * dt
-    return float(np.polyfit(t, series[start:k + 1], 1)[0])
+    return float(np.polyfit(t, series[start:k + 1], degree)[-2])  # the slope at frame k
 
 
 def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: int = 0,
@@ -359,7 +358,6 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         contact[k + 1:n] = 0.0
     translation = np.column_stack([horizontal[:, 0], y, horizontal[:, 1]])
     result = GroundingResult(translation, contact, airborne, [(k + 1, n) for k, n in flights], "footfall")
-    result.implied_gravity = _implied_gravity(com_glued, flights, dt)
     result.radii = radii
     result.clearance = heights_world.min(axis=1) - data.ground
     return result
@@ -384,22 +382,3 @@ def _velocity(track: np.ndarray, dt: float) -> np.ndarray | None:
         return None
     t = np.arange(len(track)) * dt
     return np.polyfit(t, track, 1)[0]
-
-
-def _implied_gravity(com_glued: np.ndarray, flights, dt: float) -> float | None:
-    """Gravity that the take-off and landing velocities and the flight times imply.
-
-    (v_takeoff - v_landing) / duration; it scales with the square of the frame rate, so a
-    wrong Frame Time shows up as a gravity far from 9.81 m/s^2."""
-    estimates, weights = [], []
-    for k, n in flights:
-        if k < 3 or n + 3 >= len(com_glued):
-            continue
-        v_up = (com_glued[k] - com_glued[k - 2]) / (2 * dt)
-        v_down = (com_glued[n + 2] - com_glued[n]) / (2 * dt)
-        duration = (n - k) * dt
-        estimates.append((v_up - v_down) / duration)
-        weights.append(duration)
-    if not estimates or sum(weights) < 0.15:
-        return None
-    return float(np.average(estimates, weights=weights))

@@ -80,7 +80,6 @@ class Result:
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
             "distance_m": round(float(steps.sum()), 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
-            "implied_gravity": None if self.grounding.implied_gravity is None else round(self.grounding.implied_gravity, 2),
             "warnings": list(self.warnings),
             "seconds": round(self.seconds, 4),
         }
@@ -154,13 +153,6 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
     warnings = list(body.warnings) + list(grounding.warnings)
-    if grounding.implied_gravity is not None and options.fps is None:
-        ratio = grounding.implied_gravity / GRAVITY
-        if not 0.7 < ratio < 1.4:
-            likely = (1.0 / frame_time) / np.sqrt(ratio)
-            warnings.append(f"the flights imply gravity {grounding.implied_gravity:.1f} m/s^2, not 9.81: the frame "
-                            f"rate may be wrong; {1 / frame_time:g} fps in the header, ~{likely:.0f} fps fits "
-                            f"(try --fps {likely:.0f})")
     result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
                     fps_how=fps_how, warnings=warnings)
     result.seconds = time.perf_counter() - started
