@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .bvh import POSITION_CHANNELS, Motion, Skeleton
+from .bvh import POSITION_CHANNELS, BvhError, Motion, Skeleton
 from .kinematics import forward_kinematics
 
 UNITS_TO_M = {"mm": 0.001, "cm": 0.01, "in": 0.0254, "cmu": 0.0254 / 0.45, "m": 1.0}
@@ -189,6 +189,11 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
         for i, j in enumerate(skeleton.joints):
             if j.is_end_site:
                 points.append(ContactPoint(j.name, i, np.zeros(3), -1, "end site"))
+        if not points:  # no End Sites: the leaf joints are the end parts
+            parents = {j.parent for j in skeleton.joints}
+            for i, j in enumerate(skeleton.joints):
+                if i not in parents and j.parent >= 0:
+                    points.append(ContactPoint(j.name, i, np.zeros(3), -1, "leaf joint"))
         return tuple(points)
     for f, chain in enumerate(feet):
         ankle, end = chain[0], chain[-1]
@@ -330,6 +335,10 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
             raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
         scale, unit_name = Inferred(value, "given (--units)"), f"{value:g} m"
     points = contact_points(skeleton, feet, rest, up_in_rest, "ends" if not feet else contacts)
+    points = tuple(p for p in points if skeleton.is_descendant(p.joint, carrier.value) and p.joint != carrier.value)
+    if not points:
+        raise BvhError(f"nothing below '{skeleton.joints[carrier.value].name}' can touch the floor: "
+                       "the skeleton has no End Site or joint under the joint that carries the translation")
     return BodyModel(carrier=carrier, tpose_frame=reference, up=up_axis, units=scale, unit_name=unit_name,
                      feet=feet, contact_points=points, segment_masses=segment_masses(skeleton, carrier.value),
                      warnings=tuple(warnings))

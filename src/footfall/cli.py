@@ -153,11 +153,16 @@ def _batch_job(args):
     source, target, options, force = args
     try:
         return source, _ground_one(source, target, options, force, False), None
-    except (BvhError, OSError, ValueError, KeyError) as error:
+    except Exception as error:  # noqa: BLE001 - one file's failure must not stop the batch
         return source, None, _one_line(error, source)
 
 
+EXPECTED_ERRORS = (BvhError, OSError, ValueError, KeyError)
+
+
 def _one_line(error: BaseException, source: str) -> str:
+    if not isinstance(error, EXPECTED_ERRORS):  # a bug in footfall: still one line, and how to see more
+        return f"{source}: internal error ({type(error).__name__}: {error}); run with --debug for the traceback"
     if isinstance(error, BvhError):
         return error.describe() if error.path else f"{source}: {error.describe()}"
     if isinstance(error, OSError):
@@ -218,7 +223,7 @@ def ground(
         target = source if in_place and output is None else output
         try:
             summary = _ground_one(source, target, options, force, in_place)
-        except (BvhError, OSError, ValueError, KeyError) as error:
+        except Exception as error:  # noqa: BLE001 - one line, never a traceback (unless --debug)
             if debug:
                 raise
             raise _fail(_one_line(error, source), 1)
@@ -312,7 +317,7 @@ def info(
     try:
         motion = _read(path)
         body = infer_body(motion, joint=joint, up=up, units=None if units == "auto" else units)
-    except (BvhError, OSError, ValueError, KeyError) as error:
+    except Exception as error:  # noqa: BLE001
         if debug:
             raise
         raise _fail(_one_line(error, path), 1)
@@ -372,7 +377,7 @@ def strip(
         if os.path.exists(output) and not force:
             raise ValueError(f"{output} exists; add --force to replace it")
         bvh.write_atomic(data, output)
-    except (BvhError, OSError, ValueError, KeyError) as error:
+    except Exception as error:  # noqa: BLE001
         if debug:
             raise
         raise _fail(_one_line(error, path), 1)
@@ -410,7 +415,7 @@ def eval_command(
     for path in files:
         try:
             rows.append(evaluate.evaluate_file(path, list(method), options, info_rows.get(path.name)))
-        except (BvhError, OSError, ValueError, KeyError) as error:
+        except Exception as error:  # noqa: BLE001
             if debug:
                 raise
             failures += 1
