@@ -16,11 +16,19 @@ from pathlib import Path
 
 import numpy as np
 
+from . import textscan
+
+try:  # the C loops; without a compiler at install time footfall uses textscan (same results)
+    from . import _speedups
+except ImportError:  # pragma: no cover - exercised by FOOTFALL_NO_SPEEDUPS
+    _speedups = None
+if os.environ.get("FOOTFALL_NO_SPEEDUPS"):
+    _speedups = None
+
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
 ROTATION_CHANNELS = ("Xrotation", "Yrotation", "Zrotation")
 _CANONICAL_CHANNEL = {name.lower(): name for name in POSITION_CHANNELS + ROTATION_CHANNELS}
 _MAX_ABS_VALUE = 1e9  # larger numbers are corrupt data, not motion
-_WHITESPACE = b" \t\r\n\x0b\x0c"
 
 
 class BvhError(ValueError):
@@ -83,14 +91,28 @@ class Skeleton:
 
 @dataclass(frozen=True)
 class BvhText:
-    """The bytes of a BVH file, split where the writer needs to cut."""
+    """The bytes of a BVH file and where the writer needs to cut them (no copies)."""
 
+    data: bytes  # the whole file
     header_lines: tuple[bytes, ...]  # HIERARCHY .. 'Frame Time' line, with line endings
-    frames_block: bytes  # every frame line, with line endings
-    trailer: bytes  # whatever follows the last frame line (blank lines)
+    frames_start: int  # byte offset of frame 0
+    frames_end: int  # byte offset just past the last frame line's line ending
     bom: bytes
     newline: bytes  # the file's line ending (b"\n", b"\r\n" or b"\r")
     first_frame_line: int  # 1-based line number of frame 0
+
+    @property
+    def line_break(self) -> int:
+        """The byte that ends a line: \n, or \r in old Mac files."""
+        return self.newline[-1]
+
+    @property
+    def frames_block(self) -> bytes:
+        return self.data[self.frames_start:self.frames_end]
+
+    @property
+    def trailer(self) -> bytes:
+        return self.data[self.frames_end:]
 
 
 @dataclass(frozen=True)
@@ -112,24 +134,14 @@ class Motion:
 # ----------------------------------------------------------------------------- parsing
 
 
-def _split_lines(data: bytes) -> tuple[list[bytes], bytes]:
-    """Lines with their endings kept; the file's dominant line ending."""
-    if b"\n" in data:
-        newline = b"\r\n" if data.count(b"\r\n") * 2 > data.count(b"\n") else b"\n"
-        lines = data.splitlines(keepends=True) if b"\r" in data else _split_keep(data, b"\n")
-    elif b"\r" in data:
-        newline, lines = b"\r", _split_keep(data, b"\r")
-    else:
-        newline, lines = b"\n", [data] if data else []
-    return lines, newline
-
-
-def _split_keep(data: bytes, sep: bytes) -> list[bytes]:
-    parts = data.split(sep)
-    lines = [p + sep for p in parts[:-1]]
-    if parts[-1]:
-        lines.append(parts[-1])
-    return lines
+def _lines_from(data: bytes, start: int, line_break: bytes):
+    """(line with its ending, offset after it) from ``start``, one at a time."""
+    position, size = start, len(data)
+    while position < size:
+        found = data.find(line_break, position)
+        end = size if found < 0 else found + 1
+        yield data[position:end], end
+        position = end
 
 
 def _number(token: str, line: int, what: str) -> float:
@@ -293,98 +305,98 @@ def parse_bvh(data: bytes, path: str | None = None) -> Motion:
         raise
 
 
+_NON_SPACE = re.compile(rb"\S")
+_SPACE_BYTES = frozenset(b" \t\r\n\x0b\x0c")
+
+
 def _parse(data: bytes, path: str | None) -> Motion:
     bom = b"\xef\xbb\xbf" if data.startswith(b"\xef\xbb\xbf") else b""
-    body = data[len(bom):]
-    if not body.strip():
+    base = len(bom)
+    if not _NON_SPACE.search(data, base):
         raise BvhError("the file is empty")
-    if b"\x00" in body[:4096]:
+    if b"\x00" in data[base:base + 4096]:
         raise BvhError("this is a binary file, not BVH text")
-    lines, newline = _split_lines(body)
-    motion_at = next((i for i, raw in enumerate(lines) if raw.strip().upper() == b"MOTION"), None)
-    if motion_at is None:
+    line_break = b"\n" if data.find(b"\n", base) >= 0 else b"\r"
+    newline = b"\r\n" if line_break == b"\n" and data.find(b"\r\n", base, base + 4096) >= 0 else line_break
+    lines: list[bytes] = []
+    reader = _lines_from(data, base, line_break)
+    position = base
+    for raw, position in reader:
+        lines.append(raw)
+        if raw.strip().upper() == b"MOTION":
+            break
+    else:
         if not any(raw.strip().upper().startswith(b"HIERARCHY") for raw in lines[:50]):
             raise BvhError("not a BVH file: no HIERARCHY and no MOTION section")
         raise BvhError("no MOTION section")
-    text_lines = [raw.decode("utf-8", "replace") for raw in lines[: motion_at + 1]]
+    text_lines = [raw.decode("utf-8", "replace") for raw in lines]
     skeleton = _HierarchyParser(text_lines).parse()
 
-    index = motion_at + 1
-    while index < len(lines) and not lines[index].strip():
-        index += 1
-    frames_match = _FRAMES_RE.match(lines[index]) if index < len(lines) else None
+    def next_line() -> bytes | None:
+        nonlocal position
+        for raw, position in reader:
+            lines.append(raw)
+            return raw
+        return None
+
+    raw = next_line()
+    while raw is not None and not raw.strip():
+        raw = next_line()
+    frames_match = _FRAMES_RE.match(raw) if raw is not None else None
     if not frames_match:
-        raise BvhError("expected 'Frames: N' after MOTION", index + 1)
+        raise BvhError("expected 'Frames: N' after MOTION", len(lines) + (raw is None))
     try:
         declared = int(frames_match.group(1))
     except ValueError:
-        raise BvhError(f"Frames: {frames_match.group(1).decode(errors='replace')!r} is not a whole number", index + 1) from None
+        raise BvhError(f"Frames: {frames_match.group(1).decode(errors='replace')!r} is not a whole number",
+                       len(lines)) from None
     if declared < 0:
-        raise BvhError(f"Frames: {declared} is negative", index + 1)
-    index += 1
-    time_match = _FRAME_TIME_RE.match(lines[index]) if index < len(lines) else None
+        raise BvhError(f"Frames: {declared} is negative", len(lines))
+    raw = next_line()
+    time_match = _FRAME_TIME_RE.match(raw) if raw is not None else None
     if not time_match:
-        raise BvhError("expected 'Frame Time: seconds' after Frames", index + 1)
-    frame_time = _number(time_match.group(1).decode(errors="replace"), index + 1, "Frame Time")
+        raise BvhError("expected 'Frame Time: seconds' after Frames", len(lines) + (raw is None))
+    frame_time = _number(time_match.group(1).decode(errors="replace"), len(lines), "Frame Time")
     if frame_time <= 0:
-        raise BvhError(f"Frame Time must be positive, found {frame_time:g}", index + 1)
-    header_end = index + 1
+        raise BvhError(f"Frame Time must be positive, found {frame_time:g}", len(lines))
+    frames_start = position
+    first_frame_line = len(lines) + 1
 
-    end = len(lines)
-    while end > header_end and not lines[end - 1].strip():
-        end -= 1
-    frame_lines = lines[header_end:end]
-    first_frame_line = header_end + 1
-    if declared == 0 or not frame_lines:
-        raise BvhError("the file has no frames" if not frame_lines else
-                       f"Frames: 0 but {len(frame_lines)} frame lines follow", header_end + 1)
-    block = b"".join(frame_lines)
-    values = _parse_frames(block, len(frame_lines), skeleton.n_channels, first_frame_line)
-    if len(frame_lines) != declared:
-        where = first_frame_line + min(declared, len(frame_lines)) - 1
-        raise BvhError(f"the header says Frames: {declared} but {len(frame_lines)} frame lines follow", where)
-    text = BvhText(header_lines=tuple(lines[:header_end]), frames_block=block,
-                   trailer=b"".join(lines[end:]), bom=bom, newline=newline,
-                   first_frame_line=first_frame_line)
+    content_end = len(data)
+    while content_end > frames_start and data[content_end - 1] in _SPACE_BYTES:
+        content_end -= 1
+    if content_end == frames_start:
+        raise BvhError("the file has no frames", first_frame_line)
+    found = data.find(line_break, content_end)
+    frames_end = len(data) if found < 0 else found + 1
+    n_lines = data.count(line_break, frames_start, frames_end) + (data[frames_end - 1] != line_break[0])
+    if declared == 0:
+        raise BvhError(f"Frames: 0 but {n_lines} frame lines follow", first_frame_line)
+    text = BvhText(data=data, header_lines=tuple(lines), frames_start=frames_start, frames_end=frames_end,
+                   bom=bom, newline=newline, first_frame_line=first_frame_line)
+    values = _parse_frames(text, n_lines, skeleton.n_channels)
+    if n_lines != declared:
+        where = first_frame_line + min(declared, n_lines) - 1
+        raise BvhError(f"the header says Frames: {declared} but {n_lines} frame lines follow", where)
     return Motion(skeleton=skeleton, values=values, frame_time=frame_time, text=text, path=path)
 
 
-def _token_spans(block: bytes) -> tuple[np.ndarray, np.ndarray]:
-    """Start and end byte offsets of every whitespace-separated token."""
-    raw = np.frombuffer(block, np.uint8)
-    space = np.zeros(256, bool)
-    space[list(_WHITESPACE)] = True
-    is_space = space[raw]
-    edges = np.flatnonzero(np.diff(is_space.view(np.int8), prepend=1, append=1))
-    # edges alternate: token start (space->text), token end (text->space)
-    return edges[0::2], edges[1::2]
-
-
-def _line_breaks(block: bytes) -> np.ndarray:
-    raw = np.frombuffer(block, np.uint8)
-    breaks = np.flatnonzero(raw == 10)
-    if breaks.size == 0 and b"\r" in block:
-        breaks = np.flatnonzero(raw == 13)
-    return breaks
-
-
-def _parse_frames(block: bytes, n_lines: int, n_channels: int, first_line: int) -> np.ndarray:
-    starts, _ = _token_spans(block)
-    breaks = _line_breaks(block)
-    line_of_token = np.searchsorted(breaks, starts)
-    counts = np.bincount(line_of_token, minlength=n_lines)[:n_lines]
-    bad = np.flatnonzero(counts != n_channels)
-    if bad.size:
-        frame = int(bad[0])
-        raise BvhError(f"frame {frame} has {counts[frame]} values, the hierarchy declares {n_channels} channels",
-                       first_line + frame)
-    try:
-        values = np.array(block.split(), dtype=np.float64)
-    except ValueError:
-        values = None
-    if values is None or not np.all(np.isfinite(values)) or np.abs(values).max(initial=0) > _MAX_ABS_VALUE:
-        _raise_first_bad_value(block, first_line)
-    return values.reshape(n_lines, n_channels)
+def _parse_frames(text: BvhText, n_lines: int, n_channels: int) -> np.ndarray:
+    values = np.empty((n_lines, n_channels))
+    if _speedups is not None:
+        status, line, column, found = _speedups.parse_frames(text.data, text.frames_start, text.frames_end,
+                                                             text.line_break, n_lines, n_channels, values)
+    else:
+        status, line, column, found = textscan.parse_block(text.data, text.frames_start, text.frames_end,
+                                                           text.line_break, n_lines, n_channels, values)
+    if status == 1:
+        raise BvhError(f"frame {line} has {found} values, the hierarchy declares {n_channels} channels",
+                       text.first_frame_line + line)
+    if status == 3:  # pragma: no cover - n_lines is counted from the same bytes
+        raise BvhError(f"expected {n_lines} frame lines, found {found}", text.first_frame_line)
+    if status == 2 or not np.all(np.isfinite(values)) or np.abs(values).max(initial=0) > _MAX_ABS_VALUE:
+        _raise_first_bad_value(text.frames_block, text.first_frame_line)
+    return values
 
 
 def _raise_first_bad_value(block: bytes, first_line: int) -> None:
@@ -415,35 +427,48 @@ def load(path: str | os.PathLike) -> Motion:
 def format_values(values: np.ndarray, decimals: int = 6) -> list[bytes]:
     """Fixed-decimal text for each value, '-0.000000' written as '0.000000'."""
     rounded = np.round(values, decimals) + 0.0  # + 0.0 turns -0.0 into 0.0
-    fmt = f"%.{decimals}f"
-    return [(fmt % v).encode() for v in rounded.ravel()]
+    fmt = b"%%.%df" % decimals
+    return [fmt % v for v in rounded.ravel().tolist()]
 
 
-def _apply_cuts(block: bytes, cuts: list) -> bytes:
-    """Replace block[start:end] by text, per frame, for each cut (a None text keeps the original)."""
+def column_spans(motion: Motion, columns: list[int]) -> tuple[np.ndarray, np.ndarray]:
+    """(frames, len(columns)) start and end byte offsets, in ``motion.text.data``, of the
+    tokens at the given (sorted) columns of every frame line."""
+    text = motion.text
+    wanted = np.asarray(columns, dtype=np.int64)
+    spans = np.empty((motion.n_frames, len(wanted), 2), dtype=np.int64)
+    if _speedups is not None:
+        failed = _speedups.column_spans(text.data, text.frames_start, text.frames_end, text.line_break,
+                                        motion.n_frames, wanted, spans)
+    else:
+        failed = textscan.column_spans(text.data, text.frames_start, text.frames_end, text.line_break,
+                                       motion.n_frames, wanted, spans)
+    if failed:  # pragma: no cover - the parser checked every line's token count
+        raise BvhError("a frame line lost tokens since it was read")
+    return spans[..., 0], spans[..., 1]
+
+
+def _apply_cuts(text: BvhText, cuts: list) -> bytes:
+    """The frame lines with data[start:end] replaced by new text, per frame, for each cut
+    (start, end, texts); a None text keeps the original. Offsets index ``text.data``."""
     if not cuts:
-        return block
+        return text.frames_block
     cuts = sorted(cuts, key=lambda cut: int(cut[0][0]))
-    piece_starts = np.stack([c[0] for c in cuts], axis=1).tolist()
-    piece_ends = np.stack([c[1] for c in cuts], axis=1).tolist()
-    texts = np.stack([np.asarray(c[2], dtype=object) for c in cuts], axis=1).tolist()
+    starts = np.stack([c[0] for c in cuts], axis=1).tolist()
+    ends = np.stack([c[1] for c in cuts], axis=1).tolist()
+    texts = list(zip(*[list(c[2]) for c in cuts]))
+    view = memoryview(text.data)
     out = []
-    previous = 0
-    for row_starts, row_ends, row_texts in zip(piece_starts, piece_ends, texts):
+    previous = text.frames_start
+    for row_starts, row_ends, row_texts in zip(starts, ends, texts):
         for start, end, new in zip(row_starts, row_ends, row_texts):
             if new is None:  # unchanged value: its original text stays
                 continue
-            out.append(block[previous:start])
+            out.append(view[previous:start])
             out.append(new)
             previous = end
-    out.append(block[previous:])
+    out.append(view[previous:text.frames_end])
     return b"".join(out)
-
-
-def _frame_token_spans(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
-    starts, ends = _token_spans(motion.text.frames_block)
-    shape = (motion.n_frames, motion.skeleton.n_channels)
-    return starts.reshape(shape), ends.reshape(shape)
 
 
 def render(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 6) -> bytes:
@@ -462,10 +487,12 @@ def render(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 
     replace_columns = [target.channel_column(name) for name in present]
     new_values = translation[:, [POSITION_CHANNELS.index(n) for n in present]]
     unchanged = new_values == motion.values[:, replace_columns]
-    replace_tokens = np.array(format_values(new_values, decimals), dtype=object).reshape(n_frames, len(present))
-    replace_tokens[unchanged] = None  # a value footfall does not change keeps its text
+    tokens = format_values(new_values, decimals)
+    for k in np.flatnonzero(unchanged.ravel()).tolist():  # a value footfall does not change keeps its text
+        tokens[k] = None
+    replace_tokens = [tokens[k::len(present)] for k in range(len(present))] if present else []
     if unchanged.all():
-        replace_columns, replace_tokens = [], replace_tokens[:, :0]
+        replace_columns, replace_tokens = [], []
     insert_column = insert_tokens = None
     if not present:
         if target.channels_line is None:
@@ -477,19 +504,18 @@ def render(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 
         missing = [n for n in POSITION_CHANNELS if n not in present]
         raise BvhError(f"joint '{target.name}' has only some position channels (lacks {' '.join(missing)})")
     cuts = []
-    if replace_columns or insert_column is not None:
-        starts, ends = _frame_token_spans(motion)
-        cuts = [(starts[:, c], ends[:, c], replace_tokens[:, k]) for k, c in enumerate(replace_columns)]
-        if insert_column is not None:
-            joined = [b" ".join(row) for row in insert_tokens.tolist()]
-            if insert_column < skeleton.n_channels:
-                at = starts[:, insert_column]
-                cuts.append((at, at, [t + b" " for t in joined]))
-            else:
-                at = ends[:, skeleton.n_channels - 1]
-                cuts.append((at, at, [b" " + t for t in joined]))
-    block = _apply_cuts(text.frames_block, cuts)
-    return text.bom + b"".join(header) + block + text.trailer
+    if replace_columns:
+        starts, ends = column_spans(motion, replace_columns)
+        cuts = [(starts[:, k], ends[:, k], replace_tokens[k]) for k in range(len(replace_columns))]
+    if insert_column is not None:
+        joined = [b" ".join(row) for row in insert_tokens.tolist()]
+        if insert_column < skeleton.n_channels:
+            at = column_spans(motion, [insert_column])[0][:, 0]
+            cuts.append((at, at, [t + b" " for t in joined]))
+        else:
+            at = column_spans(motion, [skeleton.n_channels - 1])[1][:, 0]
+            cuts.append((at, at, [b" " + t for t in joined]))
+    return text.bom + b"".join(header) + _apply_cuts(text, cuts) + text.trailer
 
 
 def render_without_positions(motion: Motion, joint: int) -> bytes:
@@ -499,20 +525,25 @@ def render_without_positions(motion: Motion, joint: int) -> bytes:
     if not columns:
         return motion.text.bom + b"".join(motion.text.header_lines) + motion.text.frames_block + motion.text.trailer
     n_channels = motion.skeleton.n_channels
-    starts, ends = _frame_token_spans(motion)
+    needed = sorted({c for c in columns} | {c + 1 for c in columns if c + 1 < n_channels}
+                    | {c - 1 for c in columns if c + 1 >= n_channels and c > 0})
+    starts, ends = column_spans(motion, needed)
+    at = {c: k for k, c in enumerate(needed)}
     cuts = []
     for c in columns:  # a value and the white space after it (before it, for the last column)
         if c + 1 < n_channels:
-            cuts.append((starts[:, c], starts[:, c + 1], [b""] * motion.n_frames))
+            cuts.append((starts[:, at[c]], starts[:, at[c + 1]], [b""] * motion.n_frames))
+        elif c > 0:
+            cuts.append((ends[:, at[c - 1]], ends[:, at[c]], [b""] * motion.n_frames))
         else:
-            cuts.append((ends[:, c - 1], ends[:, c], [b""] * motion.n_frames))
+            cuts.append((starts[:, at[c]], ends[:, at[c]], [b""] * motion.n_frames))
     header = list(motion.text.header_lines)
     line = header[spec.channels_line]
     body = line.rstrip(b"\r\n")
     indent = body[: len(body) - len(body.lstrip())]
     kept = [c for c in spec.channels if c not in POSITION_CHANNELS]
     header[spec.channels_line] = indent + f"CHANNELS {len(kept)} {' '.join(kept)}".rstrip().encode() + line[len(body):]
-    return motion.text.bom + b"".join(header) + _apply_cuts(motion.text.frames_block, cuts) + motion.text.trailer
+    return motion.text.bom + b"".join(header) + _apply_cuts(motion.text, cuts) + motion.text.trailer
 
 
 def _with_position_channels(line: bytes, joint: Joint) -> bytes:

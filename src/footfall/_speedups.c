@@ -1,0 +1,191 @@
+/* footfall._speedups: the two byte-level loops of the BVH frame block, in C.
+ *
+ * parse_frames(buffer, start, end, newline, n_lines, n_channels, out)
+ *   Parses n_lines lines of n_channels numbers from buffer[start:end] into `out`
+ *   (a writable buffer of n_lines * n_channels float64). Numbers are decimal
+ *   [+-]digits[.digits][(e|E)[+-]digits]. With at most 15 digits and a power of ten
+ *   within 1e22 the value is M / 10^d or M * 10^d: one IEEE operation on exact
+ *   operands, so correctly rounded, the same double as Python's float(). Longer
+ *   numbers go through strtod (also correctly rounded in glibc and musl).
+ *   Returns (status, line, column, found):
+ *     0 ok; 1 line `line` has `found` values instead of n_channels;
+ *     2 the token at (line, column) is not a decimal number;
+ *     3 the block holds `found` lines, not n_lines.
+ *
+ * column_spans(buffer, start, end, newline, n_lines, columns, out)
+ *   For each line, the absolute [start, end) byte offsets of the tokens at the given
+ *   (sorted) column indices: out is a writable int64 buffer of n_lines * len * 2.
+ *   Returns 0, or -1 when a line has fewer tokens than a requested column.
+ *
+ * The pure-numpy fallback (footfall.textscan) gives identical results.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const double POW10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                 1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+static inline int is_space(unsigned char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+}
+
+/* Parse one token [p, q). Returns 0 and sets *value, or -1 when it is not a decimal number. */
+static int parse_token(const unsigned char *p, const unsigned char *q, double *value) {
+    const unsigned char *s = p;
+    int negative = 0;
+    if (s < q && (*s == '+' || *s == '-')) {
+        negative = (*s == '-');
+        s++;
+    }
+    uint64_t mantissa = 0;
+    int digits = 0, significant = 0, decimals = 0, seen_dot = 0;
+    for (; s < q; s++) {
+        unsigned char c = *s;
+        if (c >= '0' && c <= '9') {
+            digits++;
+            if (significant || c != '0') significant++;
+            if (significant <= 18) mantissa = mantissa * 10 + (uint64_t)(c - '0');
+            if (seen_dot) decimals++;
+        } else if (c == '.' && !seen_dot) {
+            seen_dot = 1;
+        } else {
+            break;
+        }
+    }
+    if (digits == 0) return -1;
+    long exponent = 0;
+    if (s < q && (*s == 'e' || *s == 'E')) {
+        s++;
+        int exp_negative = 0;
+        if (s < q && (*s == '+' || *s == '-')) {
+            exp_negative = (*s == '-');
+            s++;
+        }
+        int exp_digits = 0;
+        for (; s < q && *s >= '0' && *s <= '9'; s++) {
+            if (exponent < 100000) exponent = exponent * 10 + (*s - '0');
+            exp_digits++;
+        }
+        if (exp_digits == 0) return -1;
+        if (exp_negative) exponent = -exponent;
+    }
+    if (s != q) return -1;
+    long scale = exponent - decimals;
+    double v;
+    if (significant <= 15 && scale >= -22 && scale <= 22) {
+        v = scale >= 0 ? (double)mantissa * POW10[scale] : (double)mantissa / POW10[-scale];
+    } else {
+        char stack[64];
+        size_t n = (size_t)(q - p);
+        char *copy = n < sizeof stack ? stack : (char *)malloc(n + 1);
+        if (!copy) return -1;
+        memcpy(copy, p, n);
+        copy[n] = 0;
+        v = strtod(copy, NULL);
+        if (copy != stack) free(copy);
+        *value = v;
+        return 0;
+    }
+    *value = negative ? -v : v;
+    return 0;
+}
+
+static PyObject *parse_frames_impl(PyObject *self, PyObject *args) {
+    Py_buffer data, out;
+    Py_ssize_t start, end, n_lines, n_channels;
+    int newline;
+    if (!PyArg_ParseTuple(args, "y*nninnw*", &data, &start, &end, &newline, &n_lines, &n_channels, &out)) return NULL;
+    if (start < 0 || end > data.len || start > end || out.len < (Py_ssize_t)(n_lines * n_channels * sizeof(double))) {
+        PyBuffer_Release(&data);
+        PyBuffer_Release(&out);
+        PyErr_SetString(PyExc_ValueError, "parse_frames: bad bounds");
+        return NULL;
+    }
+    const unsigned char *buf = (const unsigned char *)data.buf;
+    double *values = (double *)out.buf;
+    Py_ssize_t pos = start, line = 0, status = 0, column = 0, found = 0;
+    Py_BEGIN_ALLOW_THREADS
+    while (pos < end) {
+        Py_ssize_t count = 0, bad_column = -1;
+        double *row = values + (line < n_lines ? line : 0) * n_channels;
+        while (pos < end && buf[pos] != (unsigned char)newline) {
+            if (is_space(buf[pos])) { pos++; continue; }
+            Py_ssize_t t0 = pos;
+            while (pos < end && !is_space(buf[pos])) pos++;
+            if (line < n_lines && count < n_channels && bad_column < 0) {
+                if (parse_token(buf + t0, buf + pos, row + count) != 0) bad_column = count;
+            }
+            count++;
+        }
+        /* a wrong value count says more than a bad value on the same line */
+        if (line < n_lines && count != n_channels) { status = 1; found = count; break; }
+        if (bad_column >= 0) { status = 2; column = bad_column; break; }
+        line++;
+        if (pos < end) pos++;  /* the line ending */
+    }
+    if (!status && line != n_lines) { status = 3; found = line; }
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&data);
+    PyBuffer_Release(&out);
+    return Py_BuildValue("nnnn", status, line, column, found);
+}
+
+static PyObject *column_spans(PyObject *self, PyObject *args) {
+    Py_buffer data, columns, out;
+    Py_ssize_t start, end, n_lines;
+    int newline;
+    if (!PyArg_ParseTuple(args, "y*nniny*w*", &data, &start, &end, &newline, &n_lines, &columns, &out)) return NULL;
+    const unsigned char *buf = (const unsigned char *)data.buf;
+    const int64_t *wanted = (const int64_t *)columns.buf;
+    Py_ssize_t n_wanted = columns.len / (Py_ssize_t)sizeof(int64_t);
+    int64_t *spans = (int64_t *)out.buf;
+    int result = 0;
+    if (start < 0 || end > data.len || out.len < (Py_ssize_t)(n_lines * n_wanted * 2 * sizeof(int64_t))) {
+        PyBuffer_Release(&data);
+        PyBuffer_Release(&columns);
+        PyBuffer_Release(&out);
+        PyErr_SetString(PyExc_ValueError, "column_spans: bad bounds");
+        return NULL;
+    }
+    Py_BEGIN_ALLOW_THREADS
+    Py_ssize_t pos = start;
+    for (Py_ssize_t line = 0; line < n_lines && !result; line++) {
+        Py_ssize_t count = 0, k = 0;
+        int64_t *row = spans + line * n_wanted * 2;
+        while (pos < end && buf[pos] != (unsigned char)newline) {
+            if (is_space(buf[pos])) { pos++; continue; }
+            Py_ssize_t t0 = pos;
+            while (pos < end && !is_space(buf[pos])) pos++;
+            if (k < n_wanted && wanted[k] == count) {
+                row[2 * k] = t0;
+                row[2 * k + 1] = pos;
+                k++;
+            }
+            count++;
+        }
+        if (k < n_wanted) result = -1;
+        if (pos < end) pos++;
+    }
+    Py_END_ALLOW_THREADS
+    PyBuffer_Release(&data);
+    PyBuffer_Release(&columns);
+    PyBuffer_Release(&out);
+    return PyLong_FromLong(result);
+}
+
+static PyMethodDef methods[] = {
+    {"parse_frames", parse_frames_impl, METH_VARARGS,
+     "parse_frames(buffer, start, end, newline, n_lines, n_channels, out) -> (status, line, column, found)"},
+    {"column_spans", column_spans, METH_VARARGS,
+     "column_spans(buffer, start, end, newline, n_lines, columns, out) -> 0 or -1"},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_speedups", "footfall's byte-level loops", -1, methods};
+
+PyMODINIT_FUNC PyInit__speedups(void) {
+    return PyModule_Create(&module);
+}
