@@ -135,8 +135,8 @@ def _end_sites_below(skeleton: Skeleton, carrier: int) -> list[int]:
     return [i for i, j in enumerate(skeleton.joints) if j.is_end_site and skeleton.is_descendant(i, carrier)]
 
 
-def find_feet(skeleton: Skeleton, carrier: int, positions: np.ndarray) -> tuple[tuple[int, ...], ...]:
-    """Per foot, the joints from the ankle down to the end site (by name, else by geometry)."""
+def feet_by_name(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, ...], ...]:
+    """Per foot, the joints from the ankle down to the end site, for chains named foot/toe/ankle."""
     feet = []
     for end in _end_sites_below(skeleton, carrier):
         chain = skeleton.ancestors(end)
@@ -146,8 +146,14 @@ def find_feet(skeleton: Skeleton, carrier: int, positions: np.ndarray) -> tuple[
             foot_joints = [j for j in chain if _FOOT_NAME.search(skeleton.joints[j].name)]
             ankle = foot_joints[-1] if foot_joints else chain[min(2, len(chain) - 1)]
             feet.append(tuple(reversed(chain[: chain.index(ankle) + 1])))
+    return tuple(feet)
+
+
+def find_feet(skeleton: Skeleton, carrier: int, positions: np.ndarray) -> tuple[tuple[int, ...], ...]:
+    """Per foot, the joints from the ankle down to the end site (by name, else by geometry)."""
+    feet = feet_by_name(skeleton, carrier)
     if feet:
-        return tuple(feet)
+        return feet
     # geometry: the two end sites farthest below the carrier on average, on different branches
     ends = _end_sites_below(skeleton, carrier)
     if not ends:

@@ -143,15 +143,51 @@ def despike(series: np.ndarray, threshold: float) -> np.ndarray:
     return np.where(np.abs(series - smooth) > threshold, smooth, series)
 
 
+def _floor_span(dt: float) -> int:
+    return max(2, int(round(0.05 / dt)))
+
+
 def _takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int, degree: int = 1) -> float:
     """Velocity at frame k from the frames up to k only (a straight line over ~50 ms): at
     take-off the velocity is continuous, and later frames already belong to the flight."""
-    span = max(2, int(round(0.05 / dt)))
-    start = max(first, k - span)
+    start = max(first, k - _floor_span(dt))
     if k - start < degree + 1:
         return float((series[k] - series[max(first, k - 1)]) / dt) if k > first else 0.0
     t = (np.arange(start, k + 1) - k) * dt
     return float(np.polyfit(t, series[start:k + 1], degree)[-2])  # the slope at frame k
+
+
+def _floor_velocities(series: np.ndarray, dt: float) -> np.ndarray:
+    """_takeoff_velocity for every frame with a full window (NaN before): one convolution
+    with the least-squares slope weights."""
+    span = _floor_span(dt)
+    t = (np.arange(span + 1) - span) * dt
+    centred = t - t.mean()
+    weights = centred / np.dot(centred, centred)
+    out = np.full(len(series), np.nan)
+    if len(series) > span:
+        out[span:] = np.convolve(series, weights[::-1], "valid")
+    return out
+
+
+def _first_landing(com_glued: np.ndarray, k: int, v: float, dt: float, gravity: float):
+    """First frame after k where the parabola from (k, v) meets the supported height, and the
+    largest lift before it; (None, lift) when it never does."""
+    n_frames = len(com_glued)
+    horizon = max(8, int(round(2.0 / dt)))
+    lift, start = 0.0, k + 1
+    while start < n_frames:
+        stop = min(n_frames, start + horizon)
+        t = (np.arange(start, stop) - k) * dt
+        gap = com_glued[k] + v * t - 0.5 * gravity * t * t - com_glued[start:stop]
+        landed = np.flatnonzero(gap <= 0)
+        if landed.size:
+            if landed[0]:
+                lift = max(lift, float(gap[:landed[0]].max()))
+            return start + int(landed[0]), lift
+        lift = max(lift, float(gap.max()))
+        start = stop
+    return None, lift
 
 
 def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: int = 0,
@@ -167,23 +203,27 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
     Lifts below ``min_lift`` are jitter, not flights."""
     n_frames = len(com_glued)
     flights = []
+    span = _floor_span(dt)
+    g_step = 0.5 * gravity * dt * dt
+    full = _floor_velocities(com_glued, dt)
+    breaks = np.zeros(n_frames, bool)  # where the glued path falls off its own continuation
+    breaks[:-1] = com_glued[1:] < com_glued[:-1] + full[:-1] * dt - g_step - tolerance
+    candidates = np.flatnonzero(breaks)
     k = first + 2
     on_floor_since = first  # velocities come from frames on the floor only
-    g_step = 0.5 * gravity * dt * dt
     while k < n_frames - 2:
-        v = _takeoff_velocity(com_glued, k, dt, on_floor_since)
-        if com_glued[k + 1] >= com_glued[k] + v * dt - g_step - tolerance:
-            k += 1
-            continue
-        start_height = com_glued[k]
-        landing, lift = None, 0.0
-        for m in range(k + 1, n_frames):
-            t = (m - k) * dt
-            ballistic = start_height + v * t - 0.5 * gravity * t * t
-            if ballistic <= com_glued[m]:
-                landing = m
+        if k - span >= on_floor_since:  # a full window on the floor: jump to the next break
+            at = int(np.searchsorted(candidates, k))
+            if at == len(candidates) or candidates[at] >= n_frames - 2:
                 break
-            lift = max(lift, ballistic - com_glued[m])
+            k = int(candidates[at])
+            v = float(full[k])
+        else:
+            v = _takeoff_velocity(com_glued, k, dt, on_floor_since)
+            if com_glued[k + 1] >= com_glued[k] + v * dt - g_step - tolerance:
+                k += 1
+                continue
+        landing, lift = _first_landing(com_glued, k, v, dt, gravity)
         if landing is None:
             break  # airborne to the end of the clip: leave it supported
         if lift >= min_lift and landing - k >= 2:
@@ -204,17 +244,21 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     best = (k, n, np.inf)
     for k2 in range(max(earliest, k - span), min(k + 2 * span, n - 2) + 1):
         v_floor = _takeoff_velocity(com_glued, k2, dt, first)
-        for n2 in range(max(k2 + 3, n - span), min(latest, n + max(3 * span, (n - k) // 2)) + 1):
-            duration = (n2 - k2) * dt
-            v0 = (com_glued[n2] - com_glued[k2]) / duration + 0.5 * gravity * duration
-            error = abs(v0 - v_floor)
-            if error >= best[2]:
-                continue
+        landings = np.arange(max(k2 + 3, n - span), min(latest, n + max(3 * span, (n - k) // 2)) + 1)
+        if landings.size == 0:
+            continue
+        durations = (landings - k2) * dt
+        v0 = (com_glued[landings] - com_glued[k2]) / durations + 0.5 * gravity * durations
+        errors = np.abs(v0 - v_floor)
+        for index in np.argsort(errors, kind="stable"):  # best first; ties keep the earlier landing
+            if errors[index] >= best[2]:
+                break
+            n2 = int(landings[index])
             t = np.arange(n2 - k2 + 1) * dt
-            path = com_glued[k2] + v0 * t - 0.5 * gravity * t * t
-            if np.min(path - com_glued[k2:n2 + 1]) < -tolerance:
-                continue
-            best = (k2, n2, error)
+            path = com_glued[k2] + v0[index] * t - 0.5 * gravity * t * t
+            if np.min(path - com_glued[k2:n2 + 1]) >= -tolerance:
+                best = (k2, n2, float(errors[index]))
+                break
     return best
 
 

@@ -17,42 +17,77 @@ from .bvh import Motion, Skeleton
 _AXIS = {"X": 0, "Y": 1, "Z": 2}
 
 
-def elementary_rotations(axis: str, degrees: np.ndarray) -> np.ndarray:
-    """(frames, 3, 3) rotation matrices about one axis."""
+# Rotations are kept component-major: a 3x3 list of per-frame vectors, or the exact scalars
+# 0.0 and 1.0 where an elementary rotation has them, so products skip what cannot change.
+
+
+def _elementary_entries(axis: str, degrees: np.ndarray) -> list[list]:
     radians = np.deg2rad(degrees)
     c, s = np.cos(radians), np.sin(radians)
-    out = np.zeros(radians.shape + (3, 3))
     i = _AXIS[axis]
     j, k = (i + 1) % 3, (i + 2) % 3
-    out[..., i, i] = 1.0
-    out[..., j, j] = c
-    out[..., k, k] = c
-    out[..., j, k] = -s
-    out[..., k, j] = s
+    m: list[list] = [[0.0] * 3 for _ in range(3)]
+    m[i][i] = 1.0
+    m[j][j], m[k][k], m[j][k], m[k][j] = c, c, -s, s
+    return m
+
+
+def _product(a: list[list], b: list[list]) -> list[list]:
+    out: list[list] = [[0.0] * 3 for _ in range(3)]
+    for i in range(3):
+        for j in range(3):
+            total = None
+            for k in range(3):
+                x, y = a[i][k], b[k][j]
+                if (isinstance(x, float) and x == 0.0) or (isinstance(y, float) and y == 0.0):
+                    continue
+                term = y if isinstance(x, float) and x == 1.0 else (x if isinstance(y, float) and y == 1.0 else x * y)
+                total = term if total is None else total + term
+            out[i][j] = 0.0 if total is None else total
     return out
 
 
-def local_rotations(skeleton: Skeleton, values: np.ndarray, joint: int) -> np.ndarray | None:
-    """The joint's (frames, 3, 3) local rotation, or None when it has no rotation channel."""
+def _apply(rotation: list[list] | None, vector: list) -> list:
+    if rotation is None:
+        return vector
+    out = []
+    for i in range(3):
+        total = None
+        for k in range(3):
+            x, y = rotation[i][k], vector[k]
+            if (isinstance(x, float) and x == 0.0) or (isinstance(y, float) and y == 0.0):
+                continue
+            term = y if isinstance(x, float) and x == 1.0 else x * y
+            total = term if total is None else total + term
+        out.append(0.0 if total is None else total)
+    return out
+
+
+def _stacked(rotation: list[list] | None, n_frames: int) -> np.ndarray:
+    out = np.empty((n_frames, 3, 3))
+    for i in range(3):
+        for j in range(3):
+            out[:, i, j] = (1.0 if i == j else 0.0) if rotation is None else rotation[i][j]
+    return out
+
+
+def _local_entries(skeleton: Skeleton, values: np.ndarray, joint: int) -> list[list] | None:
     spec = skeleton.joints[joint]
     rotation = None
     for k, name in enumerate(spec.channels):
         if name.endswith("rotation"):
-            step = elementary_rotations(name[0], values[:, spec.first_channel + k])
-            rotation = step if rotation is None else rotation @ step
+            step = _elementary_entries(name[0], values[:, spec.first_channel + k])
+            rotation = step if rotation is None else _product(rotation, step)
     return rotation
 
 
-def local_translations(skeleton: Skeleton, values: np.ndarray, joint: int) -> np.ndarray:
-    """(frames, 3) local translation: the OFFSET, with any position channel replacing its component."""
+def _translation_entries(skeleton: Skeleton, values: np.ndarray, joint: int) -> list:
     spec = skeleton.joints[joint]
-    translation = np.broadcast_to(spec.offset, (values.shape[0], 3))
-    positioned = [(k, name) for k, name in enumerate(spec.channels) if name.endswith("position")]
-    if positioned:
-        translation = translation.copy()
-        for k, name in positioned:
-            translation[:, _AXIS[name[0]]] = values[:, spec.first_channel + k]
-    return translation
+    vector = [float(v) for v in spec.offset]
+    for k, name in enumerate(spec.channels):
+        if name.endswith("position"):
+            vector[_AXIS[name[0]]] = values[:, spec.first_channel + k]
+    return vector
 
 
 @dataclass(frozen=True)
@@ -83,35 +118,39 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
         if wanted[j] and parents[j] >= 0:
             last_use[parents[j]] = j
     positions = np.full((n_frames, n_joints, 3), np.nan)
-    world_rotation: dict[int, np.ndarray | None] = {}  # None means identity
+    world_rotation: dict[int, list | None] = {}  # None means identity
+    world_position: dict[int, list] = {}
     kept: dict[int, np.ndarray] = {}
-    carrier_parent_rotation = np.broadcast_to(np.eye(3), (n_frames, 3, 3))
+    carrier_parent_rotation = None
+    zero = [0.0, 0.0, 0.0]
     for j in range(n_joints):  # parents come before children in file order
         if not wanted[j]:
             continue
         parent = parents[j]
-        translation = local_translations(skeleton, values, j)
-        if j == carrier:
-            translation = np.zeros((n_frames, 3))
+        translation = zero if j == carrier else _translation_entries(skeleton, values, j)
         parent_rotation = world_rotation.get(parent) if parent >= 0 else None
-        if j == carrier and parent_rotation is not None:
+        if j == carrier:
             carrier_parent_rotation = parent_rotation
         if parent < 0:
-            positions[:, j] = translation
-        elif parent_rotation is None:
-            positions[:, j] = positions[:, parent] + translation
+            position = translation
         else:
-            positions[:, j] = positions[:, parent] + np.einsum("fij,fj->fi", parent_rotation, translation)
-        local = local_rotations(skeleton, values, j)
+            moved = _apply(parent_rotation, translation)
+            position = [p + q for p, q in zip(world_position[parent], moved)]
+        world_position[j] = position
+        for axis in range(3):
+            positions[:, j, axis] = position[axis]
+        local = _local_entries(skeleton, values, j)
         if local is None:
             rotation = parent_rotation
         elif parent_rotation is None:
             rotation = local
         else:
-            rotation = parent_rotation @ local
+            rotation = _product(parent_rotation, local)
         world_rotation[j] = rotation
         if j in keep_rotations:
-            kept[j] = np.broadcast_to(np.eye(3), (n_frames, 3, 3)) if rotation is None else rotation
-        if parent >= 0 and last_use[parent] == j and parent not in keep_rotations:
+            kept[j] = _stacked(rotation, n_frames)
+        if parent >= 0 and last_use[parent] == j:
             world_rotation.pop(parent, None)  # free memory: no later joint needs it
-    return Pose(positions=positions, carrier_parent_rotation=np.asarray(carrier_parent_rotation), rotations=kept)
+            world_position.pop(parent, None)
+    return Pose(positions=positions, carrier_parent_rotation=_stacked(carrier_parent_rotation, n_frames),
+                rotations=kept)

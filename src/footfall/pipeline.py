@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import bvh
-from .body import BodyModel, Inferred, centre_of_mass, choose_carrier, infer_body
+from .body import BodyModel, Inferred, centre_of_mass, choose_carrier, feet_by_name, infer_body
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
@@ -122,15 +122,11 @@ def body_relative_points(motion: Motion, body: BodyModel, positions: np.ndarray,
     return centres, frames
 
 
-def _contact_rotations(motion: Motion, carrier: int, body: BodyModel) -> dict[int, np.ndarray]:
-    joints = sorted({p.joint for p in body.contact_points})
-    return forward_kinematics(motion, carrier, joints=joints, keep_rotations=tuple(joints)).rotations
-
-
 def ground_motion(motion: Motion, options: Options = Options()) -> Result:
     started = time.perf_counter()
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
-    pose = forward_kinematics(motion, carrier.value)
+    named_feet = feet_by_name(motion.skeleton, carrier.value)  # their rotations come with the one FK pass
+    pose = forward_kinematics(motion, carrier.value, keep_rotations=tuple(j for chain in named_feet for j in chain))
     contacts = options.contacts or ("ends" if options.method.startswith("paper") else "feet")
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units,
                       contacts=contacts, tpose=options.tpose, positions=pose.positions)
@@ -140,7 +136,13 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
         frame_time, fps_how = 1.0 / options.fps, "given (--fps)"
     else:
         frame_time, fps_how = motion.frame_time, "from the header's Frame Time"
-    rotations = _contact_rotations(motion, carrier.value, body) if options.method == "footfall" else None
+    rotations = None
+    if options.method == "footfall":  # the rolling contact needs each contact joint's rotation
+        rotations = dict(pose.rotations)
+        missing = sorted({p.joint for p in body.contact_points} - set(rotations))
+        if missing:
+            rotations.update(forward_kinematics(motion, carrier.value, joints=missing,
+                                                keep_rotations=tuple(missing)).rotations)
     points, point_rotations = body_relative_points(motion, body, pose.positions, rotations)
     com = centre_of_mass(pose.positions, body.segment_masses) @ body.canonical.T
     first = 1 if body.tpose_frame.value == 0 else 0
