@@ -236,14 +236,18 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
 
 
 def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float, first: int,
-                  earliest: int, latest: int, tolerance: float = 0.0015) -> tuple[int, int, float]:
+                  earliest: int, latest: int, tolerance: float = 0.0015,
+                  floor_velocity: np.ndarray | None = None) -> tuple[int, int, float]:
     """Take-off and landing frames near (k, n) for which the parabola through both contact
     ends takes off at the velocity the body had on the floor (continuity: no impulse at
     take-off) and keeps the feet above the floor in between. Returns (k, n, velocity error)."""
     span = max(3, int(round(0.04 / dt)))
+    if floor_velocity is None:
+        floor_velocity = _floor_velocities(com_glued, dt)
     best = (k, n, np.inf)
     for k2 in range(max(earliest, k - span), min(k + 2 * span, n - 2) + 1):
-        v_floor = _takeoff_velocity(com_glued, k2, dt, first)
+        v_floor = float(floor_velocity[k2]) if k2 - _floor_span(dt) >= first else \
+            _takeoff_velocity(com_glued, k2, dt, first)
         landings = np.arange(max(k2 + 3, n - span), min(latest, n + max(3 * span, (n - k) // 2)) + 1)
         if landings.size == 0:
             continue
@@ -364,10 +368,11 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         for k, n in flights:
             stance[max(0, k - margin):n + margin + 1] = False
     refined = []
+    floor_velocity = _floor_velocities(com_glued, dt)
     for index, (k, n) in enumerate(flights):
         earliest = refined[-1][1] + 1 if refined else first
         latest = flights[index + 1][0] - 1 if index + 1 < len(flights) else n_frames - 1
-        k2, n2, _ = refine_flight(com_glued, k, n, dt, g, first, earliest, latest)
+        k2, n2, _ = refine_flight(com_glued, k, n, dt, g, first, earliest, latest, floor_velocity=floor_velocity)
         refined.append((k2, n2) if np.isfinite(_) else (k, n))
     flights = refined
     y = glued_y.copy()
@@ -385,21 +390,35 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     horizontal[1:] = np.cumsum(step, axis=0)
     com_h = com[:, [0, 2]]
     window = max(2, int(round(0.03 / dt)))
+    carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
+    settled = -1  # frames up to here hold their final values
+    segments = []  # (start, end, carry) to apply once the flights are done
     for k, n in flights:  # COM moves in a straight line at the take-off/landing velocity
+        if settled + 1 < k:
+            segments.append((settled + 1, k, carry.copy()))
+
+        def world_com(frames: slice) -> np.ndarray:
+            idx = np.arange(frames.start, frames.stop)
+            owed = np.where((idx > settled)[:, None], carry, 0.0)
+            return horizontal[frames] + owed + com_h[frames]
+
         before = slice(max(first, k - window), k + 1)
         after = slice(n, min(n_frames, n + window + 1))
-        world_com = horizontal + com_h
-        v_pre = _velocity(world_com[before], dt)
-        v_post = _velocity(world_com[after], dt)
+        v_pre = _velocity(world_com(before), dt)
+        v_post = _velocity(world_com(after), dt)
         velocities = [v for v in (v_pre, v_post) if v is not None]
         v = np.mean(velocities, axis=0) if velocities else np.zeros(2)
         t = np.arange(n - k + 1)[:, None] * dt
-        flight_com = world_com[k] + v * t
+        flight_com = world_com(slice(k, k + 1))[0] + v * t
         new = flight_com - com_h[k:n + 1]
-        shift = new[-1] - horizontal[n]
+        carry = carry + (new[-1] - (horizontal[n] + carry))
         horizontal[k:n + 1] = new
-        horizontal[n + 1:] += shift
+        settled = n
         contact[k + 1:n] = 0.0
+    if settled + 1 < n_frames:
+        segments.append((settled + 1, n_frames, carry.copy()))
+    for start, end, owed in segments:
+        horizontal[start:end] += owed
     translation = np.column_stack([horizontal[:, 0], y, horizontal[:, 1]])
     result = GroundingResult(translation, contact, airborne, [(k + 1, n) for k, n in flights], "footfall")
     result.radii = radii
