@@ -9,7 +9,7 @@
  *   numbers go through strtod (also correctly rounded in glibc and musl).
  *   Returns (status, line, column, found):
  *     0 ok; 1 line `line` has `found` values instead of n_channels;
- *     2 the token at (line, column) is not a decimal number;
+ *     2 the token at (line, column) is not a decimal number, or not finite, or beyond 1e9;
  *     3 the block holds `found` lines, not n_lines.
  *
  * column_spans(buffer, start, end, newline, n_lines, columns, out)
@@ -24,6 +24,9 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
+
+#define MAX_ABS_VALUE 1e9 /* larger numbers are corrupt data, not motion (as footfall.bvh) */
 
 static const double POW10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
@@ -117,7 +120,9 @@ static PyObject *parse_frames_impl(PyObject *self, PyObject *args) {
             Py_ssize_t t0 = pos;
             while (pos < end && !is_space(buf[pos])) pos++;
             if (line < n_lines && count < n_channels && bad_column < 0) {
-                if (parse_token(buf + t0, buf + pos, row + count) != 0) bad_column = count;
+                if (parse_token(buf + t0, buf + pos, row + count) != 0 || !isfinite(row[count]) ||
+                    fabs(row[count]) > MAX_ABS_VALUE)
+                    bad_column = count;
             }
             count++;
         }
@@ -177,7 +182,52 @@ static PyObject *column_spans(PyObject *self, PyObject *args) {
     return PyLong_FromLong(result);
 }
 
+/* splice(buffer, keep_from, keep_to, texts, text_ends) -> bytes
+ *   buffer[keep_from[0]:keep_to[0]] + texts[0:text_ends[0]] + buffer[keep_from[1]:keep_to[1]] + ...
+ *   (len(keep_from) == len(text_ends) + 1): the writer's output in one allocation. */
+static PyObject *splice(PyObject *self, PyObject *args) {
+    Py_buffer data, from, to, texts, text_ends;
+    if (!PyArg_ParseTuple(args, "y*y*y*y*y*", &data, &from, &to, &texts, &text_ends)) return NULL;
+    const int64_t *a = (const int64_t *)from.buf, *b = (const int64_t *)to.buf, *t = (const int64_t *)text_ends.buf;
+    Py_ssize_t n_keep = from.len / 8, n_text = text_ends.len / 8;
+    PyObject *result = NULL;
+    if (to.len / 8 != n_keep || n_keep != n_text + 1) {
+        PyErr_SetString(PyExc_ValueError, "splice: need one more kept piece than texts");
+        goto done;
+    }
+    Py_ssize_t total = texts.len;
+    for (Py_ssize_t k = 0; k < n_keep; k++) {
+        if (a[k] < 0 || b[k] > data.len || a[k] > b[k]) {
+            PyErr_SetString(PyExc_ValueError, "splice: piece out of bounds");
+            goto done;
+        }
+        total += b[k] - a[k];
+    }
+    result = PyBytes_FromStringAndSize(NULL, total);
+    if (!result) goto done;
+    char *out = PyBytes_AS_STRING(result);
+    const char *src = (const char *)data.buf, *txt = (const char *)texts.buf;
+    int64_t previous_end = 0;
+    for (Py_ssize_t k = 0; k < n_keep; k++) {
+        memcpy(out, src + a[k], (size_t)(b[k] - a[k]));
+        out += b[k] - a[k];
+        if (k < n_text) {
+            memcpy(out, txt + previous_end, (size_t)(t[k] - previous_end));
+            out += t[k] - previous_end;
+            previous_end = t[k];
+        }
+    }
+done:
+    PyBuffer_Release(&data);
+    PyBuffer_Release(&from);
+    PyBuffer_Release(&to);
+    PyBuffer_Release(&texts);
+    PyBuffer_Release(&text_ends);
+    return result;
+}
+
 static PyMethodDef methods[] = {
+    {"splice", splice, METH_VARARGS, "splice(buffer, keep_from, keep_to, texts, text_ends) -> bytes"},
     {"parse_frames", parse_frames_impl, METH_VARARGS,
      "parse_frames(buffer, start, end, newline, n_lines, n_channels, out) -> (status, line, column, found)"},
     {"column_spans", column_spans, METH_VARARGS,

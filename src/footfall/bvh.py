@@ -394,7 +394,8 @@ def _parse_frames(text: BvhText, n_lines: int, n_channels: int) -> np.ndarray:
                        text.first_frame_line + line)
     if status == 3:  # pragma: no cover - n_lines is counted from the same bytes
         raise BvhError(f"expected {n_lines} frame lines, found {found}", text.first_frame_line)
-    if status == 2 or not np.all(np.isfinite(values)) or np.abs(values).max(initial=0) > _MAX_ABS_VALUE:
+    if status == 2 or (_speedups is None and not (np.all(np.isfinite(values))
+                                                  and np.abs(values).max(initial=0) <= _MAX_ABS_VALUE)):
         _raise_first_bad_value(text.frames_block, text.first_frame_line)
     return values
 
@@ -454,20 +455,24 @@ def _apply_cuts(text: BvhText, cuts: list) -> bytes:
     if not cuts:
         return text.frames_block
     cuts = sorted(cuts, key=lambda cut: int(cut[0][0]))
-    starts = np.stack([c[0] for c in cuts], axis=1).tolist()
-    ends = np.stack([c[1] for c in cuts], axis=1).tolist()
-    texts = list(zip(*[list(c[2]) for c in cuts]))
+    starts = np.stack([c[0] for c in cuts], axis=1).ravel()  # frame-major, columns in order
+    ends = np.stack([c[1] for c in cuts], axis=1).ravel()
+    texts = [t for row in zip(*[list(c[2]) for c in cuts]) for t in row]
+    kept = [k for k, t in enumerate(texts) if t is not None]  # unchanged values keep their text
+    if len(kept) < len(texts):
+        starts, ends, texts = starts[kept], ends[kept], [texts[k] for k in kept]
+    if not texts:
+        return text.frames_block
+    keep_from = np.concatenate(([text.frames_start], ends)).astype(np.int64)
+    keep_to = np.concatenate((starts, [text.frames_end])).astype(np.int64)
+    if _speedups is not None:
+        text_ends = np.cumsum(np.fromiter(map(len, texts), dtype=np.int64, count=len(texts)))
+        return _speedups.splice(text.data, keep_from, keep_to, b"".join(texts), text_ends)
     view = memoryview(text.data)
-    out = []
-    previous = text.frames_start
-    for row_starts, row_ends, row_texts in zip(starts, ends, texts):
-        for start, end, new in zip(row_starts, row_ends, row_texts):
-            if new is None:  # unchanged value: its original text stays
-                continue
-            out.append(view[previous:start])
-            out.append(new)
-            previous = end
-    out.append(view[previous:text.frames_end])
+    keep_from, keep_to = keep_from.tolist(), keep_to.tolist()
+    out: list = [None] * (2 * len(texts) + 1)
+    out[0::2] = [view[a:b] for a, b in zip(keep_from, keep_to)]
+    out[1::2] = texts
     return b"".join(out)
 
 
