@@ -117,8 +117,8 @@ def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
                if c.endswith("rotation")]
     if not columns:
         return Inferred(None, "no rotation channels")
-    rotations = values[:, columns]
-    step = np.abs((np.diff(rotations[: min(len(rotations), 600)], axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
+    rotations = values[:600][:, columns]
+    step = np.abs((np.diff(rotations, axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
     first, typical = step[0], np.median(step[1:])
     integers = np.all(np.abs(rotations[0] - np.round(rotations[0])) < 1e-9)
     if first > max(15.0 * typical, 1.0):

@@ -13,7 +13,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.ndimage import median_filter
 
 GRAVITY = 9.81  # m/s^2
 METHODS = ("footfall", "paper-pin", "paper-inertia")
@@ -139,7 +138,11 @@ def _paper_inertia(data: GroundingInput) -> GroundingResult:
 
 def despike(series: np.ndarray, threshold: float) -> np.ndarray:
     """Replace single-frame spikes (farther than ``threshold`` from the 3-frame median)."""
-    smooth = median_filter(series, size=(3,) + (1,) * (series.ndim - 1), mode="nearest")
+    if len(series) < 3:
+        return series.copy()
+    before, here, after = series[:-2], series[1:-1], series[2:]
+    smooth = series.copy()  # the ends: the median of (x0, x0, x1) is x0
+    smooth[1:-1] = np.maximum(np.minimum(before, here), np.minimum(np.maximum(before, here), after))
     return np.where(np.abs(series - smooth) > threshold, smooth, series)
 
 
@@ -302,19 +305,24 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
         heights, com, counted = heights[middle], com[middle], counted[middle]
     counted = counted[1:-1]
     limit = -gravity * dt * dt
+    others = [k for k in range(len(radii)) if k not in ankles]
+    lowest_other = (heights[:, others] - radii[others]).min(axis=1) if others else np.full(len(heights), np.inf)
+    lowest_ankle = heights[:, ankles].min(axis=1)  # the ankles share one radius
 
-    def impossible(candidate: np.ndarray) -> float:
-        glued = com - (heights - candidate).min(axis=1)
+    def impossible(lowest_ankle_pad: np.ndarray) -> float:
+        glued = com - np.minimum(lowest_ankle_pad, lowest_other)
         second = np.diff(_smoothed(glued, dt, 0), n=2)
         return float(np.maximum(limit - second, 0.0)[counted].sum())
 
-    best_cost = impossible(radii)
+    best_radius = None  # None: keep the rest-pose radii (which may differ between the feet)
+    best_cost = impossible((heights[:, ankles] - radii[ankles]).min(axis=1))
     for radius in ANKLE_RADII:
-        trial = radii.copy()
-        trial[ankles] = radius
-        cost = impossible(trial)
+        cost = impossible(lowest_ankle - radius)
         if cost < best_cost - 1e-12:
-            radii, best_cost = trial, cost
+            best_radius, best_cost = radius, cost
+    radii = radii.copy()
+    if best_radius is not None:
+        radii[ankles] = best_radius
     return radii
 
 
@@ -429,14 +437,27 @@ def _footfall(data: GroundingInput) -> GroundingResult:
 SMOOTHING_SECONDS = 0.075  # capture jitter swamps per-frame accelerations; physics holds over ~75 ms
 
 
-def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
-    """Savitzky-Golay (quadratic) over ~75 ms: keeps parabolas exact, removes jitter."""
-    from scipy.signal import savgol_filter
+def _savgol_kernel(window: int) -> np.ndarray:
+    """Quadratic Savitzky-Golay smoothing weights (least squares over the window)."""
+    x = np.arange(window, dtype=float) - window // 2
+    design = np.vander(x, 3, increasing=True)
+    return np.linalg.pinv(design)[0]
 
+
+def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
+    """Savitzky-Golay (quadratic) over ~75 ms: keeps parabolas exact, removes jitter. The
+    ends use the quadratic fitted to the first and last window (as scipy's mode="interp")."""
     window = int(round(SMOOTHING_SECONDS / dt)) | 1
     out = series.copy()
     if window >= 5 and len(series) - first > window:
-        out[first:] = savgol_filter(series[first:], window, 2, mode="interp")
+        part = series[first:]
+        smooth = np.convolve(part, _savgol_kernel(window)[::-1], "same")
+        half = window // 2
+        t = np.arange(window)
+        for edge, target in ((part[:window], slice(0, half)), (part[-window:], slice(len(part) - half, None))):
+            fit = np.polyval(np.polyfit(t, edge, 2), t)
+            smooth[target] = fit[:half] if target.start == 0 else fit[-half:]
+        out[first:] = smooth
     return out
 
 
