@@ -247,25 +247,31 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     span = max(3, int(round(0.04 / dt)))
     if floor_velocity is None:
         floor_velocity = _floor_velocities(com_glued, dt)
+    takeoffs = np.arange(max(earliest, k - span), min(k + 2 * span, n - 2) + 1)
+    reach = min(latest, n + max(3 * span, (n - k) // 2))
+    rows, columns = [], []
+    for k2 in takeoffs.tolist():
+        landings = np.arange(max(k2 + 3, n - span), reach + 1)
+        rows.append(np.full(len(landings), k2))
+        columns.append(landings)
+    if not rows or sum(len(r) for r in rows) == 0:
+        return (k, n, np.inf)
+    k2s, n2s = np.concatenate(rows), np.concatenate(columns)
+    full_window = k2s - _floor_span(dt) >= first
+    v_floor = np.where(full_window, floor_velocity[k2s], 0.0)
+    for index in np.flatnonzero(~full_window):
+        v_floor[index] = _takeoff_velocity(com_glued, int(k2s[index]), dt, first)
+    durations = (n2s - k2s) * dt
+    v0 = (com_glued[n2s] - com_glued[k2s]) / durations + 0.5 * gravity * durations
+    errors = np.abs(v0 - v_floor)
     best = (k, n, np.inf)
-    for k2 in range(max(earliest, k - span), min(k + 2 * span, n - 2) + 1):
-        v_floor = float(floor_velocity[k2]) if k2 - _floor_span(dt) >= first else \
-            _takeoff_velocity(com_glued, k2, dt, first)
-        landings = np.arange(max(k2 + 3, n - span), min(latest, n + max(3 * span, (n - k) // 2)) + 1)
-        if landings.size == 0:
-            continue
-        durations = (landings - k2) * dt
-        v0 = (com_glued[landings] - com_glued[k2]) / durations + 0.5 * gravity * durations
-        errors = np.abs(v0 - v_floor)
-        for index in np.argsort(errors, kind="stable"):  # best first; ties keep the earlier landing
-            if errors[index] >= best[2]:
-                break
-            n2 = int(landings[index])
-            t = np.arange(n2 - k2 + 1) * dt
-            path = com_glued[k2] + v0[index] * t - 0.5 * gravity * t * t
-            if np.min(path - com_glued[k2:n2 + 1]) >= -tolerance:
-                best = (k2, n2, float(errors[index]))
-                break
+    for index in np.lexsort((n2s, k2s, errors)):  # least error first; ties: earlier take-off, landing
+        k2, n2 = int(k2s[index]), int(n2s[index])
+        t = np.arange(n2 - k2 + 1) * dt
+        path = com_glued[k2] + v0[index] * t - 0.5 * gravity * t * t
+        if np.min(path - com_glued[k2:n2 + 1]) >= -tolerance:
+            best = (k2, n2, float(errors[index]))
+            break
     return best
 
 
@@ -333,11 +339,15 @@ def contact_displacements(points: np.ndarray, rotations: np.ndarray | None, radi
     delta = np.diff(points, axis=0)
     if rotations is None or not np.any(radii):
         return delta
-    up = np.array([0.0, 1.0, 0.0])
-    below = -radii[None, :, None] * up  # contact point relative to the centre at frame i
-    relative = np.einsum("fkij,fklj->fkil", rotations[1:], rotations[:-1])  # R(i+1) R(i)^T
-    carried = np.einsum("fkij,fkj->fki", relative, np.broadcast_to(below, delta.shape))
-    return delta + carried - below
+    # the pad's bottom, -r * up at frame i, carried rigidly to frame i+1: R(i+1) R(i)^T (-r up).
+    # Only the up column of R(i+1) R(i)^T is needed: sum_j R(i+1)[:, j] R(i)[1, j].
+    after, before = rotations[1:], rotations[:-1]
+    up_column = (after[..., :, 0] * before[..., 1, 0][..., None] + after[..., :, 1] * before[..., 1, 1][..., None]
+                 + after[..., :, 2] * before[..., 1, 2][..., None])
+    carried = up_column * -radii[None, :, None]
+    below = np.zeros(3)
+    below[1] = 1.0
+    return delta + carried + radii[None, :, None] * below
 
 
 def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float,

@@ -101,13 +101,23 @@ def _contact_phases(grounding: GroundingResult, body: BodyModel) -> dict[str, li
     return out
 
 
+def _signed_permutation(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(order, signs) with axes @ v == signs * v[order] for a signed permutation matrix."""
+    order = np.argmax(np.abs(axes), axis=1)
+    signs = axes[np.arange(3), order]
+    if not np.array_equal(np.abs(axes).sum(axis=1), np.ones(3)):
+        raise ValueError("the canonical axes must be a signed permutation")
+    return order, signs
+
+
 def body_relative_points(motion: Motion, body: BodyModel, positions: np.ndarray,
                          rotations: dict[int, np.ndarray] | None = None):
     """Contact points in the canonical frame (metres, +Y up), carrier translation left out:
     (frames, points, 3) centres and, when ``rotations`` has their joints, (frames, points, 3, 3)
     world rotations of the joints they ride on (for the rolling contact)."""
     canonical = body.canonical
-    axes = canonical / float(body.units.value)  # the rotation part alone
+    order, signs = _signed_permutation(canonical / float(body.units.value))
+    scaled = signs * float(body.units.value)
     centres = np.empty((motion.n_frames, len(body.contact_points), 3))
     frames = None
     if rotations is not None and all(p.joint in rotations for p in body.contact_points):
@@ -116,9 +126,9 @@ def body_relative_points(motion: Motion, body: BodyModel, positions: np.ndarray,
         position = positions[:, point.joint]
         if np.any(point.local_offset):
             position = position + rotations[point.joint] @ point.local_offset
-        centres[:, k] = position @ canonical.T
-        if frames is not None:
-            frames[:, k] = axes @ rotations[point.joint] @ axes.T
+        centres[:, k] = position[:, order] * scaled  # = position @ canonical.T, exactly
+        if frames is not None:  # = axes @ R @ axes.T for the signed permutation `axes`, exactly
+            frames[:, k] = rotations[point.joint][:, order][:, :, order] * (signs[:, None] * signs[None, :])
     return centres, frames
 
 
