@@ -26,4 +26,4 @@ def save(result: Result, path: str | os.PathLike) -> None:
     """Write a grounded result (atomically: a temporary file renamed into place)."""
     from .bvh import write_atomic
 
-    write_atomic(result.to_bytes(), path)
+    write_atomic(result.parts(), path)

@@ -184,15 +184,16 @@ static PyObject *column_spans(PyObject *self, PyObject *args) {
 
 /* splice(buffer, keep_from, keep_to, texts, text_ends) -> bytes
  *   buffer[keep_from[0]:keep_to[0]] + texts[0:text_ends[0]] + buffer[keep_from[1]:keep_to[1]] + ...
- *   (len(keep_from) == len(text_ends) + 1): the writer's output in one allocation. */
+ *   (len(keep_from) == len(text_ends) + 1, or == len(text_ends) for a piece of the output that
+ *   ends with a text): the writer's output in one allocation. */
 static PyObject *splice(PyObject *self, PyObject *args) {
     Py_buffer data, from, to, texts, text_ends;
     if (!PyArg_ParseTuple(args, "y*y*y*y*y*", &data, &from, &to, &texts, &text_ends)) return NULL;
     const int64_t *a = (const int64_t *)from.buf, *b = (const int64_t *)to.buf, *t = (const int64_t *)text_ends.buf;
     Py_ssize_t n_keep = from.len / 8, n_text = text_ends.len / 8;
     PyObject *result = NULL;
-    if (to.len / 8 != n_keep || n_keep != n_text + 1) {
-        PyErr_SetString(PyExc_ValueError, "splice: need one more kept piece than texts");
+    if (to.len / 8 != n_keep || (n_keep != n_text + 1 && n_keep != n_text)) {
+        PyErr_SetString(PyExc_ValueError, "splice: need as many kept pieces as texts, or one more");
         goto done;
     }
     Py_ssize_t total = texts.len;

@@ -149,7 +149,7 @@ def feet_by_name(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, ...], ...
     return tuple(feet)
 
 
-def find_feet(skeleton: Skeleton, carrier: int, positions: np.ndarray) -> tuple[tuple[int, ...], ...]:
+def find_feet(skeleton: Skeleton, carrier: int, pose) -> tuple[tuple[int, ...], ...]:
     """Per foot, the joints from the ankle down to the end site (by name, else by geometry)."""
     feet = feet_by_name(skeleton, carrier)
     if feet:
@@ -158,7 +158,7 @@ def find_feet(skeleton: Skeleton, carrier: int, positions: np.ndarray) -> tuple[
     ends = _end_sites_below(skeleton, carrier)
     if not ends:
         return ()
-    median = np.nanmedian(positions[:, ends], axis=0)
+    median = np.nanmedian(pose.at_many(ends), axis=0)
     spread = np.abs(median).max(axis=0)
     up = int(np.argmax(spread))
     order = np.argsort(median[:, up] * -np.sign(np.sum(median[:, up]) or 1.0))[::-1]
@@ -222,11 +222,11 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
 # ----------------------------------------------------------------------------- axes and units
 
 
-def infer_up(positions: np.ndarray, carrier: int, feet, frames: slice) -> Inferred:
+def infer_up(pose, carrier: int, feet, frames: slice) -> Inferred:
     if not feet:
         return Inferred("y", "assumed: no feet found to tell")
     ends = [chain[-1] for chain in feet]
-    legs = positions[frames, carrier][:, None, :] - positions[frames][:, ends]
+    legs = pose.at(carrier)[frames][:, None, :] - pose.at_many(ends)[frames]
     direction = np.nanmedian(legs.reshape(-1, 3), axis=0)
     axis = int(np.argmax(np.abs(direction)))
     share = np.abs(direction[axis]) / (np.linalg.norm(direction) + 1e-12)
@@ -286,14 +286,16 @@ def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, fl
     return tuple((p, c, m / total) for p, c, m in out)
 
 
-def centre_of_mass(positions: np.ndarray, masses) -> np.ndarray:
-    com = np.zeros((positions.shape[0], 3))
-    for parent, child, mass in masses:
-        com += mass * 0.5 * (positions[:, parent] + positions[:, child])
-    return com
-
-
-# ----------------------------------------------------------------------------- all together
+def positions_needed(skeleton: Skeleton, carrier: int) -> list[int]:
+    """The joints whose positions body inference and grounding read: the carrier, every End
+    Site (or leaf joint) below it, the named foot chains and their knees."""
+    needed = {carrier}
+    parents = {j.parent for j in skeleton.joints}
+    needed.update(i for i, j in enumerate(skeleton.joints) if i not in parents and skeleton.is_descendant(i, carrier))
+    for chain in feet_by_name(skeleton, carrier):
+        needed.update(chain)
+        needed.add(skeleton.joints[chain[0]].parent)
+    return sorted(j for j in needed if j >= 0)
 
 
 def _rest_positions(motion: Motion, carrier: int) -> np.ndarray:
@@ -303,7 +305,7 @@ def _rest_positions(motion: Motion, carrier: int) -> np.ndarray:
 
 def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = None,
                units: str | float | None = None, contacts: str = "feet",
-               tpose: bool | None = None, positions: np.ndarray | None = None) -> BodyModel:
+               tpose: bool | None = None, pose=None) -> BodyModel:
     """Infer everything the grounding needs; each given option overrides its inference."""
     skeleton, values = motion.skeleton, motion.values
     warnings = []
@@ -312,10 +314,10 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         reference = find_reference_frame(skeleton, values)
     else:
         reference = Inferred(0 if tpose else None, "given (--tpose)" if tpose else "given (--no-tpose)")
-    if positions is None:
-        positions = forward_kinematics(motion, carrier.value).positions
+    if pose is None:
+        pose = forward_kinematics(motion, carrier.value, keep_positions=positions_needed(skeleton, carrier.value))
     rest = _rest_positions(motion, carrier.value)
-    feet = find_feet(skeleton, carrier.value, positions)
+    feet = find_feet(skeleton, carrier.value, pose)
     if not feet:
         warnings.append("no feet found (no End Site below the carrier named foot/toe/ankle): "
                         "every End Site is a contact candidate")
@@ -325,7 +327,7 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
             raise ValueError(f"unknown up axis {up!r}; use one of: y, z")
         up_axis = Inferred(up, "given (--up)")
     else:
-        up_axis = infer_up(positions, carrier.value, feet, slice(first, None))
+        up_axis = infer_up(pose, carrier.value, feet, slice(first, None))
     up_in_rest = rest_up(rest, carrier.value, feet)
     if units is None or units == "auto":
         scale, unit_name = infer_units(rest, carrier.value, feet, up_in_rest)

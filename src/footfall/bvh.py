@@ -8,6 +8,7 @@ back byte for byte: the writer splices new tokens into the original lines.
 
 from __future__ import annotations
 
+import mmap
 import os
 import re
 import tempfile
@@ -100,6 +101,11 @@ class BvhText:
     bom: bytes
     newline: bytes  # the file's line ending (b"\n", b"\r\n" or b"\r")
     first_frame_line: int  # 1-based line number of frame 0
+    source: object = None  # a mapped file (bvh.load of a large file) whose bytes ``data`` are
+
+    def check_unchanged(self) -> None:
+        if self.source is not None:
+            self.source.check_unchanged()
 
     @property
     def line_break(self) -> int:
@@ -414,12 +420,44 @@ def _raise_first_bad_value(block: bytes, first_line: int) -> None:
     raise BvhError("a frame value could not be read", first_line)  # pragma: no cover
 
 
+_MAP_ABOVE = 16 << 20  # bytes: larger inputs are re-read from the file when written
+
+
 def load(path: str | os.PathLike) -> Motion:
-    """Read a BVH file from disk."""
+    """Read a BVH file from disk.
+
+    A large file's bytes are freed once parsed and the file is mapped read-only instead: the
+    writer needs them again only at the end, so they need not stay in memory meanwhile."""
     path = os.fspath(path)
     with open(path, "rb") as handle:
         data = handle.read()
-    return parse_bvh(data, path=path)
+        motion = parse_bvh(data, path=path)
+        if len(data) > _MAP_ABOVE:
+            stat = os.fstat(handle.fileno())
+            try:
+                mapped = mmap.mmap(handle.fileno(), 0, access=mmap.ACCESS_READ)
+            except (OSError, ValueError):  # not mappable (a pipe, an odd file system): keep the bytes
+                return motion
+            if len(mapped) == len(data) and mapped[:4096] == data[:4096]:
+                source = _MappedSource(mapped, path, stat.st_size, stat.st_mtime_ns)
+                motion = replace(motion, text=replace(motion.text, data=source.mapped, source=source))
+    return motion
+
+
+@dataclass(frozen=True)
+class _MappedSource:
+    mapped: mmap.mmap
+    path: str
+    size: int
+    mtime_ns: int
+
+    def check_unchanged(self) -> None:
+        try:
+            stat = os.stat(self.path)
+        except OSError:
+            stat = None
+        if stat is None or stat.st_size != self.size or stat.st_mtime_ns != self.mtime_ns:
+            raise BvhError("the input file changed while footfall was working on it; run again", path=self.path)
 
 
 # ----------------------------------------------------------------------------- writing
@@ -449,11 +487,15 @@ def column_spans(motion: Motion, columns: list[int]) -> tuple[np.ndarray, np.nda
     return spans[..., 0], spans[..., 1]
 
 
-def _apply_cuts(text: BvhText, cuts: list) -> bytes:
-    """The frame lines with data[start:end] replaced by new text, per frame, for each cut
-    (start, end, texts); a None text keeps the original. Offsets index ``text.data``."""
+_TEXTS_PER_PIECE = 1 << 16  # new tokens per piece of streamed output (~20 MB of frame lines)
+
+
+def _apply_cuts(text: BvhText, cuts: list):
+    """The frame lines, in pieces, with data[start:end] replaced by new text, per frame, for
+    each cut (start, end, texts); a None text keeps the original. Offsets index ``text.data``."""
     if not cuts:
-        return text.frames_block
+        yield text.frames_block
+        return
     cuts = sorted(cuts, key=lambda cut: int(cut[0][0]))
     starts = np.stack([c[0] for c in cuts], axis=1).ravel()  # frame-major, columns in order
     ends = np.stack([c[1] for c in cuts], axis=1).ravel()
@@ -462,28 +504,41 @@ def _apply_cuts(text: BvhText, cuts: list) -> bytes:
     if len(kept) < len(texts):
         starts, ends, texts = starts[kept], ends[kept], [texts[k] for k in kept]
     if not texts:
-        return text.frames_block
+        yield text.frames_block
+        return
     keep_from = np.concatenate(([text.frames_start], ends)).astype(np.int64)
     keep_to = np.concatenate((starts, [text.frames_end])).astype(np.int64)
-    if _speedups is not None:
-        text_ends = np.cumsum(np.fromiter(map(len, texts), dtype=np.int64, count=len(texts)))
-        return _speedups.splice(text.data, keep_from, keep_to, b"".join(texts), text_ends)
-    view = memoryview(text.data)
-    keep_from, keep_to = keep_from.tolist(), keep_to.tolist()
-    out: list = [None] * (2 * len(texts) + 1)
-    out[0::2] = [view[a:b] for a, b in zip(keep_from, keep_to)]
-    out[1::2] = texts
-    return b"".join(out)
+    for a in range(0, len(texts), _TEXTS_PER_PIECE):
+        b = min(len(texts), a + _TEXTS_PER_PIECE)
+        last = b == len(texts)
+        piece_texts = texts[a:b]
+        piece_from, piece_to = keep_from[a:b + last], keep_to[a:b + last]
+        if _speedups is not None:
+            text_ends = np.cumsum(np.fromiter(map(len, piece_texts), dtype=np.int64, count=len(piece_texts)))
+            yield _speedups.splice(text.data, piece_from, piece_to, b"".join(piece_texts), text_ends)
+            continue
+        view = memoryview(text.data)
+        out: list = [None] * (len(piece_texts) + len(piece_from))
+        out[0::2] = [view[x:y] for x, y in zip(piece_from.tolist(), piece_to.tolist())]
+        out[1::2] = piece_texts
+        yield b"".join(out)
 
 
 def render(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 6) -> bytes:
-    """The BVH bytes of ``motion`` with ``joint``'s position channels set to ``translation``.
+    """The BVH bytes of ``motion`` with ``joint``'s position channels set to ``translation``
+    (see ``render_parts``)."""
+    return b"".join(render_parts(motion, joint, translation, decimals))
+
+
+def render_parts(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 6):
+    """``render``'s output as an iterator of byte strings, for writing without a full copy.
 
     ``translation`` is (frames, 3) in the joint's parent space and file units (x, y, z).
     A joint without position channels gains ``Xposition Yposition Zposition`` in front of
     its rotation channels. Every other byte of the input is kept.
     """
     skeleton, text = motion.skeleton, motion.text
+    text.check_unchanged()
     target = skeleton.joints[joint]
     n_frames = motion.n_frames
     translation = np.asarray(translation, dtype=np.float64).reshape(n_frames, 3)
@@ -520,12 +575,15 @@ def render(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 
         else:
             at = column_spans(motion, [skeleton.n_channels - 1])[1][:, 0]
             cuts.append((at, at, [b" " + t for t in joined]))
-    return text.bom + b"".join(header) + _apply_cuts(text, cuts) + text.trailer
+    yield text.bom + b"".join(header)
+    yield from _apply_cuts(text, cuts)
+    yield text.trailer
 
 
 def render_without_positions(motion: Motion, joint: int) -> bytes:
     """The BVH bytes with ``joint``'s position channels (and their values) removed."""
     spec = motion.skeleton.joints[joint]
+    motion.text.check_unchanged()
     columns = sorted(c for c in (spec.channel_column(n) for n in POSITION_CHANNELS) if c is not None)
     if not columns:
         return motion.text.bom + b"".join(motion.text.header_lines) + motion.text.frames_block + motion.text.trailer
@@ -548,7 +606,7 @@ def render_without_positions(motion: Motion, joint: int) -> bytes:
     indent = body[: len(body) - len(body.lstrip())]
     kept = [c for c in spec.channels if c not in POSITION_CHANNELS]
     header[spec.channels_line] = indent + f"CHANNELS {len(kept)} {' '.join(kept)}".rstrip().encode() + line[len(body):]
-    return motion.text.bom + b"".join(header) + _apply_cuts(motion.text, cuts) + motion.text.trailer
+    return motion.text.bom + b"".join(header) + b"".join(_apply_cuts(motion.text, cuts)) + motion.text.trailer
 
 
 def _with_position_channels(line: bytes, joint: Joint) -> bytes:
@@ -559,14 +617,16 @@ def _with_position_channels(line: bytes, joint: Joint) -> bytes:
     return indent + f"CHANNELS {len(joint.channels) + 3} {names}".encode() + ending
 
 
-def write_atomic(data: bytes, path: str | os.PathLike) -> None:
-    """Write to a temporary file beside ``path`` and rename it into place."""
+def write_atomic(data, path: str | os.PathLike) -> None:
+    """Write ``data`` (bytes, or an iterable of byte strings) to a temporary file beside
+    ``path`` and rename it into place; on any failure nothing is left behind."""
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(handle, "wb") as out:
-            out.write(data)
+            for part in ([data] if isinstance(data, (bytes, bytearray, memoryview)) else data):
+                out.write(part)
             out.flush()
             os.fsync(out.fileno())
         os.replace(temporary, path)

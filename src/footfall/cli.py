@@ -130,9 +130,9 @@ def _ground_one(source: str, target: str, options: Options, force: bool, in_plac
     started = time.perf_counter()
     motion = _read(source)
     result = ground_motion(motion, options)
-    data = result.to_bytes()
     if target == "-":
-        sys.stdout.buffer.write(data)
+        for part in result.parts():
+            sys.stdout.buffer.write(part)
         sys.stdout.buffer.flush()
     else:
         if source != "-" and os.path.exists(target) and os.path.samefile(source, target) and not in_place:
@@ -141,7 +141,7 @@ def _ground_one(source: str, target: str, options: Options, force: bool, in_plac
         if os.path.exists(target) and not force and not in_place:
             raise ValueError(f"{target} exists; add --force to replace it")
         Path(target).parent.mkdir(parents=True, exist_ok=True)
-        bvh.write_atomic(data, target)
+        bvh.write_atomic(result.parts(), target)
     summary = result.summary()
     summary["file"] = source
     summary["output"] = target

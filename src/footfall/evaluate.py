@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from . import bvh
-from .body import centre_of_mass, infer_body
+from .body import infer_body, positions_needed
 from .bvh import POSITION_CHANNELS
 from .grounding import GRAVITY, GroundingResult
 from .kinematics import forward_kinematics
@@ -67,7 +67,7 @@ def read_manifest(path: Path) -> dict[str, dict]:
 def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Truth, object]:
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units)
     carrier = int(body.carrier.value)
-    pose = forward_kinematics(motion, carrier)
+    pose = forward_kinematics(motion, carrier, keep_positions=positions_needed(motion.skeleton, carrier))
     spec = motion.skeleton.joints[carrier]
     local = np.zeros((motion.n_frames, 3))
     for axis, name in enumerate(POSITION_CHANNELS):
@@ -76,7 +76,7 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
     world_file = np.einsum("fij,fj->fi", pose.carrier_parent_rotation, local)
     canonical = body.canonical
     translation = world_file @ canonical.T
-    points = body_relative_points(motion, body, pose.positions)[0]
+    points = body_relative_points(motion, body, pose)[0]
     first = 1 if body.tpose_frame.value == 0 else 0
     frame_time = 1.0 / options.fps if options.fps else motion.frame_time
     lowest = (points[..., 1] + translation[:, None, 1]).min(axis=1)[first:]
@@ -85,7 +85,7 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
         up = np.zeros(motion.n_frames, bool)
         up[first:] = lowest > floor + CONTACT_HEIGHT
         flights = [(a, b) for a, b in _runs(up) if b - a >= 3]
-    carrier_position = pose.positions[:, carrier] @ canonical.T
+    carrier_position = pose.at(carrier) @ canonical.T
     return Truth(translation, points, carrier_position, first, frame_time, floor, list(flights)), body
 
 

@@ -142,8 +142,14 @@ def despike(series: np.ndarray, threshold: float) -> np.ndarray:
         return series.copy()
     before, here, after = series[:-2], series[1:-1], series[2:]
     smooth = series.copy()  # the ends: the median of (x0, x0, x1) is x0
-    smooth[1:-1] = np.maximum(np.minimum(before, here), np.minimum(np.maximum(before, here), after))
-    return np.where(np.abs(series - smooth) > threshold, smooth, series)
+    low = np.minimum(before, here)
+    high = np.maximum(before, here)
+    np.minimum(high, after, out=high)
+    np.maximum(low, high, out=smooth[1:-1])  # median of three
+    del low, high
+    spike = np.abs(series - smooth) > threshold
+    np.copyto(smooth, series, where=~spike)
+    return smooth
 
 
 def _floor_span(dt: float) -> int:
@@ -157,7 +163,15 @@ def _takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int, degree:
     if k - start < degree + 1:
         return float((series[k] - series[max(first, k - 1)]) / dt) if k > first else 0.0
     t = (np.arange(start, k + 1) - k) * dt
+    if degree == 1:
+        return float(_slope(t, series[start:k + 1]))
     return float(np.polyfit(t, series[start:k + 1], degree)[-2])  # the slope at frame k
+
+
+def _slope(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Least-squares slope of y (n, ...) against t (n,)."""
+    centred = t - t.mean()
+    return np.tensordot(centred, y, axes=(0, 0)) / np.dot(centred, centred)
 
 
 def _floor_velocities(series: np.ndarray, dt: float) -> np.ndarray:
@@ -249,14 +263,13 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
         floor_velocity = _floor_velocities(com_glued, dt)
     takeoffs = np.arange(max(earliest, k - span), min(k + 2 * span, n - 2) + 1)
     reach = min(latest, n + max(3 * span, (n - k) // 2))
-    rows, columns = [], []
-    for k2 in takeoffs.tolist():
-        landings = np.arange(max(k2 + 3, n - span), reach + 1)
-        rows.append(np.full(len(landings), k2))
-        columns.append(landings)
-    if not rows or sum(len(r) for r in rows) == 0:
+    lowest = np.maximum(takeoffs + 3, n - span)
+    if takeoffs.size == 0 or reach < lowest.min():
         return (k, n, np.inf)
-    k2s, n2s = np.concatenate(rows), np.concatenate(columns)
+    grid = np.arange(lowest.min(), reach + 1)
+    valid = grid[None, :] >= lowest[:, None]
+    k2s = np.broadcast_to(takeoffs[:, None], valid.shape)[valid]
+    n2s = np.broadcast_to(grid[None, :], valid.shape)[valid]
     full_window = k2s - _floor_span(dt) >= first
     v_floor = np.where(full_window, floor_velocity[k2s], 0.0)
     for index in np.flatnonzero(~full_window):
@@ -342,12 +355,13 @@ def contact_displacements(points: np.ndarray, rotations: np.ndarray | None, radi
     # the pad's bottom, -r * up at frame i, carried rigidly to frame i+1: R(i+1) R(i)^T (-r up).
     # Only the up column of R(i+1) R(i)^T is needed: sum_j R(i+1)[:, j] R(i)[1, j].
     after, before = rotations[1:], rotations[:-1]
-    up_column = (after[..., :, 0] * before[..., 1, 0][..., None] + after[..., :, 1] * before[..., 1, 1][..., None]
-                 + after[..., :, 2] * before[..., 1, 2][..., None])
-    carried = up_column * -radii[None, :, None]
-    below = np.zeros(3)
-    below[1] = 1.0
-    return delta + carried + radii[None, :, None] * below
+    carried = after[..., :, 0] * before[..., 1, 0][..., None]
+    carried += after[..., :, 1] * before[..., 1, 1][..., None]
+    carried += after[..., :, 2] * before[..., 1, 2][..., None]
+    carried *= -radii[None, :, None]
+    delta += carried
+    delta[..., 1] += radii[None, :]
+    return delta
 
 
 def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float,
@@ -474,5 +488,4 @@ def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
 def _velocity(track: np.ndarray, dt: float) -> np.ndarray | None:
     if len(track) < 2:
         return None
-    t = np.arange(len(track)) * dt
-    return np.polyfit(t, track, 1)[0]
+    return _slope(np.arange(len(track)) * dt, track)

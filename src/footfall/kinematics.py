@@ -94,16 +94,35 @@ def _translation_entries(skeleton: Skeleton, values: np.ndarray, joint: int) -> 
 class Pose:
     """World positions of joints, with one joint's own translation left out."""
 
-    positions: np.ndarray  # (frames, joints, 3), NaN for joints not evaluated
+    kept: dict[int, np.ndarray]  # joint -> (frames, 3) world position, for the joints kept
     carrier_parent_rotation: np.ndarray  # (frames, 3, 3): maps the carrier's local translation to world
     rotations: dict[int, np.ndarray]  # world rotations kept on request
+    com: np.ndarray | None = None  # (frames, 3) mass-weighted segment midpoints, when segments were given
+
+    def at(self, joint: int) -> np.ndarray:
+        return self.kept[joint]
+
+    def at_many(self, joints) -> np.ndarray:
+        return np.stack([self.kept[j] for j in joints], axis=1)
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(frames, joints, 3) for every joint (NaN where not kept); for tests and small clips."""
+        n_frames = next(iter(self.kept.values())).shape[0] if self.kept else 0
+        out = np.full((n_frames, max(self.kept, default=-1) + 1, 3), np.nan)
+        for joint, position in self.kept.items():
+            out[:, joint] = position
+        return out
 
 
 def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = None,
-                       keep_rotations: tuple[int, ...] = ()) -> Pose:
+                       keep_rotations: tuple[int, ...] = (), keep_positions=None, segments=None) -> Pose:
     """World positions with ``carrier``'s local translation set to zero (its rotation kept).
 
-    ``joints`` limits the work to those joints and their ancestors (default: all).
+    ``joints`` limits the work to those joints and their ancestors (default: all);
+    ``keep_positions`` the joints whose positions are returned (default: all evaluated);
+    ``segments``, (parent, child, mass) triples, makes it also return the centre of mass
+    (the sum of mass * segment midpoint, in segment order).
     A point below the carrier then sits at ``positions + carrier_parent_rotation @ t``
     for a carrier translation ``t``.
     """
@@ -117,7 +136,20 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
     for j in range(n_joints):
         if wanted[j] and parents[j] >= 0:
             last_use[parents[j]] = j
-    positions = np.full((n_frames, n_joints, 3), np.nan)
+    keep = set(range(n_joints)) if keep_positions is None else set(keep_positions)
+    kept_positions: dict[int, np.ndarray] = {}
+    segment_of = {child: (parent, mass) for parent, child, mass in (segments or ())}
+    com = np.zeros((n_frames, 3)) if segments else None
+    if segments:
+        order = [child for _, child, _ in segments]
+        if order != sorted(order):
+            raise ValueError("segments must be listed in file order of their child joints")
+        for parent, child, _ in segments:
+            wanted[skeleton.ancestors(child)] = True
+        last_use = np.full(n_joints, -1)
+        for j in range(n_joints):
+            if wanted[j] and parents[j] >= 0:
+                last_use[parents[j]] = j
     world_rotation: dict[int, list | None] = {}  # None means identity
     world_position: dict[int, list] = {}
     kept: dict[int, np.ndarray] = {}
@@ -137,8 +169,15 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
             moved = _apply(parent_rotation, translation)
             position = [p + q for p, q in zip(world_position[parent], moved)]
         world_position[j] = position
-        for axis in range(3):
-            positions[:, j, axis] = position[axis]
+        if j in keep:
+            stacked = np.empty((n_frames, 3))
+            for axis in range(3):
+                stacked[:, axis] = position[axis]
+            kept_positions[j] = stacked
+        if j in segment_of:  # com += mass * 0.5 * (parent + child), in segment order
+            parent_of_segment, mass = segment_of[j]
+            for axis in range(3):
+                com[:, axis] += mass * 0.5 * (world_position[parent_of_segment][axis] + position[axis])
         local = _local_entries(skeleton, values, j)
         if local is None:
             rotation = parent_rotation
@@ -152,5 +191,6 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
         if parent >= 0 and last_use[parent] == j:
             world_rotation.pop(parent, None)  # free memory: no later joint needs it
             world_position.pop(parent, None)
-    return Pose(positions=positions, carrier_parent_rotation=_stacked(carrier_parent_rotation, n_frames),
-                rotations=kept)
+    parent_rotation = (np.broadcast_to(np.eye(3), (n_frames, 3, 3)) if carrier_parent_rotation is None
+                       else _stacked(carrier_parent_rotation, n_frames))
+    return Pose(kept=kept_positions, carrier_parent_rotation=parent_rotation, rotations=kept, com=com)

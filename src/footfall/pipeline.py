@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import bvh
-from .body import BodyModel, Inferred, centre_of_mass, choose_carrier, feet_by_name, infer_body
+from .body import BodyModel, Inferred, choose_carrier, feet_by_name, infer_body, positions_needed, segment_masses
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
@@ -48,6 +48,10 @@ class Result:
 
     def to_bytes(self) -> bytes:
         return bvh.render(self.source, self.carrier, self.translation)
+
+    def parts(self):
+        """The output BVH as an iterator of byte strings (to stream it to a file or pipe)."""
+        return bvh.render_parts(self.source, self.carrier, self.translation)
 
     @property
     def motion(self) -> Motion:
@@ -110,8 +114,8 @@ def _signed_permutation(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return order, signs
 
 
-def body_relative_points(motion: Motion, body: BodyModel, positions: np.ndarray,
-                         rotations: dict[int, np.ndarray] | None = None):
+def body_relative_points(motion: Motion, body: BodyModel, pose,
+                         rotations: dict[int, np.ndarray] | None = None, release: bool = False):
     """Contact points in the canonical frame (metres, +Y up), carrier translation left out:
     (frames, points, 3) centres and, when ``rotations`` has their joints, (frames, points, 3, 3)
     world rotations of the joints they ride on (for the rolling contact)."""
@@ -122,13 +126,20 @@ def body_relative_points(motion: Motion, body: BodyModel, positions: np.ndarray,
     frames = None
     if rotations is not None and all(p.joint in rotations for p in body.contact_points):
         frames = np.empty((motion.n_frames, len(body.contact_points), 3, 3))
+    last_use = {point.joint: k for k, point in enumerate(body.contact_points)}
     for k, point in enumerate(body.contact_points):
-        position = positions[:, point.joint]
+        position = pose.at(point.joint)
         if np.any(point.local_offset):
             position = position + rotations[point.joint] @ point.local_offset
         centres[:, k] = position[:, order] * scaled  # = position @ canonical.T, exactly
         if frames is not None:  # = axes @ R @ axes.T for the signed permutation `axes`, exactly
-            frames[:, k] = rotations[point.joint][:, order][:, :, order] * (signs[:, None] * signs[None, :])
+            rotation = rotations[point.joint]
+            if np.array_equal(order, np.arange(3)) and np.all(signs == 1):
+                frames[:, k] = rotation
+            else:
+                frames[:, k] = rotation[:, order][:, :, order] * (signs[:, None] * signs[None, :])
+            if release and last_use[point.joint] == k:
+                del rotations[point.joint]  # copied: let it go
     return centres, frames
 
 
@@ -136,10 +147,12 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
     started = time.perf_counter()
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
     named_feet = feet_by_name(motion.skeleton, carrier.value)  # their rotations come with the one FK pass
-    pose = forward_kinematics(motion, carrier.value, keep_rotations=tuple(j for chain in named_feet for j in chain))
+    masses = segment_masses(motion.skeleton, carrier.value)
+    pose = forward_kinematics(motion, carrier.value, keep_rotations=tuple(j for chain in named_feet for j in chain),
+                              keep_positions=positions_needed(motion.skeleton, carrier.value), segments=masses)
     contacts = options.contacts or ("ends" if options.method.startswith("paper") else "feet")
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units,
-                      contacts=contacts, tpose=options.tpose, positions=pose.positions)
+                      contacts=contacts, tpose=options.tpose, pose=pose)
     if options.fps is not None:
         if not options.fps > 0:
             raise ValueError(f"--fps must be positive, not {options.fps}")
@@ -148,13 +161,14 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
         frame_time, fps_how = motion.frame_time, "from the header's Frame Time"
     rotations = None
     if options.method == "footfall":  # the rolling contact needs each contact joint's rotation
-        rotations = dict(pose.rotations)
+        rotations = pose.rotations
         missing = sorted({p.joint for p in body.contact_points} - set(rotations))
         if missing:
             rotations.update(forward_kinematics(motion, carrier.value, joints=missing,
                                                 keep_rotations=tuple(missing)).rotations)
-    points, point_rotations = body_relative_points(motion, body, pose.positions, rotations)
-    com = centre_of_mass(pose.positions, body.segment_masses) @ body.canonical.T
+    points, point_rotations = body_relative_points(motion, body, pose, rotations, release=True)
+    com = pose.com @ body.canonical.T
+    rotations = None
     first = 1 if body.tpose_frame.value == 0 else 0
     data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
                           gravity=GRAVITY, point_feet=np.array([p.foot for p in body.contact_points]),
