@@ -624,6 +624,13 @@ def write_atomic(data, path: str | os.PathLike) -> None:
     folder = path.parent if str(path.parent) else Path(".")
     handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
+        try:  # mkstemp makes it private: give it the mode a new file (or the replaced one) would have
+            mode = os.stat(path).st_mode & 0o7777
+        except FileNotFoundError:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        os.fchmod(handle, mode)
         with os.fdopen(handle, "wb") as out:
             for part in ([data] if isinstance(data, (bytes, bytearray, memoryview)) else data):
                 out.write(part)

@@ -68,11 +68,14 @@ def _config_defaults() -> dict:
     return {}
 
 
-@app.callback()
+@app.callback(invoke_without_command=True)
 def main(ctx: typer.Context,
          version: bool = typer.Option(False, "--version", help="Print the version and exit.")) -> None:
     if version:
         typer.echo(f"footfall {__version__}")
+        raise typer.Exit(0)
+    if ctx.invoked_subcommand is None:
+        typer.echo(ctx.get_help())
         raise typer.Exit(0)
     ctx.default_map = {**_config_defaults(), **(ctx.default_map or {})}
 
@@ -228,7 +231,7 @@ def ground(
                 raise
             raise _fail(_one_line(error, source), 1)
         if plot:
-            _plot(target if target != "-" else None, None, plot, summary)
+            _plot(source if source != "-" else None, None, plot, options)
         if not quiet:
             _err(_describe(summary, target))
         if report:
@@ -293,13 +296,69 @@ def _write_report(path: Path, rows: list[dict]) -> None:
     bvh.write_atomic(text.encode(), path)
 
 
-def _plot(output: str | None, truth: str | None, png: Path, summary: dict) -> None:
+def _plot(source: str | None, truth: str | None, png: Path, options: Options = Options()) -> None:
     try:
-        from .plot import plot_files
-    except ImportError as error:
-        raise _fail(f"--plot needs matplotlib: pip install 'footfall[plot]' ({error})", 1)
-    if output:
-        plot_files(output, truth, png)
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise _fail("plots need matplotlib: pip install 'footfall[plot]'", 1)
+    from .plot import plot_files
+
+    if source:
+        plot_files(source, truth, png, options)
+
+
+@app.command(epilog="Examples:\n\n  footfall plot grounded.bvh -o grounded.png\n\n"
+                    "  footfall plot in_place.bvh capture_with_translation.bvh -o check.png")
+def plot(
+    path: str = typer.Argument(..., help="A BVH file (its translation is recomputed; the file is not changed)."),
+    truth: Optional[str] = typer.Argument(None, help="Optional: the same take with its true translation."),
+    output: Path = typer.Option(..., "-o", "--output", help="PNG file to write."),
+    units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
+    up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header is wrong."),
+    debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
+) -> None:
+    """Draw a grounding: the path from above, the height with contact and flight phases, contacts per point."""
+    options = _options("footfall", None, up, units, fps, 0.0, None, None)
+    try:
+        _plot(path, truth, output, options)
+    except typer.Exit:
+        raise
+    except Exception as error:  # noqa: BLE001
+        if debug:
+            raise
+        raise _fail(_one_line(error, path), 1)
+    _err(f"plot written to {output}")
+
+
+@app.command(epilog="Examples:\n\n  footfall view in_place.bvh grounded.bvh -o view.html\n\n"
+                    "  footfall view in_place.bvh -o view.html   (grounds it on the fly)")
+def view(
+    before: str = typer.Argument(..., help="The input BVH (as captured, e.g. without translation)."),
+    after: Optional[str] = typer.Argument(None, help="Its grounded version (default: ground BEFORE now)."),
+    output: Path = typer.Option(..., "-o", "--output", help="HTML file to write (self-contained, works offline)."),
+    units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
+    up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
+    debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
+) -> None:
+    """A before/after player in one HTML file: stick figures on a floor, contacts and flights marked."""
+    from .view import build_viewer
+
+    options = _options("footfall", None, up, units, None, 0.0, None, None)
+    try:
+        if output.exists() and not force:
+            raise ValueError(f"{output} exists; add --force to replace it")
+        first = bvh.load(before)
+        second = bvh.load(after) if after else None
+        if second is not None and second.n_frames != first.n_frames:
+            raise ValueError(f"{after} has {second.n_frames} frames, {before} has {first.n_frames}")
+        bvh.write_atomic(build_viewer(first, second, options).encode(), output)
+    except Exception as error:  # noqa: BLE001
+        if debug:
+            raise
+        raise _fail(_one_line(error, before), 1)
+    _err(f"viewer written to {output} (open it in a browser; it needs no network)")
 
 
 @app.command(epilog="Example:\n\n  footfall info take.bvh")

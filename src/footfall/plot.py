@@ -1,0 +1,106 @@
+"""A one-page picture of a grounding: the path from above, the carrier's height with contact
+and flight phases, and a timeline per contact point. Metres and seconds, +Y up.
+
+Needs matplotlib (pip install 'footfall[plot]').
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import bvh
+from .evaluate import truth_from
+from .pipeline import Options, ground_motion
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
+    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
+
+
+def plot_files(path: str, truth_path: str | None, png: str | Path, options: Options = Options()) -> Path:
+    """Ground ``path`` (its own translation is ignored) and draw the result, beside the truth
+    of ``truth_path`` (a capture with real translation) when given."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    motion = bvh.load(path)
+    result = ground_motion(motion, options)
+    grounding, body = result.grounding, result.body
+    first = 1 if body.tpose_frame.value == 0 else 0
+    seconds = np.arange(motion.n_frames) * result.frame_time
+    carrier_rel = truth_from(motion, options)[0].carrier  # body-relative carrier, canonical metres
+    world = grounding.translation + carrier_rel
+    truth = None
+    if truth_path:
+        reference = bvh.load(truth_path)
+        if reference.n_frames != motion.n_frames:
+            raise ValueError(f"{truth_path} has {reference.n_frames} frames, {path} has {motion.n_frames}")
+        t, _ = truth_from(reference, options)
+        truth = t.translation + t.carrier
+        truth[:, [0, 2]] += world[first, [0, 2]] - truth[first, [0, 2]]  # align the first motion frame
+
+    figure = plt.figure(figsize=(12, 8.5), constrained_layout=True)
+    grid = figure.add_gridspec(3, 2, height_ratios=[2.2, 1.3, 1.2])
+    top = figure.add_subplot(grid[0, 0])
+    top.plot(world[first:, 0], world[first:, 2], color="#1565c0", lw=2, label="footfall")
+    if truth is not None:
+        top.plot(truth[first:, 0], truth[first:, 2], color="#2e7d32", lw=1.5, ls="--", label="truth")
+    for a, b in grounding.flights:
+        top.plot(world[a:b, 0], world[a:b, 2], color="#c62828", lw=3, solid_capstyle="round")
+    top.plot([], [], color="#c62828", lw=3, label="flight")
+    top.plot(world[first, 0], world[first, 2], "o", color="#263238", label="start")
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_xlabel("x (m)")
+    top.set_ylabel("z (m)")
+    top.set_title("path seen from above")
+    top.legend(loc="best", fontsize=9)
+    top.grid(alpha=0.3)
+
+    info = figure.add_subplot(grid[0, 1])
+    info.axis("off")
+    summary = result.summary()
+    lines = [f"frames: {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s)",
+             f"units: {summary['units']}", f"up: +{summary['up'].upper()}", f"carrier: {summary['carrier']}",
+             f"flights: {len(summary['flights'])}",
+             f"travelled: {summary['distance_m']:.2f} m ({summary['net_displacement_m']:.2f} m net)"]
+    if truth is not None:
+        error = np.linalg.norm(world[-1, [0, 2]] - truth[-1, [0, 2]])
+        path_m = np.linalg.norm(np.diff(truth[first:, [0, 2]], axis=0), axis=1).sum()
+        lines.append(f"final horizontal error: {error:.2f} m ({100 * error / max(path_m, 1e-9):.1f} % of "
+                     f"the true {path_m:.2f} m path)")
+    info.text(0.0, 1.0, "\n".join(lines), va="top", fontsize=11, family="monospace")
+
+    height = figure.add_subplot(grid[1, :])
+    height.plot(seconds, world[:, 1], color="#1565c0", lw=1.5, label="footfall carrier height")
+    if truth is not None:
+        height.plot(seconds, truth[:, 1], color="#2e7d32", lw=1, ls="--", label="truth")
+    planted = grounding.contact.max(axis=1) > 0.5
+    for a, b in _runs(planted & ~grounding.airborne):
+        height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], color="#ffe0b2", alpha=0.6, lw=0)
+    for a, b in grounding.flights:
+        height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], color="#ef9a9a", alpha=0.7, lw=0)
+    height.axvspan(0, 0, color="#ffe0b2", label="a foot planted")
+    height.axvspan(0, 0, color="#ef9a9a", label="flight")
+    height.set_xlim(seconds[0], seconds[-1])
+    height.set_ylabel("height (m)")
+    height.legend(loc="upper right", fontsize=9, ncol=4)
+    height.grid(alpha=0.3)
+
+    timeline = figure.add_subplot(grid[2, :], sharex=height)
+    names = [p.name for p in body.contact_points]
+    timeline.imshow(grounding.contact.T, aspect="auto", interpolation="nearest", cmap="Oranges", vmin=0, vmax=1,
+                    extent=(seconds[0], seconds[-1], len(names) - 0.5, -0.5))
+    timeline.set_yticks(range(len(names)), names, fontsize=8)
+    timeline.set_xlabel("time (s)")
+    timeline.set_title("contact weight per point (dark: planted)", fontsize=10)
+    figure.suptitle(f"footfall: {Path(path).name}" + (f" vs {Path(truth_path).name}" if truth_path else ""))
+    out = Path(png)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(out, dpi=90)
+    plt.close(figure)
+    return out
