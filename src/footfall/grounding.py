@@ -187,6 +187,26 @@ def _floor_velocities(series: np.ndarray, dt: float) -> np.ndarray:
     return out
 
 
+LANDING_WEIGHT = 0.25
+MIN_STANCE_SECONDS = 0.12  # human ground contacts between flights last longer (sprinters': ~0.09 s)
+
+
+def _landing_velocities(series: np.ndarray, dt: float) -> np.ndarray:
+    """Velocity at each frame from that frame and the next ~25 ms (the motion after a landing);
+    the last frames, with no full window, take the last full one."""
+    span = max(2, int(round(0.025 / dt)))
+    t = np.arange(span + 1) * dt
+    centred = t - t.mean()
+    weights = centred / np.dot(centred, centred)
+    out = np.empty(len(series))
+    if len(series) <= span:
+        out[:] = 0.0
+        return out
+    out[: len(series) - span] = np.convolve(series, weights[::-1], "valid")
+    out[len(series) - span:] = out[len(series) - span - 1]
+    return out
+
+
 def _first_landing(com_glued: np.ndarray, k: int, v: float, dt: float, gravity: float):
     """First frame after k where the parabola from (k, v) meets the supported height, and the
     largest lift before it; (None, lift) when it never does."""
@@ -254,13 +274,17 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
 
 def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float, first: int,
                   earliest: int, latest: int, tolerance: float = 0.0015,
-                  floor_velocity: np.ndarray | None = None) -> tuple[int, int, float]:
+                  floor_velocity: np.ndarray | None = None,
+                  landing_velocity: np.ndarray | None = None) -> tuple[int, int, float]:
     """Take-off and landing frames near (k, n) for which the parabola through both contact
-    ends takes off at the velocity the body had on the floor (continuity: no impulse at
-    take-off) and keeps the feet above the floor in between. Returns (k, n, velocity error)."""
+    ends keeps the feet above the floor in between and joins the supported motion without a
+    jump in velocity at either end: legs are compliant, so the centre of mass neither leaves
+    nor meets the floor with an impulse. Returns (k, n, summed velocity mismatch, m/s)."""
     span = max(3, int(round(0.04 / dt)))
     if floor_velocity is None:
         floor_velocity = _floor_velocities(com_glued, dt)
+    if landing_velocity is None:
+        landing_velocity = _landing_velocities(com_glued, dt)
     takeoffs = np.arange(max(earliest, k - span), min(k + 2 * span, n - 2) + 1)
     reach = min(latest, n + max(3 * span, (n - k) // 2))
     lowest = np.maximum(takeoffs + 3, n - span)
@@ -276,7 +300,10 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
         v_floor[index] = _takeoff_velocity(com_glued, int(k2s[index]), dt, first)
     durations = (n2s - k2s) * dt
     v0 = (com_glued[n2s] - com_glued[k2s]) / durations + 0.5 * gravity * durations
-    errors = np.abs(v0 - v_floor)
+    v_landing = v0 - gravity * durations
+    # the landing side counts a quarter: the ~25 ms after a touch-down already decelerate, which
+    # biases that velocity (weights 1, 0.5, 0.25 measured on the shared clips: README "Accuracy")
+    errors = np.abs(v0 - v_floor) + LANDING_WEIGHT * np.abs(v_landing - landing_velocity[n2s])
     best = (k, n, np.inf)
     for index in np.lexsort((n2s, k2s, errors)):  # least error first; ties: earlier take-off, landing
         k2, n2 = int(k2s[index]), int(n2s[index])
@@ -401,11 +428,23 @@ def _footfall(data: GroundingInput) -> GroundingResult:
             stance[max(0, k - margin):n + margin + 1] = False
     refined = []
     floor_velocity = _floor_velocities(com_glued, dt)
-    for index, (k, n) in enumerate(flights):
+    landing_velocity = _landing_velocities(com_glued, dt)
+    index = 0
+    while index < len(flights):
+        k, n = flights[index]
         earliest = refined[-1][1] + 1 if refined else first
-        latest = flights[index + 1][0] - 1 if index + 1 < len(flights) else n_frames - 1
-        k2, n2, _ = refine_flight(com_glued, k, n, dt, g, first, earliest, latest, floor_velocity=floor_velocity)
-        refined.append((k2, n2) if np.isfinite(_) else (k, n))
+        # a touch-down too brief to be a support phase (under MIN_STANCE_SECONDS) may be a false
+        # one, with the feet reaching down mid-flight: the landing may then move past it
+        latest = n_frames - 1
+        if index + 1 < len(flights):
+            brief = (flights[index + 1][0] - n) * dt < MIN_STANCE_SECONDS
+            latest = flights[index + 1][1] - 1 if brief else flights[index + 1][0] - 1
+        k2, n2, mismatch = refine_flight(com_glued, k, n, dt, g, first, earliest, latest,
+                                         floor_velocity=floor_velocity, landing_velocity=landing_velocity)
+        refined.append((k2, n2) if np.isfinite(mismatch) else (k, n))
+        index += 1
+        while index < len(flights) and flights[index][0] <= refined[-1][1]:
+            index += 1  # swallowed by the flight just refined
     flights = refined
     y = glued_y.copy()
     airborne = np.zeros(n_frames, bool)
