@@ -17,6 +17,15 @@ from footfall.pipeline import Options
 METHODS = ["footfall", "paper-pin", "paper-inertia", "oracle"]
 
 
+def replace_region(readme: Path, name: str, body: str) -> None:
+    """Rewrite the README between its <!-- NAME:start ... --> and <!-- NAME:end --> markers."""
+    text = readme.read_text()
+    start = text.index(f"<!-- {name}:start")
+    start = text.index("-->", start) + 3
+    end = text.index(f"<!-- {name}:end -->")
+    readme.write_text(text[:start] + "\n" + body + "\n" + text[end:])
+
+
 def main() -> int:
     folder = Path(sys.argv[1] if len(sys.argv) > 1 else "../shared/data")
     out = Path(sys.argv[2] if len(sys.argv) > 2 else "docs/accuracy.md")
@@ -38,6 +47,11 @@ def main() -> int:
             + tables + "\n")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text)
+    compact = ["| class | " + " | ".join(METHODS) + " |", "|---|" + "---|" * len(METHODS)]
+    for label, block in summary.items():
+        cells = [f"{block[m]['drift_pct']:.1f} / {block[m]['v_rmse_m']:.3f}" for m in METHODS]
+        compact.append(f"| {label} ({block['clips']}) | " + " | ".join(cells) + " |")
+    replace_region(Path("README.md"), "accuracy", "\n".join(compact) + f"\n\n(make eval, {stamp}, commit {commit})")
     Path("out").mkdir(exist_ok=True)
     Path("out/eval.json").write_text(json.dumps({"clips": rows, "summary": summary}, indent=1, default=float))
     print(text)

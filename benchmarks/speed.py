@@ -28,6 +28,9 @@ import make_inputs  # noqa: E402
 
 PYTHON = sys.executable
 FOOTFALL = str(Path(sys.executable).with_name("footfall"))
+IN_PROCESS = ("import sys, time, footfall; t = time.perf_counter(); "
+              "footfall.save(footfall.ground(footfall.load(sys.argv[1])), sys.argv[2]); "
+              "print(time.perf_counter() - t)")
 PEERS = {
     "pybvh": "import pybvh, sys; b = pybvh.read_bvh_file(sys.argv[1]); pybvh.write_bvh_file(b, sys.argv[2])",
     "bvhio": "import bvhio, sys; b = bvhio.readAsBvh(sys.argv[1]); bvhio.writeBvh(sys.argv[2], b)",
@@ -80,6 +83,10 @@ def main() -> int:
                     if slow and run >= 1:  # about a minute a run: once is enough to know the ratio
                         continue
                     results.setdefault((peer, label), []).append(measure(peer_command(peer, path, target)))
+            for label in ("smooth_72000", "smooth_6000"):  # library time alone: load, ground, save
+                done = subprocess.run([PYTHON, "-c", IN_PROCESS, str(files[label]), str(target)],
+                                      capture_output=True, text=True, check=True)
+                results.setdefault(("footfall (in process)", label), []).append((float(done.stdout), 0.0))
             print(f"run {run + 1}/{args.runs} done", file=sys.stderr)
 
     def median(tool: str, label: str, index: int = 0) -> float | None:
@@ -90,8 +97,9 @@ def main() -> int:
     for (tool, label), rows in sorted(results.items(), key=lambda kv: (kv[0][1], kv[0][0])):
         size = files[label].stat().st_size / 1e6
         seconds, rss = median(tool, label), median(tool, label, 1)
+        memory = f"{rss:.0f} | {rss / size:.1f}" if rss else "- | -"
         lines.append(f"| {tool} | {label} ({size:.1f} MB) | {len(rows)} | {seconds:.2f} | {size / seconds:.0f} | "
-                     f"{rss:.0f} | {rss / size:.1f} |")
+                     f"{memory} |")
     checks = []
     ff72, ff6 = median("footfall", "smooth_72000"), median("footfall", "smooth_6000")
     checks.append(f"- footfall, whole process on smooth_72000: {ff72:.2f} s (target <= 1.5 s); "
@@ -101,8 +109,9 @@ def main() -> int:
         if theirs:
             checks.append(f"- {peer} bare load+save / footfall whole run, smooth_72000: {theirs / ff72:.1f}x "
                           f"(target >= {target_ratio}x)")
-    checks.append(f"- linearity: footfall 72,000 / 6,000 frames = {ff72 / ff6:.1f} (ideal 12; whole process, "
-                  "so fixed start-up costs pull it down)")
+    lib72, lib6 = median("footfall (in process)", "smooth_72000"), median("footfall (in process)", "smooth_6000")
+    checks.append(f"- linearity, 72,000 / 6,000 frames: {lib72 / lib6:.1f} for load+ground+save in process "
+                  f"(target 12 +- 20 %); {ff72 / ff6:.1f} for whole processes, where start-up is a fixed cost")
     size72 = files["smooth_72000"].stat().st_size / 1e6
     checks.append(f"- peak memory / file size, smooth_72000: {median('footfall', 'smooth_72000', 1) / size72:.1f} "
                   "(target <= 4)")
@@ -113,6 +122,10 @@ def main() -> int:
             "bare load and save of the same file.\n\n" + "\n".join(lines) + "\n\n" + "\n".join(checks) + "\n")
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(text)
+    from accuracy import replace_region
+
+    replace_region(ROOT / "README.md", "performance", "\n".join(lines) + "\n\n" + "\n".join(checks)
+                   + f"\n\n(make bench, {datetime.date.today().isoformat()}, commit {commit or 'unknown'})")
     print(text)
     return 0
 

@@ -22,8 +22,13 @@ def ground(motion: Motion, **options) -> Result:
     return ground_motion(motion, Options(**options))
 
 
-def save(result: Result, path: str | os.PathLike) -> None:
-    """Write a grounded result (atomically: a temporary file renamed into place)."""
+def save(what: Result | Motion, path: str | os.PathLike) -> None:
+    """Write a grounded ``Result`` (or any loaded ``Motion``, such as ``result.motion``) to
+    ``path``, atomically: a temporary file beside it, renamed into place."""
     from .bvh import write_atomic
 
-    write_atomic(result.parts(), path)
+    if isinstance(what, Result):
+        write_atomic(what.parts(), path)
+    else:
+        text = what.text
+        write_atomic([text.bom, b"".join(text.header_lines), text.frames_block, text.trailer], path)

@@ -8,6 +8,7 @@ flights are highlighted. Frames are 0-based; long clips are decimated to MAX_FRA
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 
@@ -33,7 +34,7 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
     contact_joints = [p.joint for p in body.contact_points]
     planted = (result.grounding.contact[frames] > 0.5) & ~result.grounding.airborne[frames, None]
     return {
-        "title": before.path or "input",
+        "title": Path(before.path).name if before.path else "input",
         "fps": round(1.0 / (result.frame_time * stride), 3),
         "stride": stride,
         "frames": frames.tolist(),
@@ -123,7 +124,7 @@ function project(p, target, w, h, scale) {
   const xr = cy * x - sy * z, zr = sy * x + cy * z;
   const yr = cp * y - sp * zr, depth = sp * y + cp * zr;
   const persp = 4.5 / (4.5 + depth);
-  return [w / 2 + xr * scale * persp, h * 0.62 - yr * scale * persp, depth];
+  return [w / 2 + xr * scale * persp, h * 0.5 - yr * scale * persp, depth];
 }
 
 function drawFigure(ctx, pts, colour, target, w, h, scale, f, marks) {
@@ -168,7 +169,10 @@ function drawView(canvas, which, f) {
   const scale = h / 2.6;
   const main = which === "before" ? D.before : D.after;
   const anchor = main[f][D.carrier];
-  const target = state.follow ? [anchor[0], 0.9, anchor[2]] : [sceneCentre[0], 0.9, sceneCentre[2]];
+  let low = 1e9, high = -1e9;
+  for (const p of main[f]) { low = Math.min(low, p[1]); high = Math.max(high, p[1]); }
+  const middle = (low + high) / 2;  // the figure's own middle: an input without translation hangs at the origin
+  const target = state.follow ? [anchor[0], middle, anchor[2]] : [sceneCentre[0], middle, sceneCentre[2]];
   drawFloor(ctx, target, w, h, scale);
   if (which === "overlay") {
     drawFigure(ctx, D.before[f], "#90a4ae", target, w, h, scale, f, false);

@@ -1,0 +1,35 @@
+"""The Python API as the README shows it: the README's example runs as written."""
+
+from __future__ import annotations
+
+import os
+import re
+
+import numpy as np
+
+import footfall
+
+from conftest import DATA, ROOT
+
+
+def test_readme_example_runs(tmp_path, monkeypatch):
+    readme = (ROOT / "README.md").read_text()
+    example = re.search(r"## Library\n.*?```python\n(.*?)```", readme, re.S).group(1)
+    monkeypatch.chdir(ROOT)
+    example = example.replace('"out/walk.bvh"', repr(str(tmp_path / "walk.bvh")))
+    namespace: dict = {}
+    exec(compile(example, "README.md", "exec"), namespace)
+    written = footfall.load(tmp_path / "walk.bvh")
+    assert written.n_frames == 344 and np.ptp(written.values[:, 2]) > 40  # ~3 m in CMU units
+
+
+def test_ground_returns_arrays_and_save_takes_motion_or_result(tmp_path):
+    motion = footfall.load(DATA / "sample_walk_in_place.bvh")
+    result = footfall.ground(motion, units="cmu")
+    g = result.grounding
+    assert g.translation.shape == (344, 3) and g.contact.shape[0] == 344 and g.airborne.dtype == bool
+    assert isinstance(g.flights, list) and result.body.unit_name == "cmu"
+    footfall.save(result, tmp_path / "a.bvh")
+    footfall.save(result.motion, tmp_path / "b.bvh")
+    assert (tmp_path / "a.bvh").read_bytes() == (tmp_path / "b.bvh").read_bytes() == result.to_bytes()
+    assert oct(os.stat(tmp_path / "a.bvh").st_mode & 0o777) != "0o600"
