@@ -18,7 +18,7 @@ from typing import List, Optional
 import typer
 
 from . import __version__, bvh
-from .body import UNITS_TO_M
+from .body import UNIT_NAMES, UNITS_TO_M
 from .bvh import BvhError
 from .grounding import METHODS
 from .pipeline import Options, ground_motion, strip_bytes
@@ -110,7 +110,7 @@ def _describe(summary: dict, output: str) -> str:
     lines = [
         f"{summary['file']} -> {output}",
         f"  frames      {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s; {summary['fps_how']})",
-        f"  units       {summary['units']}: {summary['units_how']}",
+        f"  units       {UNIT_NAMES.get(summary['units'], summary['units'])}: {summary['units_how']}",
         f"  up axis     +{summary['up'].upper()}: {summary['up_how']}",
         f"  carrier     {summary['carrier']}: {summary['carrier_how']}",
     ]

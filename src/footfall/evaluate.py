@@ -23,7 +23,6 @@ from .kinematics import forward_kinematics
 from .pipeline import Options, body_relative_points, ground_motion, strip_bytes
 
 CLASSES = ("walk", "run", "jump", "dance", "other")
-REFERENCE_METHODS = ("footfall", "paper-pin", "paper-inertia")
 CONTACT_HEIGHT = 0.03  # m above the capture's floor: a point this low ...
 CONTACT_SPEED = 0.5  # m/s ... and this slow is in true contact
 PENETRATION_DEPTH = 0.02  # m below the floor

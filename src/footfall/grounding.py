@@ -26,7 +26,6 @@ class GroundingInput:
     first: int = 0  # frames before it (a reference pose) copy this frame's translation
     ground: float = 0.0  # floor height, metres
     gravity: float = GRAVITY
-    point_feet: np.ndarray | None = None  # (points,) foot index per point, -1 for none
     point_rotations: np.ndarray | None = None  # (frames, points, 3, 3) world rotation of each point's joint
     point_kinds: tuple[str, ...] | None = None  # "ankle", "toe", "toe tip", ...
     radii: np.ndarray | None = None  # (points,) metres: the pad below each joint centre that touches the floor

@@ -171,7 +171,7 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
     rotations = None
     first = 1 if body.tpose_frame.value == 0 else 0
     data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
-                          gravity=GRAVITY, point_feet=np.array([p.foot for p in body.contact_points]),
+                          gravity=GRAVITY,
                           point_rotations=point_rotations, point_kinds=tuple(p.kind for p in body.contact_points),
                           radii=np.array([p.radius * float(body.units.value) + options.sole
                                           for p in body.contact_points]))

@@ -18,14 +18,6 @@ _CHUNK = 1 << 22  # bytes per chunk (4 MiB)
 _MAX_TOKEN = 40  # longer tokens take the slow path
 
 
-def line_breaks(raw: np.ndarray) -> np.ndarray:
-    """Offsets of the line-ending bytes (\\n, or \\r for old Mac files)."""
-    breaks = np.flatnonzero(raw == 10)
-    if breaks.size == 0:
-        breaks = np.flatnonzero(raw == 13)
-    return breaks
-
-
 def chunks(raw: np.ndarray, breaks: np.ndarray):
     """(start, end, first line, line count) windows of about _CHUNK bytes, ending after a line break."""
     n_lines = len(breaks) if (breaks.size and breaks[-1] >= len(raw) - 1) else len(breaks) + 1
