@@ -390,8 +390,7 @@ def _parse(data: bytes, path: str | None) -> Motion:
 def _parse_frames(text: BvhText, n_lines: int, n_channels: int) -> np.ndarray:
     values = np.empty((n_lines, n_channels))
     if _speedups is not None:
-        status, line, column, found = _speedups.parse_frames(text.data, text.frames_start, text.frames_end,
-                                                             text.line_break, n_lines, n_channels, values)
+        status, line, column, found = _parse_in_halves(text, n_lines, n_channels, values)
     else:
         status, line, column, found = textscan.parse_block(text.data, text.frames_start, text.frames_end,
                                                            text.line_break, n_lines, n_channels, values)
@@ -404,6 +403,39 @@ def _parse_frames(text: BvhText, n_lines: int, n_channels: int) -> np.ndarray:
                                                   and np.abs(values).max(initial=0) <= _MAX_ABS_VALUE)):
         _raise_first_bad_value(text.frames_block, text.first_frame_line)
     return values
+
+
+_PARALLEL_BYTES = 8 << 20  # frame blocks larger than this are parsed in two halves on two threads
+
+
+def _split_point(text: BvhText) -> tuple[int, int] | None:
+    """(byte offset, line count) of a line start near the middle of the frame block."""
+    middle = (text.frames_start + text.frames_end) // 2
+    cut = text.data.find(text.line_break, middle, text.frames_end)
+    if cut < 0 or cut + 1 >= text.frames_end:
+        return None
+    return cut + 1, text.data.count(text.line_break, text.frames_start, cut + 1)
+
+
+def _parse_in_halves(text: BvhText, n_lines: int, n_channels: int, values: np.ndarray):
+    """_speedups.parse_frames, on two threads for a large block (the C loop releases the GIL)."""
+    split = _split_point(text) if text.frames_end - text.frames_start > _PARALLEL_BYTES else None
+    if split is None or not 0 < split[1] < n_lines:
+        return _speedups.parse_frames(text.data, text.frames_start, text.frames_end, text.line_break,
+                                      n_lines, n_channels, values)
+    from concurrent.futures import ThreadPoolExecutor
+
+    cut, lines = split
+    jobs = [(text.frames_start, cut, lines, values[:lines]), (cut, text.frames_end, n_lines - lines, values[lines:])]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(lambda job: _speedups.parse_frames(text.data, job[0], job[1], text.line_break,
+                                                                    job[2], n_channels, job[3]), jobs))
+    (status, line, column, found), (status2, line2, column2, found2) = results
+    if status:
+        return status, line, column, found
+    if status2:
+        return status2, lines + line2, column2, lines + found2 if status2 == 3 else found2
+    return 0, n_lines, 0, 0
 
 
 def _raise_first_bad_value(block: bytes, first_line: int) -> None:
@@ -487,7 +519,7 @@ def column_spans(motion: Motion, columns: list[int]) -> tuple[np.ndarray, np.nda
     return spans[..., 0], spans[..., 1]
 
 
-_TEXTS_PER_PIECE = 1 << 16  # new tokens per piece of streamed output (~20 MB of frame lines)
+_TEXTS_PER_PIECE = 1 << 14  # new tokens per piece of streamed output (~20 MB of frame lines)
 
 
 def _apply_cuts(text: BvhText, cuts: list):
@@ -530,8 +562,11 @@ def render(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 
     return b"".join(render_parts(motion, joint, translation, decimals))
 
 
-def render_parts(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 6):
+def render_parts(motion: Motion, joint: int, translation: np.ndarray, decimals: int = 6,
+                 current: np.ndarray | None = None):
     """``render``'s output as an iterator of byte strings, for writing without a full copy.
+    ``current``: the joint's position channel values as read, when ``motion.values`` no
+    longer holds them (see ``Result.release``).
 
     ``translation`` is (frames, 3) in the joint's parent space and file units (x, y, z).
     A joint without position channels gains ``Xposition Yposition Zposition`` in front of
@@ -546,7 +581,7 @@ def render_parts(motion: Motion, joint: int, translation: np.ndarray, decimals: 
     present = [name for name in POSITION_CHANNELS if name in target.channels]
     replace_columns = [target.channel_column(name) for name in present]
     new_values = translation[:, [POSITION_CHANNELS.index(n) for n in present]]
-    unchanged = new_values == motion.values[:, replace_columns]
+    unchanged = new_values == (motion.values[:, replace_columns] if current is None else current)
     tokens = format_values(new_values, decimals)
     for k in np.flatnonzero(unchanged.ravel()).tolist():  # a value footfall does not change keeps its text
         tokens[k] = None

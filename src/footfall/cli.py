@@ -133,6 +133,8 @@ def _ground_one(source: str, target: str, options: Options, force: bool, in_plac
     started = time.perf_counter()
     motion = _read(source)
     result = ground_motion(motion, options)
+    del motion
+    result.release()  # the writer needs only the text and the carrier's columns
     if target == "-":
         for part in result.parts():
             sys.stdout.buffer.write(part)

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import os
+
 import numpy as np
 
 from .bvh import Motion, Skeleton
@@ -63,8 +65,8 @@ def _apply(rotation: list[list] | None, vector: list) -> list:
     return out
 
 
-def _stacked(rotation: list[list] | None, n_frames: int) -> np.ndarray:
-    out = np.empty((n_frames, 3, 3))
+def _stacked(rotation: list[list] | None, n_frames: int, out: np.ndarray | None = None) -> np.ndarray:
+    out = np.empty((n_frames, 3, 3)) if out is None else out
     for i in range(3):
         for j in range(3):
             out[:, i, j] = (1.0 if i == j else 0.0) if rotation is None else rotation[i][j]
@@ -115,6 +117,9 @@ class Pose:
         return out
 
 
+PARALLEL_ABOVE = 20000  # frames: longer clips are split in two halves computed on two threads
+
+
 def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = None,
                        keep_rotations: tuple[int, ...] = (), keep_positions=None, segments=None) -> Pose:
     """World positions with ``carrier``'s local translation set to zero (its rotation kept).
@@ -124,8 +129,40 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
     ``segments``, (parent, child, mass) triples, makes it also return the centre of mass
     (the sum of mass * segment midpoint, in segment order).
     A point below the carrier then sits at ``positions + carrier_parent_rotation @ t``
-    for a carrier translation ``t``.
+    for a carrier translation ``t``. Frames are independent, so a long clip is computed in
+    two halves on two threads (numpy releases the GIL): the same numbers, sooner.
     """
+    n_frames = motion.values.shape[0]
+    if n_frames <= PARALLEL_ABOVE or (os.cpu_count() or 1) < 2:
+        return _forward_kinematics(motion, carrier, joints, keep_rotations, keep_positions, segments)
+    from concurrent.futures import ThreadPoolExecutor
+
+    half = n_frames // 2
+    probe = _forward_kinematics(motion.with_values(motion.values[:1]), carrier, joints, keep_rotations,
+                                keep_positions, segments)  # which arrays there will be
+    kept = {j: np.empty((n_frames, 3)) for j in probe.kept}
+    rotations = {j: np.empty((n_frames, 3, 3)) for j in probe.rotations}
+    com = None if probe.com is None else np.zeros((n_frames, 3))
+    identity = probe.carrier_parent_rotation.strides[0] == 0
+    parent = np.broadcast_to(np.eye(3), (n_frames, 3, 3)) if identity else np.empty((n_frames, 3, 3))
+
+    def run(rows: slice) -> None:
+        _forward_kinematics(motion.with_values(motion.values[rows]), carrier, joints, keep_rotations, keep_positions,
+                            segments, out=({j: a[rows] for j, a in kept.items()},
+                                           {j: a[rows] for j, a in rotations.items()},
+                                           None if com is None else com[rows], None if identity else parent[rows]))
+
+    with ThreadPoolExecutor(max_workers=2) as pool:  # each half writes its rows: no copies to join
+        list(pool.map(run, [slice(0, half), slice(half, n_frames)]))
+    return Pose(kept=kept, carrier_parent_rotation=parent, rotations=rotations, com=com)
+
+
+def _forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = None,
+                        keep_rotations: tuple[int, ...] = (), keep_positions=None, segments=None,
+                        out=None) -> Pose:
+    """forward_kinematics on one thread; ``out`` = (positions, rotations, com, parent rotation)
+    arrays to write the results into instead of new ones."""
+    out_kept, out_rotations, out_com, out_parent = out or ({}, {}, None, None)
     skeleton, values = motion.skeleton, motion.values
     n_frames, n_joints = values.shape[0], len(skeleton.joints)
     wanted = np.zeros(n_joints, bool)
@@ -139,7 +176,7 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
     keep = set(range(n_joints)) if keep_positions is None else set(keep_positions)
     kept_positions: dict[int, np.ndarray] = {}
     segment_of = {child: (parent, mass) for parent, child, mass in (segments or ())}
-    com = np.zeros((n_frames, 3)) if segments else None
+    com = (out_com if out_com is not None else np.zeros((n_frames, 3))) if segments else None
     if segments:
         order = [child for _, child, _ in segments]
         if order != sorted(order):
@@ -170,7 +207,7 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
             position = [p + q for p, q in zip(world_position[parent], moved)]
         world_position[j] = position
         if j in keep:
-            stacked = np.empty((n_frames, 3))
+            stacked = out_kept[j] if j in out_kept else np.empty((n_frames, 3))
             for axis in range(3):
                 stacked[:, axis] = position[axis]
             kept_positions[j] = stacked
@@ -187,10 +224,10 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
             rotation = _product(parent_rotation, local)
         world_rotation[j] = rotation
         if j in keep_rotations:
-            kept[j] = _stacked(rotation, n_frames)
+            kept[j] = _stacked(rotation, n_frames, out_rotations.get(j))
         if parent >= 0 and last_use[parent] == j:
             world_rotation.pop(parent, None)  # free memory: no later joint needs it
             world_position.pop(parent, None)
     parent_rotation = (np.broadcast_to(np.eye(3), (n_frames, 3, 3)) if carrier_parent_rotation is None
-                       else _stacked(carrier_parent_rotation, n_frames))
+                       else _stacked(carrier_parent_rotation, n_frames, out_parent))
     return Pose(kept=kept_positions, carrier_parent_rotation=parent_rotation, rotations=kept, com=com)

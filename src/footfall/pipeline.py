@@ -51,7 +51,18 @@ class Result:
 
     def parts(self):
         """The output BVH as an iterator of byte strings (to stream it to a file or pipe)."""
-        return bvh.render_parts(self.source, self.carrier, self.translation)
+        return bvh.render_parts(self.source, self.carrier, self.translation, current=self._current)
+
+    _current: np.ndarray | None = None
+
+    def release(self) -> None:
+        """Drop the input's value table (the writer needs only the carrier's columns and the
+        text): for writing a large take in less memory. ``summary``, ``parts`` still work."""
+        if self._current is None:
+            spec = self.source.skeleton.joints[self.carrier]
+            columns = [spec.channel_column(n) for n in POSITION_CHANNELS if n in spec.channels]
+            self._current = self.source.values[:, columns].copy()
+            self.source = self.source.with_values(np.empty((self.source.n_frames, 0)))
 
     @property
     def motion(self) -> Motion:
