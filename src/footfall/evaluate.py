@@ -201,9 +201,11 @@ def manifest_for(files: list[Path], classes_csv: str | None = None) -> dict[str,
     return info
 
 
-SUMMARY_METRICS = [("drift_pct", "drift %", 1), ("h_rmse_m", "h RMSE m", 3), ("v_rmse_m", "v RMSE m", 3),
-                   ("flight_v_rmse_m", "flight v RMSE m", 3), ("apex_err_m", "apex err m", 3),
-                   ("skate_mps", "skate m/s", 3), ("penetration_frac", "penetration", 3)]
+SUMMARY_METRICS = [("drift_pct", "drift %", 1), ("h_rmse_m", "h RMSE m", 3), ("final_h_err_m", "final err m", 3),
+                   ("v_rmse_m", "v RMSE m", 3), ("flight_v_rmse_m", "flight v RMSE m", 3),
+                   ("apex_err_m", "apex err m", 3), ("skate_mps", "skate m/s", 3),
+                   ("skate_truth_mps", "skate, truth m/s", 3), ("penetration_frac", "penetration", 3),
+                   ("seconds", "s per clip", 3)]
 
 
 def summarise(rows: list[dict], methods: list[str]) -> dict:
@@ -216,7 +218,7 @@ def summarise(rows: list[dict], methods: list[str]) -> dict:
         out[label] = {"clips": len(members)}
         for method in methods:
             metrics = {}
-            for key, _, _ in SUMMARY_METRICS + [("skate_truth_mps", "", 3), ("seconds", "", 4)]:
+            for key, _, _ in SUMMARY_METRICS:
                 values = [r["methods"][method][key] for r in members if r["methods"][method].get(key) is not None]
                 metrics[key] = float(np.median(values)) if values else None
             out[label][method] = metrics
@@ -235,12 +237,13 @@ def markdown_tables(rows: list[dict], summary: dict, methods: list[str]) -> str:
             m = block[method]
             cells = [_fmt(m[key], d) for key, _, d in SUMMARY_METRICS]
             lines.append(f"| {label} ({block['clips']}) | {method} | " + " | ".join(cells) + " |")
-    lines += ["", "Per clip (drift % / vertical RMSE m; path length m true -> reconstructed by footfall):", "",
-              "| clip | class | path m | " + " | ".join(methods) + " |",
-              "|---|---|---|" + "---|" * len(methods)]
+    lines += ["", "Per clip (drift % / vertical RMSE m; path length m true -> reconstructed by footfall; "
+                  "footfall's runtime):", "",
+              "| clip | class | path m | " + " | ".join(methods) + " | s |",
+              "|---|---|---|" + "---|" * len(methods) + "---|"]
     for r in rows:
         main = r["methods"].get("footfall") or r["methods"][methods[0]]
         cells = [f"{r['methods'][m]['drift_pct']:.1f} / {r['methods'][m]['v_rmse_m']:.3f}" for m in methods]
         lines.append(f"| {r['file'].removesuffix('.bvh')} | {r['class']} | {main['path_m']:.2f} -> "
-                     f"{main['rec_path_m']:.2f} | " + " | ".join(cells) + " |")
+                     f"{main['rec_path_m']:.2f} | " + " | ".join(cells) + f" | {main['seconds']:.3f} |")
     return "\n".join(lines)
