@@ -187,7 +187,6 @@ def _floor_velocities(series: np.ndarray, dt: float) -> np.ndarray:
 
 
 LANDING_WEIGHT = 0.25
-MIN_FLIGHT_SECONDS = 0.04  # shorter "flights" are jitter (the shortest real ones here last 58 ms)
 MIN_STANCE_SECONDS = 0.12  # human ground contacts between flights last longer (sprinters': ~0.09 s)
 
 
@@ -263,7 +262,7 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
         landing, lift = _first_landing(com_glued, k, v, dt, gravity)
         if landing is None:
             break  # airborne to the end of the clip: leave it supported
-        if lift >= min_lift and landing - k >= 2 and (landing - k) * dt >= MIN_FLIGHT_SECONDS:
+        if lift >= min_lift and landing - k >= 2:
             flights.append((k, landing))
             on_floor_since = landing
             k = landing + max(3, int(round(0.04 / dt)))  # the impact; no stance is shorter than ~40 ms
