@@ -314,7 +314,7 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     return best
 
 
-def _refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float) -> np.ndarray:
+def _flight_heights(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float) -> np.ndarray:
     """The COM height over k..n: the parabola under gravity through both contact ends."""
     duration = (n - k) * dt
     v0 = (com_glued[n] - com_glued[k]) / duration + 0.5 * gravity * duration
@@ -448,7 +448,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     y = glued_y.copy()
     airborne = np.zeros(n_frames, bool)
     for k, n in flights:  # the parabola through both contact ends: no pop at landing
-        com_y = _refine_flight(com_glued, k, n, dt, g)
+        com_y = _flight_heights(com_glued, k, n, dt, g)
         y[k:n + 1] = np.maximum(com_y - com[k:n + 1, 1], glued_y[k:n + 1])
         airborne[k + 1:n] = True
     heights_world = heights + y[:, None]

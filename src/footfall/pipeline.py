@@ -41,6 +41,7 @@ class Result:
     fps_how: str
     seconds: float = 0.0
     warnings: list[str] = field(default_factory=list)
+    carrier_values: np.ndarray | None = field(default=None, repr=False)  # kept by release()
 
     @property
     def carrier(self) -> int:
@@ -51,17 +52,15 @@ class Result:
 
     def parts(self):
         """The output BVH as an iterator of byte strings (to stream it to a file or pipe)."""
-        return bvh.render_parts(self.source, self.carrier, self.translation, current=self._current)
-
-    _current: np.ndarray | None = None
+        return bvh.render_parts(self.source, self.carrier, self.translation, current=self.carrier_values)
 
     def release(self) -> None:
         """Drop the input's value table (the writer needs only the carrier's columns and the
         text): for writing a large take in less memory. ``summary``, ``parts`` still work."""
-        if self._current is None:
+        if self.carrier_values is None:
             spec = self.source.skeleton.joints[self.carrier]
             columns = [spec.channel_column(n) for n in POSITION_CHANNELS if n in spec.channels]
-            self._current = self.source.values[:, columns].copy()
+            self.carrier_values = self.source.values[:, columns].copy()
             self.source = self.source.with_values(np.empty((self.source.n_frames, 0)))
 
     @property
