@@ -56,8 +56,9 @@ def test_viewer_plays_offline_and_draws(page_file):
         page.evaluate("document.getElementById('layout').value = 'overlay';"
                       "document.getElementById('layout').dispatchEvent(new Event('change'))")
         overlay = page.screenshot()
+        paused_at = page.evaluate("window.footfallViewer.index")
         page.click("#play")
-        page.wait_for_timeout(400)
+        page.wait_for_function(f"window.footfallViewer.index !== {paused_at}", timeout=10000)
         playing = page.evaluate("window.footfallViewer")
         browser.close()
     assert problems == []
@@ -67,7 +68,7 @@ def test_viewer_plays_offline_and_draws(page_file):
     for image in (a, b, c):
         assert image.std() > 10 and len(np.unique(image.reshape(-1, 3), axis=0)) > 20  # not blank
     assert np.abs(a - b).sum(axis=2).astype(bool).mean() > 0.005  # the drawn frame changed
-    assert playing["playing"] and playing["index"] != int(np.floor((playing["frames"] - 1) * 0.6))
+    assert playing["playing"]
     screenshots = ROOT / "out"
     screenshots.mkdir(exist_ok=True)
     (screenshots / "viewer_frame0.png").write_bytes(first)
