@@ -26,7 +26,7 @@ class GroundingInput:
     first: int = 0  # frames before it (a reference pose) copy this frame's translation
     ground: float = 0.0  # floor height, metres
     gravity: float = GRAVITY
-    point_rotations: np.ndarray | None = None  # (frames, points, 3, 3) world rotation of each point's joint
+    point_rotations: list | None = None  # per point, (frames, 3, 3) world rotation of its joint
     point_kinds: tuple[str, ...] | None = None  # "ankle", "toe", "toe tip", ...
     radii: np.ndarray | None = None  # (points,) metres: the pad below each joint centre that touches the floor
 
@@ -170,7 +170,7 @@ def _takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int, degree:
 def _slope(t: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Least-squares slope of y (n, ...) against t (n,)."""
     centred = t - t.mean()
-    return np.tensordot(centred, y, axes=(0, 0)) / np.dot(centred, centred)
+    return np.dot(centred, y) / np.dot(centred, centred)
 
 
 def _floor_velocities(series: np.ndarray, dt: float) -> np.ndarray:
@@ -371,13 +371,25 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
     return radii
 
 
-def contact_displacements(points: np.ndarray, rotations: np.ndarray | None, radii: np.ndarray) -> np.ndarray:
+def contact_displacements(points: np.ndarray, rotations: list | None, radii: np.ndarray) -> np.ndarray:
     """(frames-1, points, 3) body-relative motion of the material point at the bottom of each
     sphere: a sphere that rolls without slipping moves its centre by r * rotation, which a pinned
-    joint centre misses (the heel-to-toe roll of a foot)."""
+    joint centre misses (the heel-to-toe roll of a foot). ``rotations``: per point, its joint's
+    (frames, 3, 3) world rotation."""
     delta = np.diff(points, axis=0)
     if rotations is None or not np.any(radii):
         return delta
+    # the pad's bottom, -r * up at frame i, carried rigidly to frame i+1: R(i+1) R(i)^T (-r up).
+    # Only the up column of R(i+1) R(i)^T is needed: sum_j R(i+1)[:, j] R(i)[1, j].
+    for k, rotation in enumerate(rotations):
+        after, before = rotation[1:], rotation[:-1]
+        carried = after[:, :, 0] * before[:, 1, 0][:, None]
+        carried += after[:, :, 1] * before[:, 1, 1][:, None]
+        carried += after[:, :, 2] * before[:, 1, 2][:, None]
+        carried *= -radii[k]
+        delta[:, k] += carried
+        delta[:, k, 1] += radii[k]
+    return delta
     # the pad's bottom, -r * up at frame i, carried rigidly to frame i+1: R(i+1) R(i)^T (-r up).
     # Only the up column of R(i+1) R(i)^T is needed: sum_j R(i+1)[:, j] R(i)[1, j].
     after, before = rotations[1:], rotations[:-1]

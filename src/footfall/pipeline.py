@@ -125,18 +125,17 @@ def _signed_permutation(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def body_relative_points(motion: Motion, body: BodyModel, pose,
-                         rotations: dict[int, np.ndarray] | None = None, release: bool = False):
+                         rotations: dict[int, np.ndarray] | None = None):
     """Contact points in the canonical frame (metres, +Y up), carrier translation left out:
     (frames, points, 3) centres and, when ``rotations`` has their joints, (frames, points, 3, 3)
-    world rotations of the joints they ride on (for the rolling contact)."""
+    world rotations of the joints they ride on (for the rolling contact), as a list per point."""
     canonical = body.canonical
     order, signs = _signed_permutation(canonical / float(body.units.value))
     scaled = signs * float(body.units.value)
     centres = np.empty((motion.n_frames, len(body.contact_points), 3))
     frames = None
     if rotations is not None and all(p.joint in rotations for p in body.contact_points):
-        frames = np.empty((motion.n_frames, len(body.contact_points), 3, 3))
-    last_use = {point.joint: k for k, point in enumerate(body.contact_points)}
+        frames = [None] * len(body.contact_points)
     for k, point in enumerate(body.contact_points):
         position = pose.at(point.joint)
         if np.any(point.local_offset):
@@ -145,11 +144,9 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
         if frames is not None:  # = axes @ R @ axes.T for the signed permutation `axes`, exactly
             rotation = rotations[point.joint]
             if np.array_equal(order, np.arange(3)) and np.all(signs == 1):
-                frames[:, k] = rotation
+                frames[k] = rotation
             else:
-                frames[:, k] = rotation[:, order][:, :, order] * (signs[:, None] * signs[None, :])
-            if release and last_use[point.joint] == k:
-                del rotations[point.joint]  # copied: let it go
+                frames[k] = rotation[:, order][:, :, order] * (signs[:, None] * signs[None, :])
     return centres, frames
 
 
@@ -176,7 +173,7 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
         if missing:
             rotations.update(forward_kinematics(motion, carrier.value, joints=missing,
                                                 keep_rotations=tuple(missing)).rotations)
-    points, point_rotations = body_relative_points(motion, body, pose, rotations, release=True)
+    points, point_rotations = body_relative_points(motion, body, pose, rotations)
     com = pose.com @ body.canonical.T
     rotations = None
     first = 1 if body.tpose_frame.value == 0 else 0
