@@ -57,6 +57,12 @@ def test_existing_output_needs_force_and_input_is_never_overwritten(tmp_path):
     assert run("ground", clip, "--in-place").returncode == 0 and clip.read_bytes() != before
 
 
+def test_output_folder_for_one_file(tmp_path):
+    done = run("ground", SAMPLE, "-o", tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert bvh.load(tmp_path / SAMPLE.name).n_frames == 344
+
+
 def test_pipe_through_stdin_and_stdout():
     done = run("ground", "-", "-o", "-", stdin=SAMPLE.read_bytes())
     assert done.returncode == 0, done.stderr

@@ -226,6 +226,8 @@ def ground(
     if single:
         source = inputs[0]
         target = source if in_place and output is None else output
+        if target not in (None, "-") and os.path.isdir(target):  # -o FOLDER: the same name inside it
+            target = os.path.join(target, "stdin.bvh" if source == "-" else os.path.basename(source))
         try:
             summary = _ground_one(source, target, options, force, in_place)
         except Exception as error:  # noqa: BLE001 - one line, never a traceback (unless --debug)
