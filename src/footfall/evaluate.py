@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from . import bvh
-from .body import infer_body, positions_needed
+from .body import choose_carrier, infer_body, positions_needed
 from .bvh import POSITION_CHANNELS
 from .grounding import GRAVITY, GroundingResult
 from .kinematics import forward_kinematics
@@ -64,9 +64,9 @@ def read_manifest(path: Path) -> dict[str, dict]:
 
 
 def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Truth, object]:
-    body = infer_body(motion, joint=options.joint, up=options.up, units=options.units)
-    carrier = int(body.carrier.value)
+    carrier = int(choose_carrier(motion.skeleton, motion.values, options.joint).value)
     pose = forward_kinematics(motion, carrier, keep_positions=positions_needed(motion.skeleton, carrier))
+    body = infer_body(motion, joint=options.joint, up=options.up, units=options.units, pose=pose)
     spec = motion.skeleton.joints[carrier]
     local = np.zeros((motion.n_frames, 3))
     for axis, name in enumerate(POSITION_CHANNELS):

@@ -155,16 +155,14 @@ def _floor_span(dt: float) -> int:
     return max(2, int(round(0.05 / dt)))
 
 
-def _takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int, degree: int = 1) -> float:
+def _takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int) -> float:
     """Velocity at frame k from the frames up to k only (a straight line over ~50 ms): at
     take-off the velocity is continuous, and later frames already belong to the flight."""
     start = max(first, k - _floor_span(dt))
-    if k - start < degree + 1:
+    if k - start < 2:
         return float((series[k] - series[max(first, k - 1)]) / dt) if k > first else 0.0
     t = (np.arange(start, k + 1) - k) * dt
-    if degree == 1:
-        return float(_slope(t, series[start:k + 1]))
-    return float(np.polyfit(t, series[start:k + 1], degree)[-2])  # the slope at frame k
+    return float(_slope(t, series[start:k + 1]))
 
 
 def _slope(t: np.ndarray, y: np.ndarray) -> np.ndarray:
