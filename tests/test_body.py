@@ -63,6 +63,17 @@ def test_reference_pose_detected_only_where_there_is_one():
     assert infer_body(bvh.load(DAZ)).tpose_frame.value is None
 
 
+def test_reference_pose_detected_at_30_fps():
+    """Every 4th frame of a 120 fps clip: the motion steps 4x further per frame, the jump from
+    the whole-degree reference pose to the first frame does not."""
+    motion = bvh.load(WALK)
+    values = np.concatenate([motion.values[:1], motion.values[4::4]])
+    at_30 = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * 4))
+    assert infer_body(at_30).tpose_frame.value == 0
+    motion_only = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values[1:], motion.frame_time * 4))
+    assert infer_body(motion_only).tpose_frame.value is None
+
+
 def test_z_up_and_static_root_give_the_same_ground_path():
     plain = ground_motion(bvh.load(WALK))
     wrapped_motion = bvh.parse_bvh(z_up_under_static_root(WALK))

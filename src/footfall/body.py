@@ -110,7 +110,9 @@ def choose_carrier(skeleton: Skeleton, values: np.ndarray, name: str | None = No
 
 
 def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
-    """Frame 0 is a reference pose (e.g. cgspeed's T-pose) when it jumps far from frame 1."""
+    """Frame 0 is a reference pose (e.g. cgspeed's T-pose) when it jumps far from frame 1:
+    more than 15 typical frame steps, or 3 when frame 0 has whole-degree angles and frame 1 does
+    not (a hand-set pose before captured motion; at 30 fps a typical step is 4x a 120 fps one)."""
     if values.shape[0] < 3:
         return Inferred(None, "too few frames to tell")
     columns = [j.first_channel + k for j in skeleton.joints for k, c in enumerate(j.channels)
@@ -120,8 +122,9 @@ def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
     rotations = values[:600][:, columns]
     step = np.abs((np.diff(rotations, axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
     first, typical = step[0], np.median(step[1:])
-    integers = np.all(np.abs(rotations[0] - np.round(rotations[0])) < 1e-9)
-    if first > max(15.0 * typical, 1.0):
+    whole = np.abs(rotations[:2] - np.round(rotations[:2])) < 1e-9
+    integers = bool(np.all(whole[0]) and not np.all(whole[1]))
+    if first > max((3.0 if integers else 15.0) * typical, 1.0):
         why = "integer angles, " if integers else ""
         return Inferred(0, f"frame 0 is a reference pose ({why}{first:.1f} deg mean jump to frame 1, "
                            f"typical step {typical:.2f} deg): it is left out of the grounding")
