@@ -400,20 +400,43 @@ def contact_displacements(points: np.ndarray, rotations: list | None, radii: np.
     return delta
 
 
-def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float,
+COM_PRIOR_SECONDS = 0.2  # the centre of mass keeps its horizontal velocity over ~0.2 s (a quarter stride)
+
+
+def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com_steps: np.ndarray | None = None,
                    height_scale: float = 0.02, speed_scale: float = 0.15, iterations: int = 3):
     """Per frame transition (i-1 -> i), the horizontal body step that keeps planted points still.
 
     Soft weights: a point counts by how near the floor it is (both frames) and, robustly,
-    by how well it agrees with the consensus step (points sliding against it count less)."""
+    by how well it agrees with the consensus step (points sliding against it count less).
+    With ``com_steps`` (F-1, 2), the body-relative motion of the centre of mass, a second pass
+    starts the robust weights from the running median of the first pass's world COM velocity
+    (over COM_PRIOR_SECONDS) instead of from the frame's own consensus: the body cannot change
+    speed within a few frames, so a foot that touches down while still moving fast (a skimming
+    heel strike) does not take the support from the foot that is planted."""
     delta = delta3[..., [0, 2]]  # (F-1, K, 2) body-relative motion of the contact points
     low = np.maximum(heights_world[1:], heights_world[:-1])
     weight = np.exp(-0.5 * (np.maximum(low, 0.0) / height_scale) ** 2) + 1e-12
     step = -(weight[..., None] * delta).sum(axis=1) / weight.sum(axis=1, keepdims=True)
-    for _ in range(iterations):
-        slide = np.linalg.norm(delta + step[:, None, :], axis=2) / dt  # world speed of each point
-        robust = weight / (1.0 + (slide / speed_scale) ** 2)
-        step = -(robust[..., None] * delta).sum(axis=1) / robust.sum(axis=1, keepdims=True)
+
+    def refine(step):
+        for _ in range(iterations):
+            slide = np.linalg.norm(delta + step[:, None, :], axis=2) / dt  # world speed of each point
+            robust = weight / (1.0 + (slide / speed_scale) ** 2)
+            step = -(robust[..., None] * delta).sum(axis=1) / robust.sum(axis=1, keepdims=True)
+        return step, robust
+
+    step, robust = refine(step)
+    window = int(round(COM_PRIOR_SECONDS / dt)) | 1
+    if com_steps is not None and window >= 3 and len(step) > window:
+        world_com = step + com_steps
+        stride = max(1, window // 6)  # the median every few frames, linear between: it varies slowly
+        windows = np.lib.stride_tricks.sliding_window_view(world_com, window, axis=0)[::stride]
+        middle = np.median(windows, axis=-1)
+        centres = window // 2 + stride * np.arange(len(middle))
+        frames = np.arange(len(world_com))
+        smooth = np.column_stack([np.interp(frames, centres, middle[:, axis]) for axis in range(2)])
+        step, robust = refine(smooth - com_steps)
     return step, robust
 
 
@@ -462,14 +485,19 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         y[k:n + 1] = np.maximum(com_y - com[k:n + 1, 1], glued_y[k:n + 1])
         airborne[k + 1:n] = True
     heights_world = heights + y[:, None]
-    step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, radii), heights_world, dt)
+    step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, radii), heights_world, dt,
+                                   com_steps=np.diff(com[:, [0, 2]], axis=0))
     contact = np.zeros(heights.shape)
     contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
     step[:first] = 0.0
     horizontal = np.zeros((n_frames, 2))
     horizontal[1:] = np.cumsum(step, axis=0)
     com_h = com[:, [0, 2]]
-    window = max(2, int(round(0.03 / dt)))
+    # the flight keeps the world COM velocity of the stance on either side: the median over
+    # COM_PRIOR_SECONDS of it (the pinned motion right at take-off and landing is the least
+    # reliable: the toe slides as it bends; measured against 30-100 ms slopes in README "Accuracy")
+    com_velocity = (step + np.diff(com_h, axis=0)) / dt  # transition i -> i+1, index i
+    prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
     carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
     settled = -1  # frames up to here hold their final values
     segments = []  # (start, end, carry) to apply once the flights are done
@@ -482,10 +510,8 @@ def _footfall(data: GroundingInput) -> GroundingResult:
             owed = np.where((idx > settled)[:, None], carry, 0.0)
             return horizontal[frames] + owed + com_h[frames]
 
-        before = slice(max(first, k - window), k + 1)
-        after = slice(n, min(n_frames, n + window + 1))
-        v_pre = _velocity(world_com(before), dt)
-        v_post = _velocity(world_com(after), dt)
+        v_pre = _median_velocity(com_velocity, np.arange(max(first, k - prior), k), airborne)
+        v_post = _median_velocity(com_velocity, np.arange(n, min(n_frames - 1, n + prior)), airborne)
         velocities = [v for v in (v_pre, v_post) if v is not None]
         v = np.mean(velocities, axis=0) if velocities else np.zeros(2)
         t = np.arange(n - k + 1)[:, None] * dt
@@ -533,7 +559,8 @@ def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
     return out
 
 
-def _velocity(track: np.ndarray, dt: float) -> np.ndarray | None:
-    if len(track) < 2:
-        return None
-    return _slope(np.arange(len(track)) * dt, track)
+def _median_velocity(velocity: np.ndarray, transitions: np.ndarray, airborne: np.ndarray) -> np.ndarray | None:
+    """The median of ``velocity`` (F-1, 2) over those transitions i -> i+1 with both frames supported."""
+    if len(transitions):
+        transitions = transitions[~airborne[transitions] & ~airborne[transitions + 1]]
+    return np.median(velocity[transitions], axis=0) if len(transitions) >= 2 else None
