@@ -388,16 +388,6 @@ def contact_displacements(points: np.ndarray, rotations: list | None, radii: np.
         delta[:, k] += carried
         delta[:, k, 1] += radii[k]
     return delta
-    # the pad's bottom, -r * up at frame i, carried rigidly to frame i+1: R(i+1) R(i)^T (-r up).
-    # Only the up column of R(i+1) R(i)^T is needed: sum_j R(i+1)[:, j] R(i)[1, j].
-    after, before = rotations[1:], rotations[:-1]
-    carried = after[..., :, 0] * before[..., 1, 0][..., None]
-    carried += after[..., :, 1] * before[..., 1, 1][..., None]
-    carried += after[..., :, 2] * before[..., 1, 2][..., None]
-    carried *= -radii[None, :, None]
-    delta += carried
-    delta[..., 1] += radii[None, :]
-    return delta
 
 
 COM_PRIOR_SECONDS = 0.2  # the centre of mass keeps its horizontal velocity over ~0.2 s (a quarter stride)
@@ -498,10 +488,15 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     # reliable: the toe slides as it bends; measured against 30-100 ms slopes in README "Accuracy")
     com_velocity = (step + np.diff(com_h, axis=0)) / dt  # transition i -> i+1, index i
     prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
+    takeoffs = np.array([k for k, _ in flights], dtype=np.intp)
+    landings = np.array([n for _, n in flights], dtype=np.intp)
+    stance_steps = ~airborne[:-1] & ~airborne[1:]
+    v_before = _window_medians(com_velocity, stance_steps, takeoffs - prior, takeoffs, first)
+    v_after = _window_medians(com_velocity, stance_steps, landings, landings + prior, first)
     carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
     settled = -1  # frames up to here hold their final values
     segments = []  # (start, end, carry) to apply once the flights are done
-    for k, n in flights:  # COM moves in a straight line at the take-off/landing velocity
+    for index, (k, n) in enumerate(flights):  # COM moves in a straight line at the stance velocity
         if settled + 1 < k:
             segments.append((settled + 1, k, carry.copy()))
 
@@ -510,9 +505,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
             owed = np.where((idx > settled)[:, None], carry, 0.0)
             return horizontal[frames] + owed + com_h[frames]
 
-        v_pre = _median_velocity(com_velocity, np.arange(max(first, k - prior), k), airborne)
-        v_post = _median_velocity(com_velocity, np.arange(n, min(n_frames - 1, n + prior)), airborne)
-        velocities = [v for v in (v_pre, v_post) if v is not None]
+        velocities = [v for v in (v_before[index], v_after[index]) if not np.isnan(v[0])]
         v = np.mean(velocities, axis=0) if velocities else np.zeros(2)
         t = np.arange(n - k + 1)[:, None] * dt
         flight_com = world_com(slice(k, k + 1))[0] + v * t
@@ -559,8 +552,20 @@ def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
     return out
 
 
-def _median_velocity(velocity: np.ndarray, transitions: np.ndarray, airborne: np.ndarray) -> np.ndarray | None:
-    """The median of ``velocity`` (F-1, 2) over those transitions i -> i+1 with both frames supported."""
-    if len(transitions):
-        transitions = transitions[~airborne[transitions] & ~airborne[transitions + 1]]
-    return np.median(velocity[transitions], axis=0) if len(transitions) >= 2 else None
+def _window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray, stops: np.ndarray,
+                    first: int) -> np.ndarray:
+    """Per window [start, stop) of transitions (clipped to [first, len)), the median of ``velocity``
+    (F-1, 2) over its ``usable`` transitions; NaN where fewer than two are."""
+    out = np.full((len(starts), 2), np.nan)
+    if not len(starts):
+        return out
+    width = int((stops - starts).max())
+    index = starts[:, None] + np.arange(width)[None, :]
+    valid = (index >= first) & (index < stops[:, None]) & (index < len(velocity))
+    index = np.clip(index, 0, len(velocity) - 1)
+    valid &= usable[index]
+    values = np.where(valid[..., None], velocity[index], np.nan)
+    enough = valid.sum(axis=1) >= 2
+    if enough.any():
+        out[enough] = np.nanmedian(values[enough], axis=1)
+    return out
