@@ -409,10 +409,21 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
     weight = np.exp(-0.5 * (np.maximum(low, 0.0) / height_scale) ** 2) + 1e-12
     step = -(weight[..., None] * delta).sum(axis=1) / weight.sum(axis=1, keepdims=True)
 
+    along, across = delta[..., 0], delta[..., 1]
+
     def refine(step):
-        for _ in range(iterations):
-            slide = np.linalg.norm(delta + step[:, None, :], axis=2) / dt  # world speed of each point
-            robust = weight / (1.0 + (slide / speed_scale) ** 2)
+        for _ in range(iterations):  # world speed of each point, squared, in units of speed_scale
+            x = along + step[:, 0:1]
+            z = across + step[:, 1:2]
+            x *= x
+            z *= z
+            x += z
+            slide = np.sqrt(x, out=x)
+            slide /= dt
+            slide /= speed_scale
+            slide *= slide
+            slide += 1.0
+            robust = weight / slide
             step = -(robust[..., None] * delta).sum(axis=1) / robust.sum(axis=1, keepdims=True)
         return step, robust
 
