@@ -288,13 +288,12 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     if takeoffs.size == 0 or reach < lowest.min():
         return (k, n, np.inf)
     grid = np.arange(lowest.min(), reach + 1)
-    valid = grid[None, :] >= lowest[:, None]
-    k2s = np.broadcast_to(takeoffs[:, None], valid.shape)[valid]
-    n2s = np.broadcast_to(grid[None, :], valid.shape)[valid]
-    full_window = k2s - _floor_span(dt) >= first
-    v_floor = np.where(full_window, floor_velocity[k2s], 0.0)
-    for index in np.flatnonzero(~full_window):
-        v_floor[index] = _takeoff_velocity(com_glued, int(k2s[index]), dt, first)
+    rows, columns = np.nonzero(grid[None, :] >= lowest[:, None])
+    k2s, n2s = takeoffs[rows], grid[columns]  # every (take-off, landing) pair, take-off-major
+    v_floor = floor_velocity[k2s]
+    if takeoffs[0] - _floor_span(dt) < first:  # no full window on the floor before the clip's start
+        for index in np.flatnonzero(k2s - _floor_span(dt) < first):
+            v_floor[index] = _takeoff_velocity(com_glued, int(k2s[index]), dt, first)
     durations = (n2s - k2s) * dt
     v0 = (com_glued[n2s] - com_glued[k2s]) / durations + 0.5 * gravity * durations
     v_landing = v0 - gravity * durations
@@ -309,6 +308,29 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
         if np.min(path - com_glued[k2:n2 + 1]) >= -tolerance:
             best = (k2, n2, float(errors[index]))
             break
+    return best
+
+
+def _refine_across(refine, flights: list, index: int, earliest: int, latest: int,
+                   n_frames: int) -> tuple[int, int, float]:
+    """refine_flight (as ``refine(k, n, earliest, latest)``) for flight ``index`` when the
+    touch-down after it is brief: the landing is searched near that touch-down and near the next
+    take-off, and the explanation with the least total velocity mismatch wins, counting the next
+    flight's own mismatch while it remains."""
+    k, n = flights[index]
+    k_next, n_next = flights[index + 1]
+    beyond = flights[index + 2][0] - 1 if index + 2 < len(flights) else n_frames - 1
+    best, best_total = (k, n, np.inf), np.inf
+    for centre in (n, k_next):
+        k2, n2, mismatch = refine(k, centre, earliest, latest)
+        if not mismatch < best_total - 1e-12:
+            continue  # (infinite, or cannot win whatever the next flight costs)
+        total = mismatch
+        if n2 < k_next:  # the next flight remains
+            after = refine(k_next, n_next, n2 + 1, beyond)[2]
+            total += after if np.isfinite(after) else 0.0
+        if total < best_total - 1e-12:
+            best, best_total = (k2, n2, mismatch), total
     return best
 
 
@@ -462,6 +484,15 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     refined = []
     floor_velocity = _floor_velocities(com_glued, dt)
     landing_velocity = _landing_velocities(com_glued, dt)
+    solved = {}
+
+    def refine(k: int, n: int, earliest: int, latest: int) -> tuple[int, int, float]:
+        key = (k, n, earliest, latest)  # a brief touch-down asks for the next flight twice
+        if key not in solved:
+            solved[key] = refine_flight(com_glued, k, n, dt, g, first, earliest, latest,
+                                        floor_velocity=floor_velocity, landing_velocity=landing_velocity)
+        return solved[key]
+
     index = 0
     while index < len(flights):
         k, n = flights[index]
@@ -469,11 +500,14 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         # a touch-down too brief to be a support phase (under MIN_STANCE_SECONDS) may be a false
         # one, with the feet reaching down mid-flight: the landing may then move past it
         latest = n_frames - 1
+        brief = False
         if index + 1 < len(flights):
             brief = (flights[index + 1][0] - n) * dt < MIN_STANCE_SECONDS
             latest = flights[index + 1][1] - 1 if brief else flights[index + 1][0] - 1
-        k2, n2, mismatch = refine_flight(com_glued, k, n, dt, g, first, earliest, latest,
-                                         floor_velocity=floor_velocity, landing_velocity=landing_velocity)
+        if brief:  # land near this touch-down, or near the next take-off (the touch-down was false)
+            k2, n2, mismatch = _refine_across(refine, flights, index, earliest, latest, n_frames)
+        else:
+            k2, n2, mismatch = refine(k, n, earliest, latest)
         refined.append((k2, n2) if np.isfinite(mismatch) else (k, n))
         index += 1
         while index < len(flights) and flights[index][0] <= refined[-1][1]:
