@@ -6,4 +6,4 @@ pure-numpy path (identical results, slower on large files)."""
 from setuptools import Extension, setup
 
 setup(ext_modules=[Extension("footfall._speedups", ["src/footfall/_speedups.c"], optional=True,
-                             extra_compile_args=["-O2"])])
+                             extra_compile_args=["-O2", "-ffp-contract=off"])])

@@ -1,4 +1,4 @@
-/* footfall._speedups: the two byte-level loops of the BVH frame block, in C.
+/* footfall._speedups: the byte-level loops of the BVH frame block, and the flight search, in C.
  *
  * parse_frames(buffer, start, end, newline, n_lines, n_channels, out)
  *   Parses n_lines lines of n_channels numbers from buffer[start:end] into `out`
@@ -227,7 +227,90 @@ done:
     return result;
 }
 
+/* refine_search(com, takeoffs_from, takeoffs_to, lowest, reach, v_floor, landing_velocity, dt,
+ *               gravity, tolerance, landing_weight) -> (k2, n2, error) or (-1, -1, inf)
+ *   grounding.refine_flight's search: every pair (k2, n2), k2 in [takeoffs_from, takeoffs_to],
+ *   n2 in [lowest[k2 - takeoffs_from], reach], ordered by (error, k2, n2); the first whose
+ *   parabola through com[k2] and com[n2] stays above com (within tolerance) wins. Same
+ *   operations in the same order as the numpy code (built with -ffp-contract=off), so the
+ *   same doubles. v_floor is per take-off; com and landing_velocity are per frame. */
+typedef struct { double error; Py_ssize_t k2, n2; double v0; } candidate;
+
+static int by_error(const void *a, const void *b) {
+    const candidate *x = (const candidate *)a, *y = (const candidate *)b;
+    int xn = isnan(x->error), yn = isnan(y->error);
+    if (xn != yn) return xn - yn;  /* NaN last, as numpy's sort */
+    if (!xn && x->error != y->error) return x->error < y->error ? -1 : 1;
+    if (x->k2 != y->k2) return x->k2 < y->k2 ? -1 : 1;
+    return (x->n2 > y->n2) - (x->n2 < y->n2);
+}
+
+static PyObject *refine_search(PyObject *self, PyObject *args) {
+    Py_buffer com_buf, lowest_buf, floor_buf, landing_buf;
+    Py_ssize_t k_from, k_to, reach;
+    double dt, gravity, tolerance, weight;
+    if (!PyArg_ParseTuple(args, "y*nny*ny*y*dddd", &com_buf, &k_from, &k_to, &lowest_buf, &reach, &floor_buf,
+                          &landing_buf, &dt, &gravity, &tolerance, &weight)) return NULL;
+    const double *com = (const double *)com_buf.buf, *v_floor = (const double *)floor_buf.buf;
+    const double *landing = (const double *)landing_buf.buf;
+    const int64_t *lowest = (const int64_t *)lowest_buf.buf;
+    Py_ssize_t n_frames = com_buf.len / 8, n_takeoffs = k_to - k_from + 1;
+    PyObject *result = NULL;
+    candidate *pairs = NULL;
+    if (n_takeoffs < 1 || lowest_buf.len / 8 < n_takeoffs || floor_buf.len / 8 < n_takeoffs || k_from < 0 ||
+        reach >= n_frames || landing_buf.len / 8 < n_frames) {
+        PyErr_SetString(PyExc_ValueError, "refine_search: bad bounds");
+        goto done;
+    }
+    Py_ssize_t count = 0;
+    for (Py_ssize_t i = 0; i < n_takeoffs; i++)
+        if (lowest[i] <= reach) count += reach - lowest[i] + 1;
+    pairs = (candidate *)malloc((size_t)(count > 0 ? count : 1) * sizeof(candidate));
+    if (!pairs) { PyErr_NoMemory(); goto done; }
+    Py_ssize_t best_k = -1, best_n = -1;
+    double best_error = INFINITY;
+    Py_BEGIN_ALLOW_THREADS
+    Py_ssize_t c = 0;
+    const double half_g = 0.5 * gravity;
+    for (Py_ssize_t i = 0; i < n_takeoffs; i++) {
+        Py_ssize_t k2 = k_from + i;
+        for (Py_ssize_t n2 = lowest[i]; n2 <= reach; n2++) {
+            double duration = (double)(n2 - k2) * dt;
+            double v0 = (com[n2] - com[k2]) / duration + half_g * duration;
+            double v_landing = v0 - gravity * duration;
+            pairs[c].error = fabs(v0 - v_floor[i]) + weight * fabs(v_landing - landing[n2]);
+            pairs[c].k2 = k2;
+            pairs[c].n2 = n2;
+            pairs[c].v0 = v0;
+            c++;
+        }
+    }
+    qsort(pairs, (size_t)c, sizeof(candidate), by_error);
+    for (Py_ssize_t j = 0; j < c; j++) {
+        Py_ssize_t k2 = pairs[j].k2, n2 = pairs[j].n2;
+        int ok = 1;
+        for (Py_ssize_t step = 0; step <= n2 - k2; step++) {
+            double t = (double)step * dt;
+            double path = com[k2] + pairs[j].v0 * t - half_g * t * t;
+            if (!(path - com[k2 + step] >= -tolerance)) { ok = 0; break; }
+        }
+        if (ok) { best_k = k2; best_n = n2; best_error = pairs[j].error; break; }
+    }
+    Py_END_ALLOW_THREADS
+    result = Py_BuildValue("nnd", best_k, best_n, best_error);
+done:
+    free(pairs);
+    PyBuffer_Release(&com_buf);
+    PyBuffer_Release(&lowest_buf);
+    PyBuffer_Release(&floor_buf);
+    PyBuffer_Release(&landing_buf);
+    return result;
+}
+
 static PyMethodDef methods[] = {
+    {"refine_search", refine_search, METH_VARARGS,
+     "refine_search(com, takeoffs_from, takeoffs_to, lowest, reach, v_floor, landing_velocity, dt, gravity, "
+     "tolerance, landing_weight) -> (k2, n2, error)"},
     {"splice", splice, METH_VARARGS, "splice(buffer, keep_from, keep_to, texts, text_ends) -> bytes"},
     {"parse_frames", parse_frames_impl, METH_VARARGS,
      "parse_frames(buffer, start, end, newline, n_lines, n_channels, out) -> (status, line, column, found)"},

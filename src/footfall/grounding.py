@@ -12,7 +12,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import os
+
 import numpy as np
+
+try:  # the flight search in C; without it the numpy code below gives the same results
+    from . import _speedups
+    if not hasattr(_speedups, "refine_search") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
+        _speedups = None
+except ImportError:  # pragma: no cover - exercised by FOOTFALL_NO_SPEEDUPS
+    _speedups = None
 
 GRAVITY = 9.81  # m/s^2
 METHODS = ("footfall", "paper-pin", "paper-inertia")
@@ -287,13 +296,21 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     lowest = np.maximum(takeoffs + 3, n - span)
     if takeoffs.size == 0 or reach < lowest.min():
         return (k, n, np.inf)
+    v_takeoff = floor_velocity[takeoffs]
+    if takeoffs[0] - _floor_span(dt) < first:  # no full window on the floor before the clip's start
+        for index in np.flatnonzero(takeoffs - _floor_span(dt) < first):
+            v_takeoff[index] = _takeoff_velocity(com_glued, int(takeoffs[index]), dt, first)
+    if _speedups is not None and com_glued.dtype == np.float64 and landing_velocity.dtype == np.float64:
+        k2, n2, error = _speedups.refine_search(np.ascontiguousarray(com_glued), int(takeoffs[0]),
+                                                int(takeoffs[-1]), lowest.astype(np.int64), int(reach),
+                                                np.ascontiguousarray(v_takeoff),
+                                                np.ascontiguousarray(landing_velocity), float(dt),
+                                                float(gravity), float(tolerance), float(LANDING_WEIGHT))
+        return (k2, n2, error) if k2 >= 0 else (k, n, np.inf)
     grid = np.arange(lowest.min(), reach + 1)
     rows, columns = np.nonzero(grid[None, :] >= lowest[:, None])
     k2s, n2s = takeoffs[rows], grid[columns]  # every (take-off, landing) pair, take-off-major
-    v_floor = floor_velocity[k2s]
-    if takeoffs[0] - _floor_span(dt) < first:  # no full window on the floor before the clip's start
-        for index in np.flatnonzero(k2s - _floor_span(dt) < first):
-            v_floor[index] = _takeoff_velocity(com_glued, int(k2s[index]), dt, first)
+    v_floor = v_takeoff[rows]
     durations = (n2s - k2s) * dt
     v0 = (com_glued[n2s] - com_glued[k2s]) / durations + 0.5 * gravity * durations
     v_landing = v0 - gravity * durations

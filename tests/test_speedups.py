@@ -1,0 +1,75 @@
+"""The optional C extension and its numpy twins give the same results, to the last bit:
+the frame parser and token scanner on real clips, the flight search on real and random
+supported-COM curves. Skipped when the extension was not built (no compiler)."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from footfall import bvh, grounding, textscan
+from footfall.pipeline import ground_motion
+
+from conftest import BUNDLED, SHARED_CLIPS, stripped
+
+speedups = pytest.importorskip("footfall._speedups")
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
+def test_parser_and_scanner_match_their_numpy_twins(path):
+    text = bvh.load(path).text
+    motion = bvh.load(path)
+    n_lines, n_channels = motion.n_frames, motion.skeleton.n_channels
+    from_c, from_numpy = np.empty((n_lines, n_channels)), np.empty((n_lines, n_channels))
+    args = (text.data, text.frames_start, text.frames_end, text.line_break, n_lines, n_channels)
+    assert speedups.parse_frames(*args, from_c)[0] == 0
+    assert textscan.parse_block(*args, from_numpy)[0] == 0
+    assert from_c.tobytes() == from_numpy.tobytes()
+    wanted = np.array([0, 1, 2, n_channels - 1], dtype=np.int64)
+    spans_c, spans_numpy = (np.empty((n_lines, 4, 2), dtype=np.int64) for _ in range(2))
+    speedups.column_spans(*args[:5], wanted, spans_c)
+    textscan.column_spans(*args[:5], wanted, spans_numpy)
+    assert np.array_equal(spans_c, spans_numpy)
+
+
+def _both_ways(monkeypatch, *args, **kwargs):
+    monkeypatch.setattr(grounding, "_speedups", speedups)
+    with_c = grounding.refine_flight(*args, **kwargs)
+    monkeypatch.setattr(grounding, "_speedups", None)
+    without = grounding.refine_flight(*args, **kwargs)
+    return with_c, without
+
+
+def test_the_c_search_is_used_unless_disabled():
+    disabled = bool(os.environ.get("FOOTFALL_NO_SPEEDUPS"))
+    assert (grounding._speedups is None) == disabled
+
+
+def test_flight_search_matches_numpy_on_random_curves(monkeypatch):
+    """Jittered hops (a parabola every ~0.4 s) at 120 and 30 fps, searched around every frame:
+    the same (take-off, landing, mismatch), including 'none found'."""
+    rng = np.random.default_rng(7)
+    for dt in (1 / 120, 1 / 30):
+        t = np.arange(int(6 / dt)) * dt
+        phase = (t % 0.4) / 0.4
+        curve = 0.95 + np.where(phase < 0.6, 1.5 * (phase * 0.4) - 0.5 * 9.81 * (phase * 0.4) ** 2, 0.0)
+        curve += rng.normal(0, 0.003, len(t))
+        found = 0
+        for k in range(3, len(t) - 20, 7):
+            n = k + int(rng.integers(4, 40))
+            earliest, latest = max(0, k - int(rng.integers(0, 8))), min(len(t) - 1, n + int(rng.integers(0, 60)))
+            with_c, without = _both_ways(monkeypatch, curve, k, n, dt, 9.81, 1, earliest, latest)
+            assert with_c == without, (dt, k, n, earliest, latest)
+            found += np.isfinite(with_c[2])
+        assert found > 20  # the comparison covers real solutions, not only 'none found'
+
+
+@pytest.mark.parametrize("path", BUNDLED + SHARED_CLIPS[:4], ids=lambda p: p.name)
+def test_grounding_identical_without_the_c_search(monkeypatch, path):
+    clip = stripped(path)
+    monkeypatch.setattr(grounding, "_speedups", speedups)
+    with_c = ground_motion(clip).to_bytes()
+    monkeypatch.setattr(grounding, "_speedups", None)
+    assert ground_motion(clip).to_bytes() == with_c
