@@ -53,6 +53,18 @@ def test_units_of_a_rescaled_capture(factor, unit):
     assert infer_body(scaled(bvh.load(WALK), factor)).unit_name == unit
 
 
+@pytest.mark.parametrize("factor", [0.0254 / 0.45, 25.4 / 0.45])
+def test_grounding_is_the_same_in_any_units(factor):
+    """The bundled run (flights included) rescaled to metres and to millimetres: the same
+    trajectory in metres, the same flights."""
+    run = next(p for p in BUNDLED if "09_06_run" in p.name)
+    motion = bvh.load(run)
+    plain = ground_motion(motion).grounding
+    other = ground_motion(scaled(motion, factor)).grounding
+    assert other.flights == plain.flights and len(plain.flights) >= 2
+    assert np.abs(other.translation - plain.translation).max() < 1e-6
+
+
 def test_units_override():
     body = infer_body(bvh.load(WALK), units="cm")
     assert body.units.value == 0.01 and "given" in body.units.how
