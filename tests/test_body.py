@@ -10,7 +10,7 @@ import pytest
 
 from footfall import bvh
 from footfall.body import infer_body
-from footfall.pipeline import ground_motion
+from footfall.pipeline import ground_motion, strip_bytes
 
 from conftest import BUNDLED
 
@@ -63,6 +63,38 @@ def test_grounding_is_the_same_in_any_units(factor):
     other = ground_motion(scaled(motion, factor)).grounding
     assert other.flights == plain.flights and len(plain.flights) >= 2
     assert np.abs(other.translation - plain.translation).max() < 1e-6
+
+
+def _renamed(path, rename) -> bvh.Motion:
+    """The stripped clip with every ROOT/JOINT renamed by ``rename(index, name)``."""
+    import re
+    raw = strip_bytes(bvh.load(path))
+    count = iter(range(10_000))
+    return bvh.parse_bvh(re.sub(rb"((?:ROOT|JOINT) )(\S+)", lambda m: m.group(1) + rename(next(count), m.group(2)), raw))
+
+
+def test_a_name_prefix_changes_nothing():
+    """Mixamo-style 'mixamorig:' names: the same feet, masses and trajectory, to the bit."""
+    for path in (WALK, DAZ):
+        plain = ground_motion(_renamed(path, lambda i, name: name))
+        prefixed = ground_motion(_renamed(path, lambda i, name: b"mixamorig:" + name))
+        assert np.array_equal(prefixed.grounding.translation, plain.grounding.translation)
+        assert [p.joint for p in prefixed.body.contact_points] == [p.joint for p in plain.body.contact_points]
+
+
+def test_feet_found_by_geometry_when_no_joint_is_named():
+    """Joints named j0, j1, ...: the feet are still the ankle and toe chains (not the head or
+    the knee), a warning says so, and the walk keeps its path."""
+    for path in (WALK, DAZ):
+        plain = ground_motion(_renamed(path, lambda i, name: name))
+        generic = ground_motion(_renamed(path, lambda i, name: b"j%d" % i))
+        assert sorted(p.joint for p in generic.body.contact_points) == sorted(p.joint for p in plain.body.contact_points)
+        assert any("farthest down" in w for w in generic.warnings)
+        assert any("centre of mass weighs every segment alike" in w for w in generic.warnings)
+    walk_plain = ground_motion(_renamed(WALK, lambda i, name: name)).grounding.translation
+    walk_generic = ground_motion(_renamed(WALK, lambda i, name: b"j%d" % i)).grounding.translation
+    path_m = lambda t: np.linalg.norm(np.diff(t[1:, [0, 2]], axis=0), axis=1).sum()
+    assert abs(path_m(walk_generic) - path_m(walk_plain)) / path_m(walk_plain) < 0.02
 
 
 def test_units_override():

@@ -38,6 +38,10 @@ _SEGMENT_CLASSES = [
 _TRUNK_FRACTION = 0.4346
 
 
+def _names_a_segment(name: str) -> bool:
+    return any(pattern.search(name) for _, pattern, _ in _SEGMENT_CLASSES)
+
+
 @dataclass(frozen=True)
 class ContactPoint:
     name: str
@@ -152,8 +156,10 @@ def feet_by_name(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, ...], ...
     return tuple(feet)
 
 
-def find_feet(skeleton: Skeleton, carrier: int, pose) -> tuple[tuple[int, ...], ...]:
-    """Per foot, the joints from the ankle down to the end site (by name, else by geometry)."""
+def find_feet(skeleton: Skeleton, carrier: int, pose, rest: np.ndarray | None = None) -> tuple[tuple[int, ...], ...]:
+    """Per foot, the joints from the ankle down to the end site (by name, else by geometry:
+    the two end sites lying farthest down, each with the ancestors (up to two) that stay within
+    a foot's length of it in the rest pose ``rest``, a third of the carrier-to-end distance)."""
     feet = feet_by_name(skeleton, carrier)
     if feet:
         return feet
@@ -164,13 +170,20 @@ def find_feet(skeleton: Skeleton, carrier: int, pose) -> tuple[tuple[int, ...], 
     median = np.nanmedian(pose.at_many(ends), axis=0)
     spread = np.abs(median).max(axis=0)
     up = int(np.argmax(spread))
-    order = np.argsort(median[:, up] * -np.sign(np.sum(median[:, up]) or 1.0))[::-1]
+    # down is the side where two end sites lie far from the carrier (the feet), not one (the head)
+    reach = {sign: np.sort(sign * median[:, up])[::-1] for sign in (1.0, -1.0)}
+    down = max(reach, key=lambda sign: reach[sign][min(1, len(ends) - 1)])
+    order = np.argsort(down * median[:, up])[::-1]
     chosen = [ends[k] for k in order[:2]]
     out = []
     for end in chosen:
         chain = skeleton.ancestors(end)
         chain = chain[: chain.index(carrier)]
-        out.append(tuple(reversed(chain[: min(3, len(chain))])))
+        foot = chain[: min(3, len(chain))]
+        if rest is not None:
+            limit = np.linalg.norm(rest[end] - rest[carrier]) / 3.0
+            foot = [j for j in foot if np.linalg.norm(rest[j] - rest[end]) <= limit] or [end]
+        out.append(tuple(reversed(foot)))
     return tuple(out)
 
 
@@ -259,6 +272,17 @@ def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.nd
 # ----------------------------------------------------------------------------- mass
 
 
+_SIDE_LETTER = r"(?:^|[\s_:.|-]){}(?=[A-Z0-9_\s.:|-]|$)"  # LHipJoint, L_Hip, Bip01 L Thigh, lFoot, mixamorig:L...
+
+
+def _side(name: str) -> str:
+    """'l', 'r' or '' for a joint name: Left/Right anywhere, or a lone L/R before a capital or separator."""
+    for side, word in (("l", "left"), ("r", "right")):
+        if word in name.lower() or re.search(_SIDE_LETTER.format("[" + side + side.upper() + "]"), name):
+            return side
+    return ""
+
+
 def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, float], ...]:
     """(joint, child, mass fraction) per segment, from de Leva (1996) by joint name.
 
@@ -273,7 +297,7 @@ def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, fl
             continue
         name = skeleton.joints[parent].name
         label = next((label for label, pattern, _ in _SEGMENT_CLASSES if pattern.search(name)), "trunk")
-        side = "l" if re.search(r"^l|left", name, re.I) else ("r" if re.search(r"^r|right", name, re.I) else "")
+        side = "" if label in ("trunk", "head") else _side(name)  # the trunk and head are one piece
         segments.append((parent, child, label, side))
     fractions = {label: f for label, _, f in _SEGMENT_CLASSES}
     fractions["trunk"] = _TRUNK_FRACTION
@@ -320,10 +344,18 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     if pose is None:
         pose = forward_kinematics(motion, carrier.value, keep_positions=positions_needed(skeleton, carrier.value))
     rest = _rest_positions(motion, carrier.value)
-    feet = find_feet(skeleton, carrier.value, pose)
+    feet = find_feet(skeleton, carrier.value, pose, rest)
     if not feet:
         warnings.append("no feet found (no End Site below the carrier named foot/toe/ankle): "
                         "every End Site is a contact candidate")
+    elif not feet_by_name(skeleton, carrier.value):
+        names = ", ".join(" > ".join(skeleton.joints[j].name for j in chain) for chain in feet)
+        warnings.append(f"no joint is named foot/toe/ankle: the feet are the two End Sites lying "
+                        f"farthest down ({names}); check them, or rename the joints")
+    masses = segment_masses(skeleton, carrier.value)
+    if masses and not any(_names_a_segment(skeleton.joints[p].name) for p, _, _ in masses):
+        warnings.append("no joint name matches a body segment (thigh, leg, foot, arm, hand, head...): "
+                        "the centre of mass weighs every segment alike, so flights are less exact")
     first = 1 if reference.value == 0 else 0
     if up:
         if up not in UP_AXES:
@@ -351,5 +383,5 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         raise BvhError(f"nothing below '{skeleton.joints[carrier.value].name}' can touch the floor: "
                        "the skeleton has no End Site or joint under the joint that carries the translation")
     return BodyModel(carrier=carrier, tpose_frame=reference, up=up_axis, units=scale, unit_name=unit_name,
-                     feet=feet, contact_points=points, segment_masses=segment_masses(skeleton, carrier.value),
+                     feet=feet, contact_points=points, segment_masses=masses,
                      warnings=tuple(warnings))

@@ -173,6 +173,9 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
         if missing:
             rotations.update(forward_kinematics(motion, carrier.value, joints=missing,
                                                 keep_rotations=tuple(missing)).rotations)
+    unkept = sorted({p.joint for p in body.contact_points} - set(pose.kept))
+    if unkept:  # feet found by geometry, not by name: their joints were not kept by the first pass
+        pose.kept.update(forward_kinematics(motion, carrier.value, joints=unkept, keep_positions=unkept).kept)
     points, point_rotations = body_relative_points(motion, body, pose, rotations)
     com = pose.com @ body.canonical.T
     rotations = None
