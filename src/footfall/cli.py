@@ -131,10 +131,9 @@ def _describe(summary: dict, output: str) -> str:
 def _ground_one(source: str, target: str, options: Options, force: bool, in_place: bool) -> dict:
     """Ground one file; returns its summary (raises BvhError/OSError/ValueError on failure)."""
     started = time.perf_counter()
-    motion = _read(source)
-    result = ground_motion(motion, options)
-    del motion
-    result.release()  # the writer needs only the text and the carrier's columns
+    # the value table goes once the kinematics are done: the writer needs only the text and
+    # the carrier's columns (no reference to the motion is kept here, so it is freed then)
+    result = ground_motion(_read(source), options, release=True)
     if target == "-":
         for part in result.parts():
             sys.stdout.buffer.write(part)

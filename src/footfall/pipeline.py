@@ -150,7 +150,9 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
     return centres, frames
 
 
-def ground_motion(motion: Motion, options: Options = Options()) -> Result:
+def ground_motion(motion: Motion, options: Options = Options(), *, release: bool = False) -> Result:
+    """Ground one motion. ``release``: drop the value table once the kinematics are done, as
+    ``Result.release`` (for a caller that holds no other reference: less peak memory)."""
     started = time.perf_counter()
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
     named_feet = feet_by_name(motion.skeleton, carrier.value)  # their rotations come with the one FK pass
@@ -179,6 +181,13 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
     points, point_rotations = body_relative_points(motion, body, pose, rotations)
     com = pose.com @ body.canonical.T
     rotations = None
+    pose.kept.clear()  # every position needed is in `points` now
+    carrier_values = None
+    if release:
+        spec = motion.skeleton.joints[carrier.value]
+        carrier_values = motion.values[:, [spec.channel_column(n) for n in POSITION_CHANNELS
+                                           if n in spec.channels]].copy()
+        motion = motion.with_values(np.empty((motion.n_frames, 0)))
     first = 1 if body.tpose_frame.value == 0 else 0
     data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
                           gravity=GRAVITY,
@@ -190,7 +199,7 @@ def ground_motion(motion: Motion, options: Options = Options()) -> Result:
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
     warnings = list(body.warnings) + list(grounding.warnings)
     result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
-                    fps_how=fps_how, warnings=warnings)
+                    fps_how=fps_how, warnings=warnings, carrier_values=carrier_values)
     result.seconds = time.perf_counter() - started
     return result
 
