@@ -11,7 +11,6 @@ import os
 import sys
 import time
 import tomllib
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import List, Optional
 
@@ -262,6 +261,8 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
         bar = progress.add_task("ground", total=len(tasks), failed=0)
         results = []
         if jobs > 1 and len(tasks) > 1:
+            from concurrent.futures import ProcessPoolExecutor, as_completed  # only for --jobs
+
             with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
                 futures = [pool.submit(_batch_job, task) for task in tasks]
                 for future in as_completed(futures):
