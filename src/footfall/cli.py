@@ -20,7 +20,7 @@ from . import __version__, bvh
 from .body import UNIT_NAMES, UNITS_TO_M
 from .bvh import BvhError
 from .grounding import METHODS
-from .pipeline import Options, ground_motion, strip_bytes
+from .pipeline import Options, ground_motion, strip_parts
 
 app = typer.Typer(
     add_completion=False,
@@ -431,15 +431,16 @@ def strip(
     """Remove the carrier's translation (everything else byte-identical): test inputs for footfall."""
     try:
         motion = _read(path)
-        data = strip_bytes(motion, keep_height=keep_height, drop_channels=drop_channels, joint=joint, up=up)
+        parts = strip_parts(motion, keep_height=keep_height, drop_channels=drop_channels, joint=joint, up=up)
         if output == "-":
-            sys.stdout.buffer.write(data)
+            for part in parts:
+                sys.stdout.buffer.write(part)
             return
         if path != "-" and os.path.exists(output) and os.path.samefile(path, output):
             raise ValueError(f"{output}: the output is the input; footfall never overwrites its input")
         if os.path.exists(output) and not force:
             raise ValueError(f"{output} exists; add --force to replace it")
-        bvh.write_atomic(data, output)
+        bvh.write_atomic(parts, output)
     except Exception as error:  # noqa: BLE001
         if debug:
             raise

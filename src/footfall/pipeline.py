@@ -207,6 +207,12 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
 def strip_bytes(motion: Motion, *, keep_height: bool = False, drop_channels: bool = False,
                 joint: str | None = None, up: str | None = None) -> bytes:
     """The file with the carrier's translation removed (zeroed, vertical kept, or channels dropped)."""
+    return b"".join(strip_parts(motion, keep_height=keep_height, drop_channels=drop_channels, joint=joint, up=up))
+
+
+def strip_parts(motion: Motion, *, keep_height: bool = False, drop_channels: bool = False,
+                joint: str | None = None, up: str | None = None):
+    """strip_bytes as an iterator of byte strings (to stream a large take to a file)."""
     carrier = choose_carrier(motion.skeleton, motion.values, joint).value
     spec = motion.skeleton.joints[carrier]
     columns = [spec.channel_column(n) for n in POSITION_CHANNELS]
@@ -220,5 +226,5 @@ def strip_bytes(motion: Motion, *, keep_height: bool = False, drop_channels: boo
     if drop_channels:
         if carrier != 0:
             raise bvh.BvhError("--drop-channels removes a ROOT's position channels; the carrier is not the ROOT")
-        return bvh.render_without_positions(motion, carrier)
-    return bvh.render(motion, carrier, translation)
+        return iter([bvh.render_without_positions(motion, carrier)])
+    return bvh.render_parts(motion, carrier, translation)
