@@ -21,7 +21,8 @@ def truth():
 
 def test_the_truth_scores_zero(truth):
     s = score(truth, truth.translation, 0.0)
-    for key in ("h_rmse_m", "final_h_err_m", "drift_pct", "v_rmse_m", "flight_v_rmse_m", "apex_err_m"):
+    for key in ("h_rmse_m", "final_h_err_m", "drift_pct", "v_rmse_m", "flight_v_rmse_m", "apex_err_m",
+                "floor_offset_m", "v_rmse_aligned_m", "flight_v_rmse_aligned_m", "apex_err_aligned_m"):
         assert s[key] == pytest.approx(0.0, abs=1e-12), key
     assert s["skate_mps"] == pytest.approx(s["skate_truth_mps"])
     assert s["rec_path_m"] == pytest.approx(s["path_m"])
@@ -33,6 +34,20 @@ def test_a_horizontal_offset_is_aligned_away_and_a_vertical_one_is_not(truth):
     lifted = truth.translation + [0.0, 0.05, 0.0]
     s = score(truth, lifted, 0)
     assert s["v_rmse_m"] == pytest.approx(0.05) and s["apex_err_m"] == pytest.approx(0.05)
+    # ... but it is the floor offset, which the floor-aligned metrics take out
+    assert s["floor_offset_m"] == pytest.approx(0.05)
+    for key in ("v_rmse_aligned_m", "flight_v_rmse_aligned_m", "apex_err_aligned_m"):
+        assert s[key] == pytest.approx(0.0, abs=1e-12), key
+
+
+def test_floor_aligned_metrics_keep_errors_in_the_air(truth):
+    """A flight 10 cm too low on a correct stance: the offset stays 0, the flight error stays."""
+    (a, b), = truth.flights
+    low = truth.translation.copy()
+    low[a:b, 1] -= 0.10
+    s = score(truth, low, 0)
+    assert s["floor_offset_m"] == pytest.approx(0.0, abs=1e-9)
+    assert s["flight_v_rmse_aligned_m"] == pytest.approx(0.10) and s["apex_err_aligned_m"] == pytest.approx(0.10, abs=0.01)
 
 
 def test_a_known_drift_gives_the_known_numbers(truth):

@@ -127,19 +127,32 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
         "v_rmse_m": float(np.sqrt(np.mean(vertical_error ** 2))),
         "seconds": float(seconds),
     }
+    # the capture's own floor: its lowest foot point stands some cm above its zero (shoes, the
+    # joint centres inside the foot, calibration), which no grounding can know; the floor offset
+    # is the median height difference over the truth's contact frames, and the "aligned" metrics
+    # remove it, leaving what the grounding itself gets wrong
+    lowest_gt = (truth.points[f:, :, 1] + gt[:, None, 1]).min(axis=1)
+    standing = lowest_gt < truth.floor + CONTACT_HEIGHT
+    offset = float(np.median(vertical_error[standing])) if standing.any() else 0.0
+    out["floor_offset_m"] = offset
+    out["v_rmse_aligned_m"] = float(np.sqrt(np.mean((vertical_error - offset) ** 2)))
     flight_frames = np.zeros(len(truth.translation), bool)
-    apex_errors = []
+    apex_errors, apex_aligned = [], []
     height_gt = truth.translation[:, 1] + truth.carrier[:, 1]
     height_rec = translation[:, 1] + truth.carrier[:, 1]
     for a, b in truth.flights:
         flight_frames[a:b] = True
         apex_errors.append(abs(height_rec[a:b].max() - height_gt[a:b].max()))
+        apex_aligned.append(abs(height_rec[a:b].max() - offset - height_gt[a:b].max()))
     if flight_frames.any():
         error = height_rec[flight_frames] - height_gt[flight_frames]
         out["flight_v_rmse_m"] = float(np.sqrt(np.mean(error ** 2)))
+        out["flight_v_rmse_aligned_m"] = float(np.sqrt(np.mean((error - offset) ** 2)))
         out["apex_err_m"] = float(np.mean(apex_errors))
+        out["apex_err_aligned_m"] = float(np.mean(apex_aligned))
     else:
         out["flight_v_rmse_m"] = out["apex_err_m"] = None
+        out["flight_v_rmse_aligned_m"] = out["apex_err_aligned_m"] = None
     world_gt = truth.points[f:] + gt[:, None, :]
     world_rec = truth.points[f:] + rec[:, None, :]
     speed_gt = np.linalg.norm(np.diff(world_gt[..., [0, 2]], axis=0), axis=2) / truth.frame_time
@@ -203,7 +216,9 @@ def manifest_for(files: list[Path], classes_csv: str | None = None) -> dict[str,
 
 SUMMARY_METRICS = [("drift_pct", "drift %", 1), ("h_rmse_m", "h RMSE m", 3), ("final_h_err_m", "final err m", 3),
                    ("v_rmse_m", "v RMSE m", 3), ("flight_v_rmse_m", "flight v RMSE m", 3),
-                   ("apex_err_m", "apex err m", 3), ("skate_mps", "skate m/s", 3),
+                   ("apex_err_m", "apex err m", 3), ("floor_offset_m", "floor offset m", 3),
+                   ("flight_v_rmse_aligned_m", "flight v RMSE, floor-aligned m", 3),
+                   ("apex_err_aligned_m", "apex err, floor-aligned m", 3), ("skate_mps", "skate m/s", 3),
                    ("skate_truth_mps", "skate, truth m/s", 3), ("penetration_frac", "penetration", 3),
                    ("seconds", "s per clip", 3)]
 
