@@ -44,6 +44,42 @@ def _lowest_foot_height(result) -> np.ndarray:
     return (truth.points[..., 1] + truth.translation[:, None, 1]).min(axis=1)
 
 
+def _every_fourth_frame(motion: bvh.Motion) -> bvh.Motion:
+    """The capture at 30 fps: frame 0 (the reference pose) and every 4th frame after it."""
+    values = np.concatenate([motion.values[:1], motion.values[4::4]])
+    return bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * 4))
+
+
+def test_a_30_fps_jump_is_one_flight_at_its_true_height():
+    """At 30 fps the feet reaching down before landing look like a touch-down 0.1 s early, and
+    the landing squat like a second flight. The jump must still be one flight over the true
+    airborne frames, its apex within 3 cm of the truth (floor offset taken out)."""
+    (a, b), = flights_of(manifest()[JUMP.name])
+    a30, b30 = (a + 3) // 4, b // 4
+    truth_motion = _every_fourth_frame(bvh.load(JUMP))
+    clip = _every_fourth_frame(stripped(JUMP))
+    result = ground_motion(clip)
+    overlapping = [f for f in result.grounding.flights if f[0] < b30 and f[1] > a30]
+    assert len(overlapping) == 1
+    start, end = overlapping[0]
+    assert abs(start - a30) <= 1 and abs(end - b30) <= 1
+    truth = truth_from(truth_motion, Options(), flights=[(a30, b30)])[0]
+    assert score(truth, result.grounding.translation, 0.0)["apex_err_aligned_m"] < 0.03
+
+
+def test_a_60_fps_run_keeps_its_stances():
+    """A running stance at 60 fps is as brief as a false touch-down, but its foot stands still
+    while the body moves: each of the run's flights stays its own."""
+    true_flights = [((a + 1) // 2, b // 2) for a, b in flights_of(manifest()[RUN.name])]
+    motion = stripped(RUN)
+    values = np.concatenate([motion.values[:1], motion.values[2::2]])
+    at_60 = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * 2))
+    found = ground_motion(at_60).grounding.flights
+    assert len(found) == len(true_flights) == 3
+    for (a, b), (start, end) in zip(true_flights, found):
+        assert start < b and end > a  # each found flight overlaps its true one
+
+
 def test_jump_leaves_the_floor_in_its_flight_frames():
     (a, b), = flights_of(manifest()[JUMP.name])
     clip = stripped(JUMP)

@@ -60,7 +60,9 @@ def test_flight_search_matches_numpy_on_random_curves(monkeypatch):
         for k in range(3, len(t) - 20, 7):
             n = k + int(rng.integers(4, 40))
             earliest, latest = max(0, k - int(rng.integers(0, 8))), min(len(t) - 1, n + int(rng.integers(0, 60)))
-            with_c, without = _both_ways(monkeypatch, curve, k, n, dt, 9.81, 1, earliest, latest)
+            min_landing = 0 if k % 3 else n + int(rng.integers(0, 10))  # a false touch-down's search
+            with_c, without = _both_ways(monkeypatch, curve, k, n, dt, 9.81, 1, earliest, latest,
+                                         min_landing=min_landing)
             assert with_c == without, (dt, k, n, earliest, latest)
             found += np.isfinite(with_c[2])
         assert found > 20  # the comparison covers real solutions, not only 'none found'

@@ -281,7 +281,7 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
 def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float, first: int,
                   earliest: int, latest: int, tolerance: float = 0.0015,
                   floor_velocity: np.ndarray | None = None,
-                  landing_velocity: np.ndarray | None = None) -> tuple[int, int, float]:
+                  landing_velocity: np.ndarray | None = None, min_landing: int = 0) -> tuple[int, int, float]:
     """Take-off and landing frames near (k, n) for which the parabola through both contact
     ends keeps the feet above the floor in between and joins the supported motion without a
     jump in velocity at either end: legs are compliant, so the centre of mass neither leaves
@@ -293,7 +293,7 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
         landing_velocity = _landing_velocities(com_glued, dt)
     takeoffs = np.arange(max(earliest, k - span), min(k + 2 * span, n - 2) + 1)
     reach = min(latest, n + max(3 * span, (n - k) // 2))
-    lowest = np.maximum(takeoffs + 3, n - span)
+    lowest = np.maximum(np.maximum(takeoffs + 3, n - span), min_landing)
     if takeoffs.size == 0 or reach < lowest.min():
         return (k, n, np.inf)
     v_takeoff = floor_velocity[takeoffs]
@@ -328,8 +328,32 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     return best
 
 
+def _planted_touch_down(points: np.ndarray, heights: np.ndarray, com: np.ndarray, k: int, n: int, k_next: int,
+                        dt: float, first: int) -> bool:
+    """Whether the touch-down [n, k_next] after the flight [k, n] shows a planted foot: its lowest
+    pad stands still in the world while the body moves. The body's velocity is the one it took
+    off with (the lowest pad's motion against the centre of mass over ~0.1 s before take-off,
+    reversed); the pad is planted when its world speed through the touch-down is under half of
+    that. A body moving too slowly to tell (a jump in place) gives no evidence: False."""
+    def pad_velocity(a: int, b: int) -> np.ndarray | None:  # lowest pad relative to the COM, per frame
+        if b - a < 1:
+            return None
+        frames = np.arange(a, b + 1)
+        lowest = np.argmin(heights[frames], axis=1)
+        relative = points[frames, lowest][:, [0, 2]] - com[frames][:, [0, 2]]
+        return np.diff(relative, axis=0) / dt  # (b - a, 2)
+
+    before = pad_velocity(max(first, k - max(2, int(round(0.1 / dt)))), k)
+    during = pad_velocity(n, k_next)
+    if before is None or during is None:
+        return False
+    body = -np.median(before, axis=0)
+    world = np.linalg.norm(body + during.mean(axis=0))
+    return bool(world < 0.5 * np.linalg.norm(body))
+
+
 def _refine_across(refine, flights: list, index: int, earliest: int, latest: int,
-                   n_frames: int) -> tuple[int, int, float]:
+                   n_frames: int, may_be_false: bool = True) -> tuple[int, int, float]:
     """refine_flight (as ``refine(k, n, earliest, latest)``) for flight ``index`` when the
     touch-down after it is brief: the landing is searched near that touch-down and near the next
     take-off, and the explanation with the least total velocity mismatch wins, counting the next
@@ -338,8 +362,9 @@ def _refine_across(refine, flights: list, index: int, earliest: int, latest: int
     k_next, n_next = flights[index + 1]
     beyond = flights[index + 2][0] - 1 if index + 2 < len(flights) else n_frames - 1
     best, best_total = (k, n, np.inf), np.inf
-    for centre in (n, k_next):
-        k2, n2, mismatch = refine(k, centre, earliest, latest)
+    options = ((n, 0), (k_next, k_next)) if may_be_false else ((n, 0),)
+    for centre, min_landing in options:  # touch-down real, or false: land past it
+        k2, n2, mismatch = refine(k, centre, earliest, latest, min_landing)
         if not mismatch < best_total - 1e-12:
             continue  # (infinite, or cannot win whatever the next flight costs)
         total = mismatch
@@ -503,11 +528,12 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     landing_velocity = _landing_velocities(com_glued, dt)
     solved = {}
 
-    def refine(k: int, n: int, earliest: int, latest: int) -> tuple[int, int, float]:
-        key = (k, n, earliest, latest)  # a brief touch-down asks for the next flight twice
+    def refine(k: int, n: int, earliest: int, latest: int, min_landing: int = 0) -> tuple[int, int, float]:
+        key = (k, n, earliest, latest, min_landing)  # a brief touch-down asks for the next flight twice
         if key not in solved:
             solved[key] = refine_flight(com_glued, k, n, dt, g, first, earliest, latest,
-                                        floor_velocity=floor_velocity, landing_velocity=landing_velocity)
+                                        floor_velocity=floor_velocity, landing_velocity=landing_velocity,
+                                        min_landing=min_landing)
         return solved[key]
 
     index = 0
@@ -522,7 +548,10 @@ def _footfall(data: GroundingInput) -> GroundingResult:
             brief = (flights[index + 1][0] - n) * dt < MIN_STANCE_SECONDS
             latest = flights[index + 1][1] - 1 if brief else flights[index + 1][0] - 1
         if brief:  # land near this touch-down, or near the next take-off (the touch-down was false)
-            k2, n2, mismatch = _refine_across(refine, flights, index, earliest, latest, n_frames)
+            planted = _planted_touch_down(points, heights, com, flights[index][0], flights[index][1],
+                                          flights[index + 1][0], dt, first)
+            k2, n2, mismatch = _refine_across(refine, flights, index, earliest, latest, n_frames,
+                                              may_be_false=not planted)
         else:
             k2, n2, mismatch = refine(k, n, earliest, latest)
         refined.append((k2, n2) if np.isfinite(mismatch) else (k, n))
