@@ -9,9 +9,10 @@ import datetime
 import json
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
-from footfall import evaluate
+from footfall import bvh, evaluate
 from footfall.pipeline import Options
 
 METHODS = ["footfall", "paper-pin", "paper-inertia", "oracle"]
@@ -24,6 +25,21 @@ def replace_region(readme: Path, name: str, body: str) -> None:
     start = text.index("-->", start) + 3
     end = text.index(f"<!-- {name}:end -->")
     readme.write_text(text[:start] + "\n" + body + "\n" + text[end:])
+
+
+def at_lower_rate(files: list[Path], info: dict, step: int, methods: list[str]) -> tuple[list, dict]:
+    """The clips with every ``step``-th frame kept (120 -> 30 fps for step 4), evaluated: the
+    manifest's flight frames scaled alike."""
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        for path in files:
+            motion = bvh.load(path)
+            target = Path(folder) / path.name
+            target.write_bytes(bvh.format_bvh(motion.skeleton, motion.values[::step], motion.frame_time * step))
+            clip = dict(info.get(path.name) or {})
+            clip["flights"] = [((a + step - 1) // step, b // step) for a, b in clip.get("flights") or []]
+            rows.append(evaluate.evaluate_file(target, methods, Options(), clip))
+    return rows, evaluate.summarise(rows, methods)
 
 
 def main() -> int:
@@ -45,12 +61,20 @@ def main() -> int:
             f"{' (with uncommitted changes in src/)' if dirty else ''}, over {len(files)} clips in "
             f"`{folder}`. Medians per motion class; metric definitions in the README.\n\n"
             + tables + "\n")
+    low_methods = ["footfall", "paper-pin"]
+    low_rows, low_summary = at_lower_rate(files, info, 4, low_methods)
+    text += ("\n## The same clips at 30 fps\n\nEvery 4th frame of each clip (frame times x4, the "
+             "manifest's flight frames scaled alike): the frame rate many other captures have.\n\n"
+             + evaluate.markdown_tables(low_rows, low_summary, low_methods) + "\n")
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text)
     compact = ["| class | " + " | ".join(METHODS) + " |", "|---|" + "---|" * len(METHODS)]
     for label, block in summary.items():
         cells = [f"{block[m]['drift_pct']:.1f} / {block[m]['v_rmse_m']:.3f}" for m in METHODS]
         compact.append(f"| {label} ({block['clips']}) | " + " | ".join(cells) + " |")
+    low = low_summary["all"]
+    cells = [f"{low[m]['drift_pct']:.1f} / {low[m]['v_rmse_m']:.3f}" if m in low else "-" for m in METHODS]
+    compact.append(f"| all at 30 fps ({low['clips']}) | " + " | ".join(cells) + " |")
     replace_region(Path("README.md"), "accuracy", "\n".join(compact) + f"\n\n(make eval, {stamp}, commit {commit})")
     Path("out").mkdir(exist_ok=True)
     Path("out/eval.json").write_text(json.dumps({"clips": rows, "summary": summary}, indent=1, default=float))
