@@ -107,6 +107,22 @@ def test_reference_pose_detected_only_where_there_is_one():
     assert infer_body(bvh.load(DAZ)).tpose_frame.value is None
 
 
+def test_a_blend_in_from_the_rest_pose_is_left_out():
+    """The DAZ release blends from its rest pose over frames 0-3; the same blend written into
+    the CMU walk (its first 5 motion frames interpolated from zero angles) is found too."""
+    daz = infer_body(bvh.load(DAZ))
+    assert daz.motion_start == 4 and "blend" in daz.tpose_frame.how
+    motion = bvh.load(WALK)
+    values = motion.values[1:].copy()
+    rotations = [j.first_channel + k for j in motion.skeleton.joints for k, c in enumerate(j.channels)
+                 if c.endswith("rotation")]
+    for i in range(5):
+        values[i, rotations] = values[5, rotations] * i / 5.0
+    blended = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time))
+    assert infer_body(blended).motion_start == 5
+    assert infer_body(bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[1:], motion.frame_time))).motion_start == 0
+
+
 def test_reference_pose_detected_at_30_fps():
     """Every 4th frame of a 120 fps clip: the motion steps 4x further per frame, the jump from
     the whole-degree reference pose to the first frame does not."""

@@ -69,6 +69,12 @@ class BodyModel:
     contact_points: tuple[ContactPoint, ...]
     segment_masses: tuple[tuple[int, int, float], ...]  # (joint, child, mass fraction)
     warnings: tuple[str, ...] = ()
+    lead_in: Inferred = Inferred(0, "")  # frames before the motion proper (a reference pose, a blend-in)
+
+    @property
+    def motion_start(self) -> int:
+        """The first frame of motion: frames before it are left out of the grounding."""
+        return max(int(self.lead_in.value or 0), 1 if self.tpose_frame.value == 0 else 0)
 
     @property
     def canonical(self) -> np.ndarray:
@@ -133,6 +139,31 @@ def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
         return Inferred(0, f"frame 0 is a reference pose ({why}{first:.1f} deg mean jump to frame 1, "
                            f"typical step {typical:.2f} deg): it is left out of the grounding")
     return Inferred(None, "frame 0 is motion")
+
+
+LEAD_IN_STEPS = 5.0  # a blend-in moves every joint this many typical steps per frame, or more
+LEAD_IN_SECONDS = 0.25  # ... for at most this long
+
+
+def find_lead_in(skeleton: Skeleton, values: np.ndarray, frame_time: float) -> Inferred:
+    """Frames at the start that blend from a rest pose into the capture (some conversions,
+    e.g. DAZ/Poser-friendly releases, interpolate over the first few frames): every joint
+    moving over LEAD_IN_STEPS typical frame steps per frame, for at most LEAD_IN_SECONDS.
+    The value is the first frame of motion (0: none)."""
+    columns = [j.first_channel + k for j in skeleton.joints for k, c in enumerate(j.channels)
+               if c.endswith("rotation")]
+    if values.shape[0] < 8 or not columns:
+        return Inferred(0, "")
+    rotations = values[:600][:, columns]
+    step = np.abs((np.diff(rotations, axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
+    typical = float(np.median(step))
+    fast = step > max(LEAD_IN_STEPS * typical, 1e-9)
+    limit = max(1, int(round(LEAD_IN_SECONDS / frame_time))) if frame_time > 0 else 1
+    count = int(np.argmin(fast)) if not fast.all() else len(fast)
+    if count < 2 or count > limit:  # one fast step is the reference-pose rule's; a long one is motion
+        return Inferred(0, "")
+    return Inferred(count, f"frames 0-{count - 1} blend into the motion ({step[:count].mean():.2f} deg mean "
+                           f"step against a typical {typical:.2f} deg): left out of the grounding")
 
 
 # ----------------------------------------------------------------------------- feet
@@ -337,8 +368,12 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     skeleton, values = motion.skeleton, motion.values
     warnings = []
     carrier = choose_carrier(skeleton, values, joint)
+    lead_in = Inferred(0, "")
     if tpose is None:
         reference = find_reference_frame(skeleton, values)
+        lead_in = find_lead_in(skeleton, values, motion.frame_time)
+        if lead_in.value:  # several frames, not one reference pose
+            reference = Inferred(None, lead_in.how)
     else:
         reference = Inferred(0 if tpose else None, "given (--tpose)" if tpose else "given (--no-tpose)")
     if pose is None:
@@ -356,7 +391,7 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     if masses and not any(_names_a_segment(skeleton.joints[p].name) for p, _, _ in masses):
         warnings.append("no joint name matches a body segment (thigh, leg, foot, arm, hand, head...): "
                         "the centre of mass weighs every segment alike, so flights are less exact")
-    first = 1 if reference.value == 0 else 0
+    first = max(int(lead_in.value or 0), 1 if reference.value == 0 else 0)
     if up:
         if up not in UP_AXES:
             raise ValueError(f"unknown up axis {up!r}; use one of: y, z")
@@ -382,6 +417,6 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     if not points:
         raise BvhError(f"nothing below '{skeleton.joints[carrier.value].name}' can touch the floor: "
                        "the skeleton has no End Site or joint under the joint that carries the translation")
-    return BodyModel(carrier=carrier, tpose_frame=reference, up=up_axis, units=scale, unit_name=unit_name,
+    return BodyModel(carrier=carrier, tpose_frame=reference, lead_in=lead_in, up=up_axis, units=scale, unit_name=unit_name,
                      feet=feet, contact_points=points, segment_masses=masses,
                      warnings=tuple(warnings))

@@ -76,7 +76,7 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
     canonical = body.canonical
     translation = world_file @ canonical.T
     points = body_relative_points(motion, body, pose)[0]
-    first = 1 if body.tpose_frame.value == 0 else 0
+    first = body.motion_start
     frame_time = 1.0 / options.fps if options.fps else motion.frame_time
     lowest = (points[..., 1] + translation[:, None, 1]).min(axis=1)[first:]
     floor = float(np.percentile(lowest, 5))

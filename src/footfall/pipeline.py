@@ -71,7 +71,7 @@ class Result:
     def summary(self) -> dict:
         scale = float(self.body.units.value)
         world = self.grounding.translation
-        first = self.body.tpose_frame.value == 0
+        first = self.body.motion_start
         steps = np.linalg.norm(np.diff(world[int(first):, [0, 2]], axis=0), axis=1)
         contacts = _contact_phases(self.grounding, self.body)
         return {
@@ -188,7 +188,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
         carrier_values = motion.values[:, [spec.channel_column(n) for n in POSITION_CHANNELS
                                            if n in spec.channels]].copy()
         motion = motion.with_values(np.empty((motion.n_frames, 0)))
-    first = 1 if body.tpose_frame.value == 0 else 0
+    first = body.motion_start
     data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
                           gravity=GRAVITY,
                           point_rotations=point_rotations, point_kinds=tuple(p.kind for p in body.contact_points),

@@ -31,7 +31,7 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     motion = bvh.load(path)
     result = ground_motion(motion, options)
     grounding, body = result.grounding, result.body
-    first = 1 if body.tpose_frame.value == 0 else 0
+    first = body.motion_start
     seconds = np.arange(motion.n_frames) * result.frame_time
     carrier_rel = truth_from(motion, options)[0].carrier  # body-relative carrier, canonical metres
     world = grounding.translation + carrier_rel
