@@ -113,7 +113,7 @@ def _describe(summary: dict, output: str) -> str:
         f"  up axis     +{summary['up'].upper()}: {summary['up_how']}",
         f"  carrier     {summary['carrier']}: {summary['carrier_how']}",
     ]
-    if summary["reference_frame"] is not None:
+    if summary["reference_frame"] is not None or summary.get("motion_start"):
         lines.append(f"  reference   {summary['reference_how']}")
     lines += [
         f"  method      {summary['method']}",
@@ -402,6 +402,7 @@ def info(
         "up": body.up.value, "up_how": body.up.how,
         "carrier": skeleton.joints[body.carrier.value].name, "carrier_how": body.carrier.how,
         "reference_frame": body.tpose_frame.value, "reference_how": body.tpose_frame.how,
+        "motion_start": body.motion_start,
         "feet": [" > ".join(skeleton.joints[j].name for j in chain) for chain in body.feet],
         "contact_points": [f"{p.name} ({p.kind})" for p in body.contact_points],
         "warnings": list(body.warnings),

@@ -89,6 +89,7 @@ class Result:
             "carrier_how": self.body.carrier.how,
             "reference_frame": self.body.tpose_frame.value,
             "reference_how": self.body.tpose_frame.how,
+            "motion_start": self.body.motion_start,
             "method": self.grounding.method,
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
