@@ -328,27 +328,26 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     return best
 
 
-def _planted_touch_down(points: np.ndarray, heights: np.ndarray, com: np.ndarray, k: int, n: int, k_next: int,
-                        dt: float, first: int) -> bool:
+def _lowest_pad_velocity(points: np.ndarray, heights: np.ndarray, com: np.ndarray, dt: float) -> np.ndarray:
+    """(F-1, 2) horizontal velocity, per transition i -> i+1, of the lowest pad relative to the
+    centre of mass (each frame's own lowest pad)."""
+    lowest = np.argmin(heights, axis=1)
+    relative = points[np.arange(len(points)), lowest][:, [0, 2]] - com[:, [0, 2]]
+    return np.diff(relative, axis=0) / dt
+
+
+def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, dt: float, first: int) -> bool:
     """Whether the touch-down [n, k_next] after the flight [k, n] shows a planted foot: its lowest
     pad stands still in the world while the body moves. The body's velocity is the one it took
     off with (the lowest pad's motion against the centre of mass over ~0.1 s before take-off,
     reversed); the pad is planted when its world speed through the touch-down is under half of
-    that. A body moving too slowly to tell (a jump in place) gives no evidence: False."""
-    def pad_velocity(a: int, b: int) -> np.ndarray | None:  # lowest pad relative to the COM, per frame
-        if b - a < 1:
-            return None
-        frames = np.arange(a, b + 1)
-        lowest = np.argmin(heights[frames], axis=1)
-        relative = points[frames, lowest][:, [0, 2]] - com[frames][:, [0, 2]]
-        return np.diff(relative, axis=0) / dt  # (b - a, 2)
-
-    before = pad_velocity(max(first, k - max(2, int(round(0.1 / dt)))), k)
-    during = pad_velocity(n, k_next)
-    if before is None or during is None:
+    that. A body moving too slowly to tell (a jump in place) gives no evidence: False.
+    ``pad_velocity``: _lowest_pad_velocity."""
+    start = max(first, k - max(2, int(round(0.1 / dt))))
+    if k - start < 1 or k_next - n < 1:
         return False
-    body = -np.median(before, axis=0)
-    world = np.linalg.norm(body + during.mean(axis=0))
+    body = -np.median(pad_velocity[start:k], axis=0)
+    world = np.linalg.norm(body + pad_velocity[n:k_next].mean(axis=0))
     return bool(world < 0.5 * np.linalg.norm(body))
 
 
@@ -527,6 +526,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     floor_velocity = _floor_velocities(com_glued, dt)
     landing_velocity = _landing_velocities(com_glued, dt)
     solved = {}
+    pad_velocity = None  # computed when a brief touch-down needs it
 
     def refine(k: int, n: int, earliest: int, latest: int, min_landing: int = 0) -> tuple[int, int, float]:
         key = (k, n, earliest, latest, min_landing)  # a brief touch-down asks for the next flight twice
@@ -548,7 +548,9 @@ def _footfall(data: GroundingInput) -> GroundingResult:
             brief = (flights[index + 1][0] - n) * dt < MIN_STANCE_SECONDS
             latest = flights[index + 1][1] - 1 if brief else flights[index + 1][0] - 1
         if brief:  # land near this touch-down, or near the next take-off (the touch-down was false)
-            planted = _planted_touch_down(points, heights, com, flights[index][0], flights[index][1],
+            if pad_velocity is None:
+                pad_velocity = _lowest_pad_velocity(points, heights, com, dt)
+            planted = _planted_touch_down(pad_velocity, flights[index][0], flights[index][1],
                                           flights[index + 1][0], dt, first)
             k2, n2, mismatch = _refine_across(refine, flights, index, earliest, latest, n_frames,
                                               may_be_false=not planted)
