@@ -1,6 +1,6 @@
 """The optional C extension and its numpy twins give the same results, to the last bit:
-the frame parser and token scanner on real clips, the flight search on real and random
-supported-COM curves. Skipped when the extension was not built (no compiler)."""
+the frame parser and token scanner on real clips, the flight and landing searches on real and
+random supported-COM curves. Skipped when the extension was not built (no compiler)."""
 
 from __future__ import annotations
 
@@ -66,6 +66,20 @@ def test_flight_search_matches_numpy_on_random_curves(monkeypatch):
             assert with_c == without, (dt, k, n, earliest, latest)
             found += np.isfinite(with_c[2])
         assert found > 20  # the comparison covers real solutions, not only 'none found'
+
+
+def test_landing_search_matches_numpy(monkeypatch):
+    """_first_landing in C and in numpy: the same landing frame and lift, to the bit, on jittered
+    hops, for take-off velocities that land soon, late and never."""
+    rng = np.random.default_rng(11)
+    t = np.arange(1200) / 120
+    curve = 0.95 + 0.2 * np.abs(np.sin(2.5 * t)) + rng.normal(0, 0.003, len(t))
+    for k in range(0, len(t) - 1, 37):
+        for v in (-1.0, 0.0, 0.8, 2.5, 30.0):
+            monkeypatch.setattr(grounding, "_speedups", speedups)
+            with_c = grounding._first_landing(curve, k, v, 1 / 120, 9.81)
+            monkeypatch.setattr(grounding, "_speedups", None)
+            assert grounding._first_landing(curve, k, v, 1 / 120, 9.81) == with_c, (k, v)
 
 
 @pytest.mark.parametrize("path", BUNDLED + SHARED_CLIPS[:4], ids=lambda p: p.name)

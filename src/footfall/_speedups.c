@@ -307,7 +307,35 @@ done:
     return result;
 }
 
+/* first_landing(com, k, v, dt, gravity) -> (frame or -1, lift)
+ *   grounding._first_landing: the first frame after k where the parabola from (k, v) meets
+ *   com, and the largest gap before it. Same operations in the same order as the numpy code. */
+static PyObject *first_landing(PyObject *self, PyObject *args) {
+    Py_buffer com_buf;
+    Py_ssize_t k;
+    double v, dt, gravity;
+    if (!PyArg_ParseTuple(args, "y*ndd" "d", &com_buf, &k, &v, &dt, &gravity)) return NULL;
+    const double *com = (const double *)com_buf.buf;
+    Py_ssize_t n_frames = com_buf.len / 8, landed = -1;
+    double lift = 0.0;
+    if (k < 0 || k >= n_frames) {
+        PyBuffer_Release(&com_buf);
+        PyErr_SetString(PyExc_ValueError, "first_landing: k out of bounds");
+        return NULL;
+    }
+    const double half_g = 0.5 * gravity, start = com[k];
+    for (Py_ssize_t i = k + 1; i < n_frames; i++) {
+        double t = (double)(i - k) * dt;
+        double gap = start + v * t - half_g * t * t - com[i];
+        if (gap <= 0) { landed = i; break; }
+        if (gap > lift) lift = gap;
+    }
+    PyBuffer_Release(&com_buf);
+    return Py_BuildValue("nd", landed, lift);
+}
+
 static PyMethodDef methods[] = {
+    {"first_landing", first_landing, METH_VARARGS, "first_landing(com, k, v, dt, gravity) -> (frame or -1, lift)"},
     {"refine_search", refine_search, METH_VARARGS,
      "refine_search(com, takeoffs_from, takeoffs_to, lowest, reach, v_floor, landing_velocity, dt, gravity, "
      "tolerance, landing_weight) -> (k2, n2, error)"},

@@ -18,7 +18,7 @@ import numpy as np
 
 try:  # the flight search in C; without it the numpy code below gives the same results
     from . import _speedups
-    if not hasattr(_speedups, "refine_search") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
+    if not hasattr(_speedups, "first_landing") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
         _speedups = None
 except ImportError:  # pragma: no cover - exercised by FOOTFALL_NO_SPEEDUPS
     _speedups = None
@@ -216,6 +216,9 @@ def _landing_velocities(series: np.ndarray, dt: float) -> np.ndarray:
 def _first_landing(com_glued: np.ndarray, k: int, v: float, dt: float, gravity: float):
     """First frame after k where the parabola from (k, v) meets the supported height, and the
     largest lift before it; (None, lift) when it never does."""
+    if _speedups is not None and com_glued.dtype == np.float64 and com_glued.flags.c_contiguous:
+        landed, lift = _speedups.first_landing(com_glued, int(k), float(v), float(dt), float(gravity))
+        return (None if landed < 0 else landed), lift
     n_frames = len(com_glued)
     horizon = max(8, int(round(2.0 / dt)))
     lift, start = 0.0, k + 1
