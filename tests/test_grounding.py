@@ -80,6 +80,25 @@ def test_a_60_fps_run_keeps_its_stances():
         assert start < b and end > a  # each found flight overlaps its true one
 
 
+def test_the_forefoot_rolls_on_its_tissue(monkeypatch):
+    """At push-off the toes turn under the forefoot's plantar tissue: rolling on it, the bundled
+    run ends nearer its true end than rolling on the joint centres (radius 0) does."""
+    from footfall import grounding
+    motion = bvh.load(RUN)
+    truth = truth_from(motion, Options())[0]
+    clip = stripped(RUN)
+
+    def final_error() -> float:
+        result = ground_motion(clip)
+        s = score(truth, result.grounding.translation, 0.0)
+        return s["final_h_err_m"]
+
+    with_tissue = final_error()
+    monkeypatch.setattr(grounding, "FOREFOOT_TISSUE", 0.0)
+    without = final_error()
+    assert with_tissue < 0.8 * without
+
+
 def test_jump_leaves_the_floor_in_its_flight_frames():
     (a, b), = flights_of(manifest()[JUMP.name])
     clip = stripped(JUMP)
