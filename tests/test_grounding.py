@@ -80,9 +80,9 @@ def test_a_60_fps_run_keeps_its_stances():
         assert start < b and end > a  # each found flight overlaps its true one
 
 
-def test_the_forefoot_rolls_on_its_tissue(monkeypatch):
+def test_the_foot_rolls_on_its_tissue(monkeypatch):
     """At push-off the toes turn under the forefoot's plantar tissue: rolling on it, the bundled
-    run ends nearer its true end than rolling on the joint centres (radius 0) does."""
+    run ends nearer its true end than rolling on the bare pad radii does."""
     from footfall import grounding
     motion = bvh.load(RUN)
     truth = truth_from(motion, Options())[0]
@@ -94,7 +94,7 @@ def test_the_forefoot_rolls_on_its_tissue(monkeypatch):
         return s["final_h_err_m"]
 
     with_tissue = final_error()
-    monkeypatch.setattr(grounding, "FOREFOOT_TISSUE", 0.0)
+    monkeypatch.setattr(grounding, "PLANTAR_TISSUE", 0.0)
     without = final_error()
     assert with_tissue < 0.8 * without
 

@@ -387,7 +387,7 @@ def _flight_heights(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: f
 
 
 ANKLE_RADII = np.arange(0.0, 0.0801, 0.005)
-FOREFOOT_TISSUE = 0.015  # m of plantar soft tissue under the toe joints, for their rolling
+PLANTAR_TISSUE = 0.015  # m of soft tissue under the foot's joints, for their rolling
 _CALIBRATION_FRAMES = 24000
 
 
@@ -572,10 +572,11 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         y[k:n + 1] = np.maximum(com_y - com[k:n + 1, 1], glued_y[k:n + 1])
         airborne[k + 1:n] = True
     heights_world = heights + y[:, None]
-    # the forefoot rolls on the plantar tissue under its joints (~1.5 cm under the metatarsal heads
-    # and toes): that sets how far its contact moves as the toes turn at push-off; heights keep the
-    # lowest pad at the floor, whose offset below the joints no capture tells
-    rolling = radii + np.array([FOREFOOT_TISSUE if kind in ("toe", "toe tip") else 0.0
+    # a foot rolls on the plantar tissue under its joints (~1.5 cm under the heel, the metatarsal
+    # heads and the toes): that sets how far its contact moves as the heel strikes and the toes
+    # turn at push-off; heights keep the lowest pad at the floor, whose offset below the joints
+    # no capture tells
+    rolling = radii + np.array([PLANTAR_TISSUE if kind in ("ankle", "toe", "toe tip") else 0.0
                                 for kind in (data.point_kinds or ("",) * len(radii))])
     step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, rolling), heights_world, dt,
                                    com_steps=np.diff(com[:, [0, 2]], axis=0))
