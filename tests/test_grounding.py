@@ -99,6 +99,23 @@ def test_the_foot_rolls_on_its_tissue(monkeypatch):
     assert with_tissue < 0.8 * without
 
 
+def test_landing_braking_is_carried_back_to_the_flight(monkeypatch):
+    """The ground brakes the body right after a landing; carrying the post-landing velocities
+    back to the landing with the pendulum's deceleration keeps that out of the flight's speed:
+    the bundled jump ends nearer its true end than with the braked velocities taken as they are."""
+    from footfall import grounding
+    truth = truth_from(bvh.load(JUMP), Options())[0]
+    clip = stripped(JUMP)
+
+    def final_error() -> float:
+        return score(truth, ground_motion(clip).grounding.translation, 0.0)["final_h_err_m"]
+
+    carried = final_error()
+    monkeypatch.setattr(grounding, "_pendulum_acceleration", lambda points, *args: np.zeros((len(points), 2)))
+    as_they_are = final_error()
+    assert carried < 0.8 * as_they_are
+
+
 def test_jump_leaves_the_floor_in_its_flight_frames():
     (a, b), = flights_of(manifest()[JUMP.name])
     clip = stripped(JUMP)

@@ -595,7 +595,15 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     landings = np.array([n for _, n in flights], dtype=np.intp)
     stance_steps = ~airborne[:-1] & ~airborne[1:]
     v_before = _window_medians(com_velocity, stance_steps, takeoffs - prior, takeoffs, first)
-    v_after = _window_medians(com_velocity, stance_steps, landings, landings + prior, first)
+    # after a landing the ground brakes the body at once (0.4-0.8 m/s within 0.2 s after a jump):
+    # each post-landing velocity is carried back to the landing with the deceleration the
+    # inverted-pendulum relation gives (the ground's force runs from the support to the COM, so
+    # a_h = (g + a_v) (COM - support)_h / COM height) before the median. On the take-off side
+    # the same correction made flights worse (README "Accuracy"), so it is not applied there.
+    braking = np.cumsum(_pendulum_acceleration(points, heights, com, com_glued - data.ground, dt, g, first),
+                        axis=0) * dt
+    v_after = _window_medians(com_velocity - braking[:-1], stance_steps, landings, landings + prior, first)
+    v_after += braking[landings]
     carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
     settled = -1  # frames up to here hold their final values
     segments = []  # (start, end, carry) to apply once the flights are done
@@ -653,6 +661,20 @@ def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
             smooth[target] = fit[:half] if target.start == 0 else fit[-half:]
         out[first:] = smooth
     return out
+
+
+def _pendulum_acceleration(points: np.ndarray, heights: np.ndarray, com: np.ndarray, height: np.ndarray,
+                           dt: float, gravity: float, first: int) -> np.ndarray:
+    """(F, 2) horizontal COM acceleration while supported, from the inverted-pendulum relation:
+    the ground's force points from the support (the lowest pad) to the centre of mass, and its
+    vertical part is m (g + a_v), so a_h = (g + a_v) (COM - support)_h / (COM height). ``height``:
+    the supported COM's height above the floor; a_v from it, smoothed like the flight test."""
+    rows = np.arange(len(points))
+    lowest = np.argmin(heights, axis=1)
+    lever = com[:, [0, 2]] - points[rows, lowest][:, [0, 2]]
+    smooth = _smoothed(height, dt, first)
+    vertical = np.gradient(np.gradient(smooth, dt), dt) if len(smooth) > 2 else np.zeros(len(smooth))
+    return (gravity + vertical)[:, None] * lever / np.maximum(height, 0.3)[:, None]
 
 
 def _window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray, stops: np.ndarray,
