@@ -10,7 +10,7 @@ import pytest
 
 from footfall import bvh
 from footfall.body import infer_body
-from footfall.pipeline import ground_motion, strip_bytes
+from footfall.pipeline import Options, ground_motion, strip_bytes
 
 from conftest import BUNDLED
 
@@ -95,6 +95,21 @@ def test_feet_found_by_geometry_when_no_joint_is_named():
     walk_generic = ground_motion(_renamed(WALK, lambda i, name: b"j%d" % i)).grounding.translation
     path_m = lambda t: np.linalg.norm(np.diff(t[1:, [0, 2]], axis=0), axis=1).sum()
     assert abs(path_m(walk_generic) - path_m(walk_plain)) / path_m(walk_plain) < 0.02
+
+
+def test_a_file_without_end_sites_still_has_feet():
+    """Some exporters omit End Sites: the chains then end at the toe joints, which are the feet's
+    ends (before, every leaf, head and hands included, became a paper-style contact: 86 % drift)."""
+    import re
+    from footfall.evaluate import score, truth_from
+    raw = strip_bytes(bvh.load(WALK))
+    bare = bvh.parse_bvh(re.sub(rb"\s*End Site\s*\{[^{}]*\}", b"", raw))
+    assert not any(j.is_end_site for j in bare.skeleton.joints)
+    result = ground_motion(bare)
+    names = {p.name for p in result.body.contact_points}
+    assert names == {"LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"}
+    truth = truth_from(bvh.load(WALK), Options())[0]
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 8.0
 
 
 def test_units_override():

@@ -170,7 +170,11 @@ def find_lead_in(skeleton: Skeleton, values: np.ndarray, frame_time: float) -> I
 
 
 def _end_sites_below(skeleton: Skeleton, carrier: int) -> list[int]:
-    return [i for i, j in enumerate(skeleton.joints) if j.is_end_site and skeleton.is_descendant(i, carrier)]
+    """The chain ends below the carrier: End Sites, and joints with no child (files that omit
+    End Sites end their chains at the last joint)."""
+    parents = {j.parent for j in skeleton.joints}
+    return [i for i, j in enumerate(skeleton.joints)
+            if i not in parents and i != carrier and skeleton.is_descendant(i, carrier)]
 
 
 def feet_by_name(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, ...], ...]:
