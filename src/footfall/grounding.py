@@ -10,13 +10,12 @@ Methods: ``paper-pin`` (METHOD.md sections 2-3 as written), ``paper-inertia``
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import os
+from dataclasses import dataclass, field
 
 import numpy as np
 
-try:  # the flight search in C; without it the numpy code below gives the same results
+try:  # the flight and landing searches in C; without them the numpy code below gives the same results
     from . import _speedups
     if not hasattr(_speedups, "first_landing") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
         _speedups = None
