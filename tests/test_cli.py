@@ -36,6 +36,16 @@ def test_ground_writes_a_travelling_clip_and_reports(tmp_path):
     assert np.linalg.norm(grounded.values[-1, [0, 2]] - grounded.values[1, [0, 2]]) * 0.0564 > 2.5  # metres
 
 
+def test_sole_lifts_the_body_by_its_thickness(tmp_path):
+    plain, shod = tmp_path / "plain.bvh", tmp_path / "shod.bvh"
+    assert run("ground", SAMPLE, "-o", plain, "-q").returncode == 0
+    assert run("ground", SAMPLE, "-o", shod, "-q", "--sole", "0.02").returncode == 0
+    lift = (bvh.load(shod).values[1:, 1] - bvh.load(plain).values[1:, 1]) * 0.0254 / 0.45  # CMU unit -> m
+    assert np.median(lift) == pytest.approx(0.02, abs=0.002)
+    bad = run("ground", SAMPLE, "-o", tmp_path / "x.bvh", "--sole", "-0.5")
+    assert bad.returncode == 2 and b"--sole" in bad.stderr
+
+
 def test_sample_is_the_stripped_walk():
     sample, walk = bvh.load(SAMPLE), bvh.load(WALK)
     assert np.array_equal(sample.values[:, 3:], walk.values[:, 3:])

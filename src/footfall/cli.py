@@ -85,7 +85,7 @@ def _read(path: str, debug: bool = False) -> bvh.Motion:
     return bvh.load(path)
 
 
-def _options(method, joint, up, units, fps, ground_height, contacts, tpose) -> Options:
+def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole: float = 0.0) -> Options:
     if method not in METHODS:
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
     if up is not None and up not in ("y", "z", "x"):
@@ -100,8 +100,10 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose) -> O
             raise _fail(f"unknown --units {units!r}; use {'|'.join(UNITS_TO_M)}|auto or metres per unit", 2)
     if fps is not None and fps <= 0:
         raise _fail("--fps must be positive", 2)
+    if not 0.0 <= sole < 0.2:
+        raise _fail(f"--sole is metres of sole under the feet, 0 to 0.2, not {sole}", 2)
     return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
-                   ground=ground_height, contacts=contacts, tpose=tpose)
+                   ground=ground_height, contacts=contacts, tpose=tpose, sole=sole)
 
 
 def _describe(summary: dict, output: str) -> str:
@@ -207,7 +209,8 @@ def ground(
     fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong."),
     ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres."),
     contacts: Optional[str] = typer.Option(None, "--contacts", help="Contact points: feet (ankle, toe and toe tip pads), ends (every End Site: the paper's default), all (feet, knees, hands). Default: feet; ends for the paper methods."),
-    tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected)."),
+    tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame)."),
+    sole: float = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: the lowest foot joint touches the floor."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
     jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
@@ -217,7 +220,7 @@ def ground(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Ground BVH files: fill in the carrier joint's translation so the body travels over the floor."""
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose)
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole)
     if output is None and not in_place:
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))
