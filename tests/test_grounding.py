@@ -111,7 +111,7 @@ def test_landing_braking_is_carried_back_to_the_flight(monkeypatch):
         return score(truth, ground_motion(clip).grounding.translation, 0.0)["final_h_err_m"]
 
     carried = final_error()
-    monkeypatch.setattr(grounding, "_pendulum_acceleration", lambda points, *args: np.zeros((len(points), 2)))
+    monkeypatch.setattr(grounding, "_pendulum_acceleration", lambda lever, *args: np.zeros((len(lever), 2)))
     as_they_are = final_error()
     assert carried < 0.8 * as_they_are
 

@@ -58,6 +58,10 @@ class Inferred:
     how: str  # one line: how it was found (or "given")
 
 
+def _motion_start(reference: Inferred, lead_in: Inferred) -> int:
+    return max(int(lead_in.value or 0), 1 if reference.value == 0 else 0)
+
+
 @dataclass(frozen=True)
 class BodyModel:
     carrier: Inferred  # joint index
@@ -74,7 +78,7 @@ class BodyModel:
     @property
     def motion_start(self) -> int:
         """The first frame of motion: frames before it are left out of the grounding."""
-        return max(int(self.lead_in.value or 0), 1 if self.tpose_frame.value == 0 else 0)
+        return _motion_start(self.tpose_frame, self.lead_in)
 
     @property
     def canonical(self) -> np.ndarray:
@@ -119,18 +123,26 @@ def choose_carrier(skeleton: Skeleton, values: np.ndarray, name: str | None = No
 # ----------------------------------------------------------------------------- T-pose
 
 
+def _rotation_steps(skeleton: Skeleton, values: np.ndarray):
+    """(rotation columns of the first 600 frames, mean absolute step per frame in degrees),
+    or (None, None) without rotation channels."""
+    columns = [j.first_channel + k for j in skeleton.joints for k, c in enumerate(j.channels)
+               if c.endswith("rotation")]
+    if not columns:
+        return None, None
+    rotations = values[:600][:, columns]
+    return rotations, np.abs((np.diff(rotations, axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
+
+
 def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
     """Frame 0 is a reference pose (e.g. cgspeed's T-pose) when it jumps far from frame 1:
     more than 15 typical frame steps, or 3 when frame 0 has whole-degree angles and frame 1 does
     not (a hand-set pose before captured motion; at 30 fps a typical step is 4x a 120 fps one)."""
     if values.shape[0] < 3:
         return Inferred(None, "too few frames to tell")
-    columns = [j.first_channel + k for j in skeleton.joints for k, c in enumerate(j.channels)
-               if c.endswith("rotation")]
-    if not columns:
+    rotations, step = _rotation_steps(skeleton, values)
+    if rotations is None:
         return Inferred(None, "no rotation channels")
-    rotations = values[:600][:, columns]
-    step = np.abs((np.diff(rotations, axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
     first, typical = step[0], np.median(step[1:])
     whole = np.abs(rotations[:2] - np.round(rotations[:2])) < 1e-9
     integers = bool(np.all(whole[0]) and not np.all(whole[1]))
@@ -150,12 +162,11 @@ def find_lead_in(skeleton: Skeleton, values: np.ndarray, frame_time: float) -> I
     e.g. DAZ/Poser-friendly releases, interpolate over the first few frames): every joint
     moving over LEAD_IN_STEPS typical frame steps per frame, for at most LEAD_IN_SECONDS.
     The value is the first frame of motion (0: none)."""
-    columns = [j.first_channel + k for j in skeleton.joints for k, c in enumerate(j.channels)
-               if c.endswith("rotation")]
-    if values.shape[0] < 8 or not columns:
+    if values.shape[0] < 8:
         return Inferred(0, "")
-    rotations = values[:600][:, columns]
-    step = np.abs((np.diff(rotations, axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
+    _, step = _rotation_steps(skeleton, values)
+    if step is None:
+        return Inferred(0, "")
     typical = float(np.median(step))
     fast = step > max(LEAD_IN_STEPS * typical, 1e-9)
     limit = max(1, int(round(LEAD_IN_SECONDS / frame_time))) if frame_time > 0 else 1
@@ -395,7 +406,7 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     if masses and not any(_names_a_segment(skeleton.joints[p].name) for p, _, _ in masses):
         warnings.append("no joint name matches a body segment (thigh, leg, foot, arm, hand, head...): "
                         "the centre of mass weighs every segment alike, so flights are less exact")
-    first = max(int(lead_in.value or 0), 1 if reference.value == 0 else 0)
+    first = _motion_start(reference, lead_in)
     if up:
         if up not in UP_AXES:
             raise ValueError(f"unknown up axis {up!r}; use one of: y, z")

@@ -330,12 +330,10 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     return best
 
 
-def _lowest_pad_velocity(points: np.ndarray, heights: np.ndarray, com: np.ndarray, dt: float) -> np.ndarray:
-    """(F-1, 2) horizontal velocity, per transition i -> i+1, of the lowest pad relative to the
-    centre of mass (each frame's own lowest pad)."""
+def _support_lever(points: np.ndarray, heights: np.ndarray, com: np.ndarray) -> np.ndarray:
+    """(F, 2) horizontal offset of the centre of mass from each frame's lowest pad (the support)."""
     lowest = np.argmin(heights, axis=1)
-    relative = points[np.arange(len(points)), lowest][:, [0, 2]] - com[:, [0, 2]]
-    return np.diff(relative, axis=0) / dt
+    return com[:, [0, 2]] - points[np.arange(len(points)), lowest][:, [0, 2]]
 
 
 def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, dt: float, first: int) -> bool:
@@ -344,7 +342,7 @@ def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, d
     off with (the lowest pad's motion against the centre of mass over ~0.1 s before take-off,
     reversed); the pad is planted when its world speed through the touch-down is under half of
     that. A body moving too slowly to tell (a jump in place) gives no evidence: False.
-    ``pad_velocity``: _lowest_pad_velocity."""
+    ``pad_velocity``: (F-1, 2) the lowest pad's velocity relative to the COM, per transition."""
     start = max(first, k - max(2, int(round(0.1 / dt))))
     if k - start < 1 or k_next - n < 1:
         return False
@@ -529,7 +527,8 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     floor_velocity = _floor_velocities(com_glued, dt)
     landing_velocity = _landing_velocities(com_glued, dt)
     solved = {}
-    pad_velocity = None  # computed when a brief touch-down needs it
+    lever = _support_lever(points, heights, com)
+    pad_velocity = -np.diff(lever, axis=0) / dt  # the support's velocity relative to the COM
 
     def refine(k: int, n: int, earliest: int, latest: int, min_landing: int = 0) -> tuple[int, int, float]:
         key = (k, n, earliest, latest, min_landing)  # a brief touch-down asks for the next flight twice
@@ -551,8 +550,6 @@ def _footfall(data: GroundingInput) -> GroundingResult:
             brief = (flights[index + 1][0] - n) * dt < MIN_STANCE_SECONDS
             latest = flights[index + 1][1] - 1 if brief else flights[index + 1][0] - 1
         if brief:  # land near this touch-down, or near the next take-off (the touch-down was false)
-            if pad_velocity is None:
-                pad_velocity = _lowest_pad_velocity(points, heights, com, dt)
             planted = _planted_touch_down(pad_velocity, flights[index][0], flights[index][1],
                                           flights[index + 1][0], dt, first)
             k2, n2, mismatch = _refine_across(refine, flights, index, earliest, latest, n_frames,
@@ -599,8 +596,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     # inverted-pendulum relation gives (the ground's force runs from the support to the COM, so
     # a_h = (g + a_v) (COM - support)_h / COM height) before the median. On the take-off side
     # the same correction made flights worse (README "Accuracy"), so it is not applied there.
-    braking = np.cumsum(_pendulum_acceleration(points, heights, com, com_glued - data.ground, dt, g, first),
-                        axis=0) * dt
+    braking = np.cumsum(_pendulum_acceleration(lever, com_glued - data.ground, dt, g, first), axis=0) * dt
     v_after = _window_medians(com_velocity - braking[:-1], stance_steps, landings, landings + prior, first)
     v_after += braking[landings]
     carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
@@ -662,15 +658,13 @@ def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
     return out
 
 
-def _pendulum_acceleration(points: np.ndarray, heights: np.ndarray, com: np.ndarray, height: np.ndarray,
-                           dt: float, gravity: float, first: int) -> np.ndarray:
+def _pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float,
+                           first: int) -> np.ndarray:
     """(F, 2) horizontal COM acceleration while supported, from the inverted-pendulum relation:
     the ground's force points from the support (the lowest pad) to the centre of mass, and its
-    vertical part is m (g + a_v), so a_h = (g + a_v) (COM - support)_h / (COM height). ``height``:
-    the supported COM's height above the floor; a_v from it, smoothed like the flight test."""
-    rows = np.arange(len(points))
-    lowest = np.argmin(heights, axis=1)
-    lever = com[:, [0, 2]] - points[rows, lowest][:, [0, 2]]
+    vertical part is m (g + a_v), so a_h = (g + a_v) (COM - support)_h / (COM height). ``lever``:
+    _support_lever; ``height``: the supported COM's height above the floor, a_v from it, smoothed
+    like the flight test."""
     smooth = _smoothed(height, dt, first)
     vertical = np.gradient(np.gradient(smooth, dt), dt) if len(smooth) > 2 else np.zeros(len(smooth))
     return (gravity + vertical)[:, None] * lever / np.maximum(height, 0.3)[:, None]

@@ -58,10 +58,7 @@ class Result:
         """Drop the input's value table (the writer needs only the carrier's columns and the
         text): for writing a large take in less memory. ``summary``, ``parts`` still work."""
         if self.carrier_values is None:
-            spec = self.source.skeleton.joints[self.carrier]
-            columns = [spec.channel_column(n) for n in POSITION_CHANNELS if n in spec.channels]
-            self.carrier_values = self.source.values[:, columns].copy()
-            self.source = self.source.with_values(np.empty((self.source.n_frames, 0)))
+            self.carrier_values, self.source = _released(self.source, self.carrier)
 
     @property
     def motion(self) -> Motion:
@@ -98,6 +95,14 @@ class Result:
             "warnings": list(self.warnings),
             "seconds": round(self.seconds, 4),
         }
+
+
+def _released(motion: Motion, carrier: int) -> tuple[np.ndarray, Motion]:
+    """(the carrier's position channel values, the motion without its value table): all the
+    writer needs besides the text."""
+    spec = motion.skeleton.joints[carrier]
+    columns = [spec.channel_column(n) for n in POSITION_CHANNELS if n in spec.channels]
+    return motion.values[:, columns].copy(), motion.with_values(np.empty((motion.n_frames, 0)))
 
 
 def _contact_phases(grounding: GroundingResult, body: BodyModel) -> dict[str, list[list[int]]]:
@@ -185,10 +190,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     pose.kept.clear()  # every position needed is in `points` now
     carrier_values = None
     if release:
-        spec = motion.skeleton.joints[carrier.value]
-        carrier_values = motion.values[:, [spec.channel_column(n) for n in POSITION_CHANNELS
-                                           if n in spec.channels]].copy()
-        motion = motion.with_values(np.empty((motion.n_frames, 0)))
+        carrier_values, motion = _released(motion, carrier.value)
     first = body.motion_start
     data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
                           gravity=GRAVITY,
