@@ -561,6 +561,10 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         while index < len(flights) and flights[index][0] <= refined[-1][1]:
             index += 1  # swallowed by the flight just refined
     flights = refined
+    # the integrated horizontal deceleration while supported: the ground's force runs from the
+    # support to the COM, so a_h = (g + a_v) (COM - support)_h / COM height
+    braking = np.cumsum(_pendulum_acceleration(lever, com_glued - data.ground, dt, g, first), axis=0) * dt
+    del lever, pad_velocity
     y = glued_y.copy()
     airborne = np.zeros(n_frames, bool)
     for k, n in flights:  # the parabola through both contact ends: no pop at landing
@@ -593,10 +597,8 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     v_before = _window_medians(com_velocity, stance_steps, takeoffs - prior, takeoffs, first)
     # after a landing the ground brakes the body at once (0.4-0.8 m/s within 0.2 s after a jump):
     # each post-landing velocity is carried back to the landing with the deceleration the
-    # inverted-pendulum relation gives (the ground's force runs from the support to the COM, so
-    # a_h = (g + a_v) (COM - support)_h / COM height) before the median. On the take-off side
+    # inverted-pendulum relation (braking, above) gives, before the median. On the take-off side
     # the same correction made flights worse (README "Accuracy"), so it is not applied there.
-    braking = np.cumsum(_pendulum_acceleration(lever, com_glued - data.ground, dt, g, first), axis=0) * dt
     v_after = _window_medians(com_velocity - braking[:-1], stance_steps, landings, landings + prior, first)
     v_after += braking[landings]
     carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
