@@ -16,6 +16,7 @@ from conftest import BUNDLED
 
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 DAZ = next(p for p in BUNDLED if "daz" in p.name)
+RUN = next(p for p in BUNDLED if "09_06_run" in p.name)
 
 
 def scaled(motion: bvh.Motion, factor: float) -> bvh.Motion:
@@ -107,9 +108,50 @@ def test_a_file_without_end_sites_still_has_feet():
     assert not any(j.is_end_site for j in bare.skeleton.joints)
     result = ground_motion(bare)
     names = {p.name for p in result.body.contact_points}
-    assert names == {"LeftFoot", "LeftToeBase", "RightFoot", "RightToeBase"}
+    # the toe joints, now the chains' ends, are the balls of the feet: their toes come back
+    assert names == {"LeftFoot", "LeftToeBase", "LeftToeBase (toes)", "RightFoot", "RightToeBase",
+                     "RightToeBase (toes)"}
     truth = truth_from(bvh.load(WALK), Options())[0]
     assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 8.0
+
+
+def _without_end_sites(path) -> bvh.Motion:
+    import re
+    return bvh.parse_bvh(re.sub(rb"\s*End Site\s*\{[^{}]*\}", b"", strip_bytes(bvh.load(path))))
+
+
+def test_a_foot_without_toes_pivots_on_their_tip():
+    """The run with its toe segments cut off (the chains end at the balls of the feet) grounds
+    like the full skeleton: without the virtual toes its push-offs pinned the ball, which rolls
+    forward as the heel lifts (drift 32.8 % against 4.3 % with toes; with them 4.6 %)."""
+    from footfall.evaluate import score, truth_from
+    truth = truth_from(bvh.load(RUN), Options())[0]
+    full = score(truth, ground_motion(bvh.parse_bvh(strip_bytes(bvh.load(RUN)))).grounding.translation, 0.0)
+    cut = ground_motion(_without_end_sites(RUN))
+    toes = [p for p in cut.body.contact_points if p.name.endswith("(toes)")]
+    assert [p.kind for p in toes] == ["toe tip", "toe tip"]
+    cut_score = score(truth, cut.grounding.translation, 0.0)
+    assert cut_score["drift_pct"] < full["drift_pct"] + 2.0
+    assert cut_score["h_rmse_m"] < 1.5 * full["h_rmse_m"]
+
+
+def test_missing_toes_only_where_the_foot_ends_at_its_ball():
+    """A foot that ends at the ball (under BALL_REACH shank lengths from the ankle) gets toes
+    TOE_LENGTH of its ankle-to-ball length long, flat and forward in the rest pose; a foot that
+    ends at its toe tip, or that has a toe joint, gets none."""
+    from footfall.body import TOE_LENGTH, _missing_toes, _rest_positions
+    motion = bvh.load(RUN)
+    skeleton = motion.skeleton
+    rest = _rest_positions(motion, 0)
+    up = np.array([0.0, 1.0, 0.0])
+    ankle, ball, tip = (skeleton.index(n) for n in ("LeftFoot", "LeftToeBase", "LeftToeBase_End"))
+    toes = _missing_toes(skeleton, (ankle, ball), rest, up)
+    reach = rest[ball] - rest[ankle]
+    assert abs(toes @ up) < 1e-12  # flat
+    assert np.isclose(np.linalg.norm(toes), TOE_LENGTH * np.linalg.norm(reach))
+    assert toes @ reach > 0  # forward
+    assert _missing_toes(skeleton, (ankle, tip), rest, up) is None  # ends at the toe tip
+    assert _missing_toes(skeleton, (ankle, ball, tip), rest, up) is None  # has its toes
 
 
 def test_units_override():

@@ -15,6 +15,7 @@ from conftest import BUNDLED, SHARED, SHARED_CLIPS, flights_of, manifest, needs_
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 JUMP = next(p for p in BUNDLED if "02_04_jump" in p.name)
 RUN = next(p for p in BUNDLED if "09_06_run" in p.name)
+DAZ_RUN = next(p for p in BUNDLED if "09_01_run__daz" in p.name)
 
 
 def _true_path_m(path) -> float:
@@ -169,6 +170,19 @@ def test_footfall_beats_the_paper_on_the_run():
     drift = {m: score(truth, ground_motion(clip, Options(method=m)).grounding.translation, 0)["drift_pct"]
              for m in ("footfall", "paper-pin")}
     assert drift["footfall"] < drift["paper-pin"]
+
+
+def test_a_toeless_skeleton_runs_as_far_as_the_capture():
+    """The DAZ conversion of CMU 09_01 has no toe joints: its feet end at the balls. Pinned
+    there, its push-offs slid back and the run came out 8 % short (drift 17.3 %; the CMU
+    skeleton of the same capture: 4.9 %); the toes' tip as the pivot gives 4.0 %."""
+    motion = bvh.load(DAZ_RUN)
+    truth, _ = truth_from(motion, Options(), flights=flights_of(manifest()[DAZ_RUN.name]))
+    result = ground_motion(stripped(DAZ_RUN))
+    assert sum(p.name.endswith("(toes)") for p in result.body.contact_points) == 2
+    scores = score(truth, result.grounding.translation, 0)
+    assert scores["drift_pct"] < 8.0
+    assert abs(scores["rec_path_m"] / scores["path_m"] - 1) < 0.04
 
 
 @needs_shared

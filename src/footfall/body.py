@@ -245,6 +245,34 @@ def rest_up(rest_positions: np.ndarray, carrier: int, feet) -> np.ndarray:
     return out
 
 
+BALL_REACH = 0.38  # ankle-to-end over knee-to-ankle: below it a toe-less foot ends at the ball (CMU: 0.32; its toe tip: 0.45)
+TOE_LENGTH = 0.5  # the toes (ball to tip) over the ankle-to-ball length (CMU's skeleton: 0.48)
+
+
+def _missing_toes(skeleton: Skeleton, chain, rest_positions: np.ndarray, up_vector: np.ndarray):
+    """For a foot without a toe joint whose end is the ball of the foot (nearer the ankle than
+    a toe tip would be), the offset of the toes' tip from the ball in the foot's frame (file
+    units): the ball-to-tip direction of the rest pose, flat on the floor, TOE_LENGTH of the
+    ankle-to-ball length. None for a foot with toes, or whose end reaches the toe tip. A rigid
+    foot's ball rises and slides forward as the heel lifts, while the real support, the toes,
+    stays put: push-off pivots about their tip."""
+    if len(chain) != 2:
+        return None
+    ankle, end = chain
+    knee = skeleton.joints[ankle].parent
+    if knee < 0:
+        return None
+    reach = rest_positions[end] - rest_positions[ankle]
+    shank = float(np.linalg.norm(rest_positions[ankle] - rest_positions[knee]))
+    length = float(np.linalg.norm(reach))
+    if not shank > 0 or length >= BALL_REACH * shank:
+        return None
+    forward = reach - (reach @ up_vector) * up_vector
+    if np.linalg.norm(forward) < 0.5 * length:  # not a foot lying flat in the rest pose
+        return None
+    return TOE_LENGTH * length * forward / np.linalg.norm(forward)
+
+
 def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vector: np.ndarray,
                    mode: str = "feet") -> tuple[ContactPoint, ...]:
     """Candidate contact points. ``mode``: 'feet' (toe tip, toes, ankle),
@@ -266,10 +294,14 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
     for f, chain in enumerate(feet):
         ankle, end = chain[0], chain[-1]
         rest_heights = rest_positions[list(chain)] @ up_vector
+        toes = _missing_toes(skeleton, chain, rest_positions, up_vector)
         for j, height in zip(chain, rest_heights):
-            kind = "toe tip" if j == end else ("ankle" if j == ankle else "toe")
+            kind = "toe tip" if j == end and toes is None else ("ankle" if j == ankle else "toe")
             radius = float(height - rest_heights.min())  # the rest pose stands flat on its lowest foot point
             points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, kind, radius))
+        if toes is not None:  # the toes' tip, ahead of the ball along the flat foot; it rests as low as the ball
+            points.append(ContactPoint(skeleton.joints[end].name + " (toes)", end, toes, f, "toe tip",
+                                       float(rest_heights[-1] - rest_heights.min())))
     if mode == "all":
         for f, chain in enumerate(feet):
             knee = skeleton.joints[chain[0]].parent

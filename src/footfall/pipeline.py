@@ -136,6 +136,12 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
     (frames, points, 3) centres and, when ``rotations`` has their joints, (frames, points, 3, 3)
     world rotations of the joints they ride on (for the rolling contact), as a list per point."""
     canonical = body.canonical
+    offset_joints = sorted({p.joint for p in body.contact_points if np.any(p.local_offset)}
+                           - set(rotations or ()))
+    if offset_joints:  # a point off its joint (a foot's missing toes) rides on the joint's rotation
+        rotations = dict(rotations or {})
+        rotations.update(forward_kinematics(motion, body.carrier.value, joints=offset_joints,
+                                            keep_rotations=tuple(offset_joints)).rotations)
     order, signs = _signed_permutation(canonical / float(body.units.value))
     scaled = signs * float(body.units.value)
     centres = np.empty((motion.n_frames, len(body.contact_points), 3))
