@@ -185,6 +185,25 @@ def test_a_toeless_skeleton_runs_as_far_as_the_capture():
     assert abs(scores["rec_path_m"] / scores["path_m"] - 1) < 0.04
 
 
+def test_a_late_take_off_pays_for_the_impossible_fall_it_leaves():
+    """The supported COM of a stance that rises at 1 m/s, then drops 3 cm in a frame (a foot
+    rising off the floor at 30 fps): free fall costs nothing, the drop costs the velocity it
+    lost beyond free fall, and every later take-off pays it. Without the cost, the 30 fps DAZ
+    run's flight search chose a take-off 4 frames after that drop and pinned a foot already
+    6-12 cm up (first 0.5 s: 0.47 m off)."""
+    from footfall.grounding import GRAVITY, _floor_velocities, _impossible_falls
+    dt = 1 / 30
+    t = np.arange(12) * dt
+    com = 0.9 + 1.0 * t - 0.5 * GRAVITY * t ** 2  # ballistic from frame 0: never impossible
+    velocity = _floor_velocities(com, dt)
+    assert np.allclose(_impossible_falls(com, velocity, 3, 10, dt, GRAVITY, 0.0015), 0.0, atol=1e-9)
+    com[7:] -= 0.03
+    cost = _impossible_falls(com, velocity, 3, 10, dt, GRAVITY, 0.0015)  # take-offs 3..10
+    assert np.all(cost[:4] < 1e-9)  # up to frame 6: no impossible fall before it
+    assert np.isclose(cost[4], (0.03 - 0.0015) / dt)  # a take-off at 7 leaves the 6 -> 7 drop in the stance
+    assert np.all(np.diff(cost[4:]) >= -1e-12)
+
+
 @needs_shared
 @pytest.mark.parametrize("path", SHARED_CLIPS, ids=lambda p: p.name)
 def test_every_shared_clip_grounds(path):

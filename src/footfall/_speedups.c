@@ -227,13 +227,14 @@ done:
     return result;
 }
 
-/* refine_search(com, takeoffs_from, takeoffs_to, lowest, reach, v_floor, landing_velocity, dt,
+/* refine_search(com, takeoffs_from, takeoffs_to, lowest, reach, v_floor, landing_velocity, late, dt,
  *               gravity, tolerance, landing_weight) -> (k2, n2, error) or (-1, -1, inf)
  *   grounding.refine_flight's search: every pair (k2, n2), k2 in [takeoffs_from, takeoffs_to],
  *   n2 in [lowest[k2 - takeoffs_from], reach], ordered by (error, k2, n2); the first whose
  *   parabola through com[k2] and com[n2] stays above com (within tolerance) wins. Same
  *   operations in the same order as the numpy code (built with -ffp-contract=off), so the
- *   same doubles. v_floor is per take-off; com and landing_velocity are per frame. */
+ *   same doubles. v_floor and late (a cost added to each take-off's pairs) are per take-off;
+ *   com and landing_velocity are per frame. */
 typedef struct { double error; Py_ssize_t k2, n2; double v0; } candidate;
 
 static int by_error(const void *a, const void *b) {
@@ -246,18 +247,19 @@ static int by_error(const void *a, const void *b) {
 }
 
 static PyObject *refine_search(PyObject *self, PyObject *args) {
-    Py_buffer com_buf, lowest_buf, floor_buf, landing_buf;
+    Py_buffer com_buf, lowest_buf, floor_buf, landing_buf, late_buf;
     Py_ssize_t k_from, k_to, reach;
     double dt, gravity, tolerance, weight;
-    if (!PyArg_ParseTuple(args, "y*nny*ny*y*dddd", &com_buf, &k_from, &k_to, &lowest_buf, &reach, &floor_buf,
-                          &landing_buf, &dt, &gravity, &tolerance, &weight)) return NULL;
+    if (!PyArg_ParseTuple(args, "y*nny*ny*y*y*dddd", &com_buf, &k_from, &k_to, &lowest_buf, &reach, &floor_buf,
+                          &landing_buf, &late_buf, &dt, &gravity, &tolerance, &weight)) return NULL;
     const double *com = (const double *)com_buf.buf, *v_floor = (const double *)floor_buf.buf;
-    const double *landing = (const double *)landing_buf.buf;
+    const double *landing = (const double *)landing_buf.buf, *late = (const double *)late_buf.buf;
     const int64_t *lowest = (const int64_t *)lowest_buf.buf;
     Py_ssize_t n_frames = com_buf.len / 8, n_takeoffs = k_to - k_from + 1;
     PyObject *result = NULL;
     candidate *pairs = NULL;
-    if (n_takeoffs < 1 || lowest_buf.len / 8 < n_takeoffs || floor_buf.len / 8 < n_takeoffs || k_from < 0 ||
+    if (n_takeoffs < 1 || lowest_buf.len / 8 < n_takeoffs || floor_buf.len / 8 < n_takeoffs ||
+        late_buf.len / 8 < n_takeoffs || k_from < 0 ||
         reach >= n_frames || landing_buf.len / 8 < n_frames) {
         PyErr_SetString(PyExc_ValueError, "refine_search: bad bounds");
         goto done;
@@ -278,7 +280,7 @@ static PyObject *refine_search(PyObject *self, PyObject *args) {
             double duration = (double)(n2 - k2) * dt;
             double v0 = (com[n2] - com[k2]) / duration + half_g * duration;
             double v_landing = v0 - gravity * duration;
-            pairs[c].error = fabs(v0 - v_floor[i]) + weight * fabs(v_landing - landing[n2]);
+            pairs[c].error = fabs(v0 - v_floor[i]) + weight * fabs(v_landing - landing[n2]) + late[i];
             pairs[c].k2 = k2;
             pairs[c].n2 = n2;
             pairs[c].v0 = v0;
@@ -304,6 +306,7 @@ done:
     PyBuffer_Release(&lowest_buf);
     PyBuffer_Release(&floor_buf);
     PyBuffer_Release(&landing_buf);
+    PyBuffer_Release(&late_buf);
     return result;
 }
 

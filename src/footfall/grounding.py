@@ -299,6 +299,10 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     if takeoffs.size == 0 or reach < lowest.min():
         return (k, n, np.inf)
     v_takeoff = floor_velocity[takeoffs]
+    # a take-off later than a frame where the supported COM fell faster than gravity would leave
+    # that fall as stance, which the floor cannot do (it pushes, never pulls): each such frame
+    # costs the velocity it lost beyond free fall (m/s, the unit of the mismatch), summed
+    late = _impossible_falls(com_glued, floor_velocity, takeoffs[0], takeoffs[-1], dt, gravity, tolerance)
     if takeoffs[0] - _floor_span(dt) < first:  # no full window on the floor before the clip's start
         for index in np.flatnonzero(takeoffs - _floor_span(dt) < first):
             v_takeoff[index] = _takeoff_velocity(com_glued, int(takeoffs[index]), dt, first)
@@ -306,7 +310,7 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
         k2, n2, error = _speedups.refine_search(np.ascontiguousarray(com_glued), int(takeoffs[0]),
                                                 int(takeoffs[-1]), lowest.astype(np.int64), int(reach),
                                                 np.ascontiguousarray(v_takeoff),
-                                                np.ascontiguousarray(landing_velocity), float(dt),
+                                                np.ascontiguousarray(landing_velocity), late, float(dt),
                                                 float(gravity), float(tolerance), float(LANDING_WEIGHT))
         return (k2, n2, error) if k2 >= 0 else (k, n, np.inf)
     grid = np.arange(lowest.min(), reach + 1)
@@ -318,7 +322,7 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     v_landing = v0 - gravity * durations
     # the landing side counts a quarter: the ~25 ms after a touch-down already decelerate, which
     # biases that velocity (weights 1, 0.5, 0.25 measured on the shared clips: README "Accuracy")
-    errors = np.abs(v0 - v_floor) + LANDING_WEIGHT * np.abs(v_landing - landing_velocity[n2s])
+    errors = np.abs(v0 - v_floor) + LANDING_WEIGHT * np.abs(v_landing - landing_velocity[n2s]) + late[rows]
     best = (k, n, np.inf)
     for index in np.lexsort((n2s, k2s, errors)):  # least error first; ties: earlier take-off, landing
         k2, n2 = int(k2s[index]), int(n2s[index])
@@ -328,6 +332,21 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
             best = (k2, n2, float(errors[index]))
             break
     return best
+
+
+def _impossible_falls(com_glued: np.ndarray, floor_velocity: np.ndarray, start: int, stop: int, dt: float,
+                      gravity: float, tolerance: float) -> np.ndarray:
+    """Per take-off candidate start..stop, the summed velocity (m/s) the supported COM lost
+    beyond free fall, within ``tolerance``, over the frames from ``start`` up to it: what a
+    take-off that late would leave in the stance."""
+    frames = np.arange(start, stop)
+    # the floor velocity is a trailing slope: under free fall it is the velocity half its window
+    # back, higher by g * span * dt / 2; without that, free fall itself would cost
+    velocity = floor_velocity[frames] - 0.5 * gravity * _floor_span(dt) * dt
+    fall = com_glued[frames] + velocity * dt - 0.5 * gravity * dt * dt - tolerance - com_glued[frames + 1]
+    out = np.zeros(stop - start + 1)
+    out[1:] = np.cumsum(np.where(fall > 0.0, fall / dt, 0.0))  # no floor velocity yet (NaN): no evidence
+    return out
 
 
 def _support_lever(points: np.ndarray, heights: np.ndarray, com: np.ndarray) -> np.ndarray:
