@@ -17,6 +17,7 @@ from conftest import BUNDLED
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 DAZ = next(p for p in BUNDLED if "daz" in p.name)
 RUN = next(p for p in BUNDLED if "09_06_run" in p.name)
+DAZ_RUN = next(p for p in BUNDLED if "09_01_run__daz" in p.name)
 
 
 def scaled(motion: bvh.Motion, factor: float) -> bvh.Motion:
@@ -189,6 +190,22 @@ def test_reference_pose_detected_at_30_fps():
     assert infer_body(at_30).tpose_frame.value == 0
     motion_only = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values[1:], motion.frame_time * 4))
     assert infer_body(motion_only).tpose_frame.value is None
+
+
+def test_a_rest_pose_frame_is_a_reference_at_30_fps():
+    """Every 4th frame of the DAZ run: its blend-in is gone, frame 0 is its rest pose (angles
+    near zero, not whole degrees) and frame 1 already runs: a jump of ~10 typical steps, under
+    the 15 of the general rule. Before, the grounding pinned that jump (first 0.5 s: 0.47 m off)."""
+    from footfall.evaluate import score, truth_from
+    motion = bvh.load(DAZ_RUN)
+    at_30 = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[::4], motion.frame_time * 4))
+    body = infer_body(at_30)
+    assert body.tpose_frame.value == 0 and "near-zero" in body.tpose_frame.how
+    assert infer_body(bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[4::4],
+                                                   motion.frame_time * 4))).tpose_frame.value is None
+    truth = truth_from(at_30, Options())[0]
+    stripped_30 = bvh.parse_bvh(strip_bytes(at_30))
+    assert score(truth, ground_motion(stripped_30).grounding.translation, 0.0)["drift_pct"] < 10.0
 
 
 def test_z_up_and_static_root_give_the_same_ground_path():

@@ -134,10 +134,15 @@ def _rotation_steps(skeleton: Skeleton, values: np.ndarray):
     return rotations, np.abs((np.diff(rotations, axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
 
 
+REST_POSE_SHARE = 0.2  # a frame 0 whose mean angle is under this share of frame 1's is the rest pose
+
+
 def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
     """Frame 0 is a reference pose (e.g. cgspeed's T-pose) when it jumps far from frame 1:
-    more than 15 typical frame steps, or 3 when frame 0 has whole-degree angles and frame 1 does
-    not (a hand-set pose before captured motion; at 30 fps a typical step is 4x a 120 fps one)."""
+    more than 15 typical frame steps, or 3 when frame 0 is a set pose and frame 1 is not: its
+    angles whole degrees, or all near zero (the skeleton's rest pose: mean angle under a fifth
+    of frame 1's). At 30 fps a typical step is 4x a 120 fps one, so the jump from a set pose
+    is only ~10 typical steps there."""
     if values.shape[0] < 3:
         return Inferred(None, "too few frames to tell")
     rotations, step = _rotation_steps(skeleton, values)
@@ -146,8 +151,10 @@ def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
     first, typical = step[0], np.median(step[1:])
     whole = np.abs(rotations[:2] - np.round(rotations[:2])) < 1e-9
     integers = bool(np.all(whole[0]) and not np.all(whole[1]))
-    if first > max((3.0 if integers else 15.0) * typical, 1.0):
-        why = "integer angles, " if integers else ""
+    size = np.abs((rotations[:2] + 180.0) % 360.0 - 180.0).mean(axis=1)
+    at_rest = bool(size[0] < REST_POSE_SHARE * size[1])
+    if first > max((3.0 if integers or at_rest else 15.0) * typical, 1.0):
+        why = "integer angles, " if integers else ("near-zero angles, " if at_rest else "")
         return Inferred(0, f"frame 0 is a reference pose ({why}{first:.1f} deg mean jump to frame 1, "
                            f"typical step {typical:.2f} deg): it is left out of the grounding")
     return Inferred(None, "frame 0 is motion")
