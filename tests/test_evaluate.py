@@ -71,6 +71,18 @@ def test_oracle_is_close_but_not_the_truth(truth):
     assert s["v_rmse_m"] == 0.0 and 0 < s["h_rmse_m"] < 0.2
 
 
+def test_empty_and_out_of_range_flights_are_ignored(truth):
+    """A one-frame flight decimated to 24 fps becomes an empty range (462-462): it crashed the
+    apex error. Empty ranges and ranges past the clip's end do not count; the rest score alike."""
+    from dataclasses import replace
+    lifted = truth.translation.copy()
+    lifted[:, 1] += 0.05
+    plain = score(truth, lifted, 0.0)
+    odd = score(replace(truth, flights=truth.flights + [(50, 50), (10**6, 10**6 + 5)]), lifted, 0.0)
+    assert odd["apex_err_m"] == pytest.approx(plain["apex_err_m"]) == pytest.approx(0.05)
+    assert odd["flight_v_rmse_m"] == pytest.approx(plain["flight_v_rmse_m"])
+
+
 def test_classes_from_names():
     assert [classify(n) for n in ("x_walk.bvh", "run_jog", "jump_shot", "dance", "bend_over")] == \
         ["walk", "run", "jump", "dance", "other"]

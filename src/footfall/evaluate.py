@@ -141,6 +141,9 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
     height_gt = truth.translation[:, 1] + truth.carrier[:, 1]
     height_rec = translation[:, 1] + truth.carrier[:, 1]
     for a, b in truth.flights:
+        a, b = max(a, 0), min(b, len(truth.translation))
+        if b <= a:  # an empty range (a one-frame flight decimated away, or past the clip's end)
+            continue
         flight_frames[a:b] = True
         apex_errors.append(abs(height_rec[a:b].max() - height_gt[a:b].max()))
         apex_aligned.append(abs(height_rec[a:b].max() - offset - height_gt[a:b].max()))
