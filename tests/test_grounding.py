@@ -191,17 +191,50 @@ def test_a_late_take_off_pays_for_the_impossible_fall_it_leaves():
     lost beyond free fall, and every later take-off pays it. Without the cost, the 30 fps DAZ
     run's flight search chose a take-off 4 frames after that drop and pinned a foot already
     6-12 cm up (first 0.5 s: 0.47 m off)."""
-    from footfall.grounding import GRAVITY, _floor_velocities, _impossible_falls
+    from footfall.grounding import GRAVITY, _fall_losses, _floor_velocities, _late_costs
     dt = 1 / 30
     t = np.arange(12) * dt
     com = 0.9 + 1.0 * t - 0.5 * GRAVITY * t ** 2  # ballistic from frame 0: never impossible
     velocity = _floor_velocities(com, dt)
-    assert np.allclose(_impossible_falls(com, velocity, 3, 10, dt, GRAVITY, 0.0015), 0.0, atol=1e-9)
+    assert np.allclose(_late_costs(_fall_losses(com, velocity, dt, GRAVITY, 0.0015), 3, 10), 0.0, atol=1e-9)
     com[7:] -= 0.03
-    cost = _impossible_falls(com, velocity, 3, 10, dt, GRAVITY, 0.0015)  # take-offs 3..10
+    cost = _late_costs(_fall_losses(com, velocity, dt, GRAVITY, 0.0015), 3, 10)  # take-offs 3..10
     assert np.all(cost[:4] < 1e-9)  # up to frame 6: no impossible fall before it
     assert np.isclose(cost[4], (0.03 - 0.0015) / dt)  # a take-off at 7 leaves the 6 -> 7 drop in the stance
     assert np.all(np.diff(cost[4:]) >= -1e-12)
+
+
+def test_a_fast_foot_touching_down_does_not_outvote_the_planted_one():
+    """One planted point (the body moves at 1 m/s over it) and a foot of three points that
+    touches down beside it for 6 frames at 30 fps while still moving at 3.6 m/s: each frame's
+    consensus started from its own height-weighted mean, where three points outvote one, and
+    pinned the fast foot (-2.6 m/s); started from the neighbouring frames' step, the planted
+    point keeps the support."""
+    from footfall.grounding import _pinning_steps
+    dt, n_frames = 1 / 30, 61
+    delta = np.zeros((n_frames - 1, 4, 3))
+    heights = np.zeros((n_frames, 4))
+    delta[:, 0, 0] = -1.0 * dt
+    heights[:, 1:] = 0.2
+    heights[28:34, 1:] = 0.0
+    delta[:, 1:, 0] = (3.6 - 1.0) * dt
+    step, _ = _pinning_steps(delta, heights, dt, com_steps=np.zeros((n_frames - 1, 2)))
+    assert np.allclose(step[:, 0] / dt, 1.0, atol=0.05)
+    assert np.abs(step[:, 1]).max() < 1e-12
+
+
+@needs_shared
+def test_small_jetes_at_30_fps_keep_the_planted_heel():
+    """CMU 05_13 at 30 fps (every 4th frame): a landing foot came down beside the planted heel
+    and took the support for 4 frames at 3.6 m/s (drift 18.6 %; at 120 fps 2.4 %)."""
+    path = next(p for p in SHARED_CLIPS if "05_13" in p.name)
+    motion = bvh.load(path)
+    at_30 = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, np.concatenate([motion.values[:1], motion.values[4::4]]),
+                                         motion.frame_time * 4))
+    truth, _ = truth_from(at_30, Options(), flights=[])
+    from footfall.pipeline import strip_bytes
+    result = ground_motion(bvh.parse_bvh(strip_bytes(at_30)))
+    assert score(truth, result.grounding.translation, 0)["drift_pct"] < 10.0
 
 
 @needs_shared

@@ -89,3 +89,32 @@ def test_grounding_identical_without_the_c_search(monkeypatch, path):
     with_c = ground_motion(clip).to_bytes()
     monkeypatch.setattr(grounding, "_speedups", None)
     assert ground_motion(clip).to_bytes() == with_c
+
+
+def test_sequential_pinning_steps_match_the_python_twin(monkeypatch):
+    """_sequential_steps in C and in Python, forwards and backwards: the same steps, to the
+    bit, on a real walk's contact motion and on random motion with zero weights in it."""
+    walk = next(p for p in BUNDLED if "02_01_walk" in p.name)
+    captured = {}
+    original = grounding._pinning_steps
+
+    def spy(delta3, heights_world, dt, *args, **kwargs):
+        captured.update(delta=delta3[..., [0, 2]].copy(), heights=heights_world, dt=dt)
+        return original(delta3, heights_world, dt, *args, **kwargs)
+
+    monkeypatch.setattr(grounding, "_pinning_steps", spy)
+    ground_motion(bvh.load(walk))
+    low = np.maximum(captured["heights"][1:], captured["heights"][:-1])
+    cases = [(captured["delta"], np.exp(-0.5 * (np.maximum(low, 0.0) / 0.02) ** 2) + 1e-12, captured["dt"])]
+    rng = np.random.default_rng(3)
+    weight = rng.random((500, 5))
+    weight[rng.random((500, 5)) < 0.3] = 1e-12
+    cases.append((rng.normal(0, 0.01, (500, 5, 2)), weight, 1 / 30))
+    for delta, weight, dt in cases:
+        for reverse in (False, True):
+            start = np.array([0.003, -0.001])
+            monkeypatch.setattr(grounding, "_speedups", speedups)
+            with_c = grounding._sequential_steps(delta, weight, start, dt, 0.15, 3, reverse=reverse)
+            monkeypatch.setattr(grounding, "_speedups", None)
+            without = grounding._sequential_steps(delta, weight, start, dt, 0.15, 3, reverse=reverse)
+            assert with_c.tobytes() == without.tobytes()

@@ -337,11 +337,68 @@ static PyObject *first_landing(PyObject *self, PyObject *args) {
     return Py_BuildValue("nd", landed, lift);
 }
 
+/* sequential_steps(along, across, weight, n_points, start_x, start_z, dt, speed_scale, iterations,
+ *                  reverse, out) -> None
+ *   grounding._sequential_steps: frame by frame (forwards, or backwards with reverse), the robust
+ *   pinning step started from the previous frame's; along/across/weight are (transitions, points)
+ *   C-contiguous doubles, out is (transitions, 2). Same operations in the same order as the
+ *   Python twin (built with -ffp-contract=off), so the same doubles. */
+static PyObject *sequential_steps(PyObject *self, PyObject *args) {
+    Py_buffer along_buf, across_buf, weight_buf, out_buf;
+    Py_ssize_t n_points;
+    double start_x, start_z, dt, speed_scale;
+    int iterations, reverse;
+    if (!PyArg_ParseTuple(args, "y*y*y*nddddiiw*", &along_buf, &across_buf, &weight_buf, &n_points, &start_x,
+                          &start_z, &dt, &speed_scale, &iterations, &reverse, &out_buf)) return NULL;
+    PyObject *result = NULL;
+    Py_ssize_t n = n_points > 0 ? along_buf.len / 8 / n_points : 0;
+    if (n_points < 1 || across_buf.len != along_buf.len || weight_buf.len != along_buf.len ||
+        out_buf.len / 8 < 2 * n) {
+        PyErr_SetString(PyExc_ValueError, "sequential_steps: bad shapes");
+        goto done;
+    }
+    const double *along = (const double *)along_buf.buf, *across = (const double *)across_buf.buf;
+    const double *weight = (const double *)weight_buf.buf;
+    double *out = (double *)out_buf.buf;
+    Py_BEGIN_ALLOW_THREADS
+    double cur_x = start_x, cur_z = start_z;
+    for (Py_ssize_t t = 0; t < n; t++) {
+        Py_ssize_t i = reverse ? n - 1 - t : t;
+        const double *a = along + i * n_points, *c = across + i * n_points, *w = weight + i * n_points;
+        for (int it = 0; it < iterations; it++) {
+            double sum_x = 0.0, sum_z = 0.0, total = 0.0;
+            for (Py_ssize_t j = 0; j < n_points; j++) {
+                double x = a[j] + cur_x, z = c[j] + cur_z;
+                double slide = sqrt(x * x + z * z) / dt / speed_scale;
+                double robust = w[j] / (1.0 + slide * slide);
+                sum_x += robust * a[j];
+                sum_z += robust * c[j];
+                total += robust;
+            }
+            cur_x = -sum_x / total;
+            cur_z = -sum_z / total;
+        }
+        out[2 * i] = cur_x;
+        out[2 * i + 1] = cur_z;
+    }
+    Py_END_ALLOW_THREADS
+    Py_INCREF(Py_None);
+    result = Py_None;
+done:
+    PyBuffer_Release(&along_buf);
+    PyBuffer_Release(&across_buf);
+    PyBuffer_Release(&weight_buf);
+    PyBuffer_Release(&out_buf);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"first_landing", first_landing, METH_VARARGS, "first_landing(com, k, v, dt, gravity) -> (frame or -1, lift)"},
     {"refine_search", refine_search, METH_VARARGS,
-     "refine_search(com, takeoffs_from, takeoffs_to, lowest, reach, v_floor, landing_velocity, dt, gravity, "
+     "refine_search(com, takeoffs_from, takeoffs_to, lowest, reach, v_floor, landing_velocity, late, dt, gravity, "
      "tolerance, landing_weight) -> (k2, n2, error)"},
+    {"sequential_steps", sequential_steps, METH_VARARGS,
+     "sequential_steps(along, across, weight, n_points, start_x, start_z, dt, speed_scale, iterations, reverse, out) -> None"},
     {"splice", splice, METH_VARARGS, "splice(buffer, keep_from, keep_to, texts, text_ends) -> bytes"},
     {"parse_frames", parse_frames_impl, METH_VARARGS,
      "parse_frames(buffer, start, end, newline, n_lines, n_channels, out) -> (status, line, column, found)"},

@@ -10,6 +10,7 @@ Methods: ``paper-pin`` (METHOD.md sections 2-3 as written), ``paper-inertia``
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field
 
@@ -17,12 +18,13 @@ import numpy as np
 
 try:  # the flight and landing searches in C; without them the numpy code below gives the same results
     from . import _speedups
-    if not hasattr(_speedups, "first_landing") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
+    if not hasattr(_speedups, "sequential_steps") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
         _speedups = None
 except ImportError:  # pragma: no cover - exercised by FOOTFALL_NO_SPEEDUPS
     _speedups = None
 
 GRAVITY = 9.81  # m/s^2
+JITTER = 0.0015  # m: the capture's jitter, below which the supported COM's fall is not evidence
 METHODS = ("footfall", "paper-pin", "paper-inertia")
 
 
@@ -236,7 +238,7 @@ def _first_landing(com_glued: np.ndarray, k: int, v: float, dt: float, gravity: 
 
 
 def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: int = 0,
-                      tolerance: float = 0.0015, min_lift: float = 0.01) -> list[tuple[int, int]]:
+                      tolerance: float = JITTER, min_lift: float = 0.01) -> list[tuple[int, int]]:
     """Flights as [k, n): k the last frame on the floor, n the first frame back on it.
 
     The supported centre of mass ``com_glued`` (the height with the lowest contact on the
@@ -281,9 +283,10 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
 
 
 def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float, first: int,
-                  earliest: int, latest: int, tolerance: float = 0.0015,
+                  earliest: int, latest: int, tolerance: float = JITTER,
                   floor_velocity: np.ndarray | None = None,
-                  landing_velocity: np.ndarray | None = None, min_landing: int = 0) -> tuple[int, int, float]:
+                  landing_velocity: np.ndarray | None = None, min_landing: int = 0,
+                  fall_loss: np.ndarray | None = None) -> tuple[int, int, float]:
     """Take-off and landing frames near (k, n) for which the parabola through both contact
     ends keeps the feet above the floor in between and joins the supported motion without a
     jump in velocity at either end: legs are compliant, so the centre of mass neither leaves
@@ -302,7 +305,9 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     # a take-off later than a frame where the supported COM fell faster than gravity would leave
     # that fall as stance, which the floor cannot do (it pushes, never pulls): each such frame
     # costs the velocity it lost beyond free fall (m/s, the unit of the mismatch), summed
-    late = _impossible_falls(com_glued, floor_velocity, takeoffs[0], takeoffs[-1], dt, gravity, tolerance)
+    if fall_loss is None:
+        fall_loss = _fall_losses(com_glued, floor_velocity, dt, gravity, tolerance)
+    late = _late_costs(fall_loss, int(takeoffs[0]), int(takeoffs[-1]))
     if takeoffs[0] - _floor_span(dt) < first:  # no full window on the floor before the clip's start
         for index in np.flatnonzero(takeoffs - _floor_span(dt) < first):
             v_takeoff[index] = _takeoff_velocity(com_glued, int(takeoffs[index]), dt, first)
@@ -334,18 +339,25 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     return best
 
 
-def _impossible_falls(com_glued: np.ndarray, floor_velocity: np.ndarray, start: int, stop: int, dt: float,
-                      gravity: float, tolerance: float) -> np.ndarray:
-    """Per take-off candidate start..stop, the summed velocity (m/s) the supported COM lost
-    beyond free fall, within ``tolerance``, over the frames from ``start`` up to it: what a
-    take-off that late would leave in the stance."""
-    frames = np.arange(start, stop)
+def _fall_losses(com_glued: np.ndarray, floor_velocity: np.ndarray, dt: float, gravity: float,
+                 tolerance: float) -> np.ndarray:
+    """(F,) per frame i, the velocity (m/s) the supported COM loses from i to i+1 beyond free
+    fall, within ``tolerance`` (0 where it does not, for the last frame, and where there is no
+    floor velocity yet)."""
     # the floor velocity is a trailing slope: under free fall it is the velocity half its window
     # back, higher by g * span * dt / 2; without that, free fall itself would cost
-    velocity = floor_velocity[frames] - 0.5 * gravity * _floor_span(dt) * dt
-    fall = com_glued[frames] + velocity * dt - 0.5 * gravity * dt * dt - tolerance - com_glued[frames + 1]
+    velocity = floor_velocity[:-1] - 0.5 * gravity * _floor_span(dt) * dt
+    fall = com_glued[:-1] + velocity * dt - 0.5 * gravity * dt * dt - tolerance - com_glued[1:]
+    out = np.zeros(len(com_glued))
+    out[:-1] = np.where(fall > 0.0, fall / dt, 0.0)
+    return out
+
+
+def _late_costs(fall_loss: np.ndarray, start: int, stop: int) -> np.ndarray:
+    """Per take-off candidate start..stop, the summed fall losses from ``start`` up to it: what
+    a take-off that late would leave in the stance."""
     out = np.zeros(stop - start + 1)
-    out[1:] = np.cumsum(np.where(fall > 0.0, fall / dt, 0.0))  # no floor velocity yet (NaN): no evidence
+    out[1:] = np.cumsum(fall_loss[start:stop])
     return out
 
 
@@ -511,6 +523,16 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
         return step, robust
 
     step, robust = refine(step)
+    # the body's velocity is continuous: each frame's robust weights may start from the step of
+    # the frame before (forwards) or after (backwards) instead of from its own height-weighted
+    # mean, which a foot with three low points outvotes a foot with one (a fast foot landing
+    # beside the planted heel). Where both directions agree, that step holds.
+    if len(step) > 1:
+        forward = _sequential_steps(delta, weight, step[0], dt, speed_scale, iterations, reverse=False)
+        backward = _sequential_steps(delta, weight, step[-1], dt, speed_scale, iterations, reverse=True)
+        agree = np.hypot(*(forward - backward).T) < 0.5 * speed_scale * dt
+        step, robust = refine(np.where(agree[:, None], forward, step))
+        del forward, backward
     window = int(round(COM_PRIOR_SECONDS / dt)) | 1
     if com_steps is not None and window >= 3 and len(step) > window:
         world_com = step + com_steps
@@ -522,6 +544,37 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
         smooth = np.column_stack([np.interp(frames, centres, middle[:, axis]) for axis in range(2)])
         step, robust = refine(smooth - com_steps)
     return step, robust
+
+
+def _sequential_steps(delta: np.ndarray, weight: np.ndarray, start: np.ndarray, dt: float, speed_scale: float,
+                      iterations: int, reverse: bool) -> np.ndarray:
+    """(F-1, 2) the robust pinning step of each transition (delta: (F-1, K, 2) body-relative
+    motion of the points, weight: their height weights), frame by frame, each started from
+    the previous frame's (the next one's with ``reverse``); ``start`` for the first."""
+    along = np.ascontiguousarray(delta[..., 0])
+    across = np.ascontiguousarray(delta[..., 1])
+    weight = np.ascontiguousarray(weight, dtype=np.float64)
+    out = np.empty((len(along), 2))
+    if _speedups is not None:
+        _speedups.sequential_steps(along, across, weight, along.shape[1], float(start[0]), float(start[1]),
+                                   float(dt), float(speed_scale), int(iterations), int(reverse), out)
+        return out
+    cur_x, cur_z = float(start[0]), float(start[1])
+    frames = range(len(along) - 1, -1, -1) if reverse else range(len(along))
+    for i in frames:  # the same operations in the same order as the C loop
+        a, c, w = along[i].tolist(), across[i].tolist(), weight[i].tolist()
+        for _ in range(iterations):
+            sum_x = sum_z = total = 0.0
+            for x0, z0, w0 in zip(a, c, w):
+                x, z = x0 + cur_x, z0 + cur_z
+                slide = math.sqrt(x * x + z * z) / dt / speed_scale
+                robust = w0 / (1.0 + slide * slide)
+                sum_x += robust * x0
+                sum_z += robust * z0
+                total += robust
+            cur_x, cur_z = -sum_x / total, -sum_z / total
+        out[i] = (cur_x, cur_z)
+    return out
 
 
 def _footfall(data: GroundingInput) -> GroundingResult:
@@ -545,6 +598,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     refined = []
     floor_velocity = _floor_velocities(com_glued, dt)
     landing_velocity = _landing_velocities(com_glued, dt)
+    fall_loss = _fall_losses(com_glued, floor_velocity, dt, g, JITTER)
     solved = {}
     lever = _support_lever(points, heights, com)
     pad_velocity = -np.diff(lever, axis=0) / dt  # the support's velocity relative to the COM
@@ -554,6 +608,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         if key not in solved:
             solved[key] = refine_flight(com_glued, k, n, dt, g, first, earliest, latest,
                                         floor_velocity=floor_velocity, landing_velocity=landing_velocity,
+                                        fall_loss=fall_loss,
                                         min_landing=min_landing)
         return solved[key]
 
