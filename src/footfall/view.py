@@ -33,6 +33,17 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
     world_after = _world(after, body, frames)
     contact_joints = [p.joint for p in body.contact_points]
     planted = (result.grounding.contact[frames] > 0.5) & ~result.grounding.airborne[frames, None]
+    # the contact points where they are: a point off its joint (a toe-less foot's toes) is
+    # carried by the joint's rotation
+    contacts = world_after[:, contact_joints].copy()
+    offset = [k for k, p in enumerate(body.contact_points) if np.any(p.local_offset)]
+    if offset:
+        joints = tuple(sorted({body.contact_points[k].joint for k in offset}))
+        rotations = forward_kinematics(after.with_values(after.values[frames]), carrier=-1, joints=joints,
+                                       keep_rotations=joints).rotations
+        for k in offset:
+            point = body.contact_points[k]
+            contacts[:, k] += (rotations[point.joint] @ point.local_offset) @ body.canonical.T
     return {
         "title": Path(before.path).name if before.path else "input",
         "fps": round(1.0 / (result.frame_time * stride), 3),
@@ -43,6 +54,8 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
         "before": np.round(world_before, 3).tolist(),
         "after": np.round(world_after, 3).tolist(),
         "contact_joints": contact_joints,
+        "contacts": np.round(contacts, 3).tolist(),
+        "virtual": [k for k in offset],  # contact points off their joint: drawn joined to it
         "planted": planted.astype(int).tolist(),
         "airborne": result.grounding.airborne[frames].astype(int).tolist(),
         "flights": [[int(a), int(b)] for a, b in result.grounding.flights],
@@ -139,9 +152,15 @@ function drawFigure(ctx, pts, colour, target, w, h, scale, f, marks) {
   const c = project(pts[D.carrier], target, w, h, scale);
   ctx.fillStyle = colour; ctx.beginPath(); ctx.arc(c[0], c[1], 4, 0, 7); ctx.fill();
   if (!marks) return;
+  ctx.lineWidth = 1.5; ctx.setLineDash([3, 3]); ctx.beginPath();
+  D.virtual.forEach(k => {  // a toe-less foot's toes: from its ball to their tip
+    const a = project(pts[D.contact_joints[k]], target, w, h, scale), b = project(D.contacts[f][k], target, w, h, scale);
+    ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]);
+  });
+  ctx.stroke(); ctx.setLineDash([]);
   D.contact_joints.forEach((j, k) => {
     if (!D.planted[f][k]) return;
-    const q = project(pts[j], target, w, h, scale);
+    const q = project(D.contacts[f][k], target, w, h, scale);
     ctx.fillStyle = "#ef6c00"; ctx.beginPath(); ctx.arc(q[0], q[1], 5, 0, 7); ctx.fill();
   });
 }
