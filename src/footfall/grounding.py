@@ -16,7 +16,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-try:  # the flight and landing searches in C; without them the numpy code below gives the same results
+try:  # the flight and landing searches and the sequential pinning sweeps in C; without them the
+    # numpy/Python code below gives the same results, bit for bit
     from . import _speedups
     if not hasattr(_speedups, "sequential_steps") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
         _speedups = None
@@ -498,7 +499,8 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
     starts the robust weights from the running median of the first pass's world COM velocity
     (over COM_PRIOR_SECONDS) instead of from the frame's own consensus: the body cannot change
     speed within a few frames, so a foot that touches down while still moving fast (a skimming
-    heel strike) does not take the support from the foot that is planted."""
+    heel strike) does not take the support from the foot that is planted. Between the two, a
+    forward and a backward sweep start each frame from its neighbour's step (_sequential_steps)."""
     delta = delta3[..., [0, 2]]  # (F-1, K, 2) body-relative motion of the contact points
     low = np.maximum(heights_world[1:], heights_world[:-1])
     weight = np.exp(-0.5 * (np.maximum(low, 0.0) / height_scale) ** 2) + 1e-12
