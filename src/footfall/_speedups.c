@@ -1,4 +1,5 @@
-/* footfall._speedups: the byte-level loops of the BVH frame block, and the flight search, in C.
+/* footfall._speedups: the byte-level loops of the BVH frame block, the flight search and the
+ * sequential pinning sweeps, in C.
  *
  * parse_frames(buffer, start, end, newline, n_lines, n_channels, out)
  *   Parses n_lines lines of n_channels numbers from buffer[start:end] into `out`
@@ -17,7 +18,8 @@
  *   (sorted) column indices: out is a writable int64 buffer of n_lines * len * 2.
  *   Returns 0, or -1 when a line has fewer tokens than a requested column.
  *
- * The pure-numpy fallback (footfall.textscan) gives identical results.
+ * The pure-numpy fallback (footfall.textscan) gives identical results; refine_search,
+ * first_landing and sequential_steps (below) have their twins in footfall.grounding.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
