@@ -36,6 +36,20 @@ def test_ground_writes_a_travelling_clip_and_reports(tmp_path):
     assert np.linalg.norm(grounded.values[-1, [0, 2]] - grounded.values[1, [0, 2]]) * 0.0564 > 2.5  # metres
 
 
+def test_ground_says_when_it_adds_toes(tmp_path):
+    """The DAZ run's feet end at the balls: the report names the toes footfall adds, and the JSON
+    summary lists them; the CMU walk, with toe joints, gets none."""
+    daz = next(p for p in BUNDLED if "09_01_run__daz" in p.name)
+    done = run("ground", daz, "-o", tmp_path / "daz.bvh", "--report", tmp_path / "r.jsonl")
+    assert done.returncode == 0, done.stderr
+    assert "toes        added ahead of the ball on rFoot_End, lFoot_End" in done.stderr.decode()
+    summary = json.loads((tmp_path / "r.jsonl").read_text().splitlines()[0])
+    assert summary["toes_added"] == ["rFoot_End", "lFoot_End"]
+    assert "lFoot_End (toes) (toe tip)" in summary["contact_points"]
+    plain = run("ground", SAMPLE, "-o", tmp_path / "walk.bvh")
+    assert b"toes " not in plain.stderr
+
+
 def test_sole_lifts_the_body_by_its_thickness(tmp_path):
     plain, shod = tmp_path / "plain.bvh", tmp_path / "shod.bvh"
     assert run("ground", SAMPLE, "-o", plain, "-q").returncode == 0

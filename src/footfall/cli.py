@@ -117,6 +117,9 @@ def _describe(summary: dict, output: str) -> str:
     ]
     if summary["reference_frame"] is not None or summary.get("motion_start"):
         lines.append(f"  reference   {summary['reference_how']}")
+    if summary.get("toes_added"):
+        lines.append(f"  toes        added ahead of the ball on {', '.join(summary['toes_added'])} "
+                     "(the feet have no toe joint: push-off pivots about the toes' tip)")
     lines += [
         f"  method      {summary['method']}",
         f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"

@@ -88,6 +88,9 @@ class Result:
             "reference_how": self.body.tpose_frame.how,
             "motion_start": self.body.motion_start,
             "method": self.grounding.method,
+            "contact_points": [f"{p.name} ({p.kind})" for p in self.body.contact_points],
+            "toes_added": [self.source.skeleton.joints[p.joint].name for p in self.body.contact_points
+                           if np.any(p.local_offset)],
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
             "distance_m": round(float(steps.sum()), 4),
