@@ -223,6 +223,31 @@ def test_a_fast_foot_touching_down_does_not_outvote_the_planted_one():
     assert np.abs(step[:, 1]).max() < 1e-12
 
 
+def test_window_medians_count_their_stance_samples():
+    from footfall.grounding import _window_medians
+    velocity = np.arange(40, dtype=float).reshape(20, 2)  # transition i: (2i, 2i + 1)
+    usable = np.ones(20, bool)
+    usable[5:8] = False
+    medians, counts = _window_medians(velocity, usable, np.array([0, 4, 18]), np.array([4, 10, 24]), 1,
+                                      return_counts=True)
+    assert counts.tolist() == [3, 3, 2]  # [1, 4) from first=1; 4, 8, 9; 18, 19
+    assert medians[1].tolist() == [16.0, 17.0]  # transitions 4, 8, 9: velocities 8/9, 16/17, 18/19
+
+
+@needs_shared
+def test_a_flight_beside_a_brief_touch_down_keeps_a_human_speed():
+    """CMU 05_16 (turning leaps): a 3-frame false flight just before the big leap took half its
+    speed from the 3 frames of stance between them (3.78 m/s; the capture's centre of mass never
+    passes 1.7 m/s). Each side's median now counts by its number of stance samples."""
+    path = next(p for p in SHARED_CLIPS if "05_16" in p.name)
+    result = ground_motion(stripped(path))
+    body = result.grounding.translation
+    dt = bvh.load(path).frame_time
+    for a, b in result.grounding.flights:
+        speed = np.linalg.norm(body[b, [0, 2]] - body[a - 1, [0, 2]]) / ((b - a + 1) * dt)
+        assert speed < 2.5, (a, b, speed)
+
+
 @needs_shared
 def test_small_jetes_at_30_fps_keep_the_planted_heel():
     """CMU 05_13 at 30 fps (every 4th frame): a landing foot came down beside the planted heel

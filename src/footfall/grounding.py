@@ -670,12 +670,13 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     takeoffs = np.array([k for k, _ in flights], dtype=np.intp)
     landings = np.array([n for _, n in flights], dtype=np.intp)
     stance_steps = ~airborne[:-1] & ~airborne[1:]
-    v_before = _window_medians(com_velocity, stance_steps, takeoffs - prior, takeoffs, first)
+    v_before, n_before = _window_medians(com_velocity, stance_steps, takeoffs - prior, takeoffs, first, True)
     # after a landing the ground brakes the body at once (0.4-0.8 m/s within 0.2 s after a jump):
     # each post-landing velocity is carried back to the landing with the deceleration the
     # inverted-pendulum relation (braking, above) gives, before the median. On the take-off side
     # the same correction made flights worse (README "Accuracy"), so it is not applied there.
-    v_after = _window_medians(com_velocity - braking[:-1], stance_steps, landings, landings + prior, first)
+    v_after, n_after = _window_medians(com_velocity - braking[:-1], stance_steps, landings, landings + prior, first,
+                                       True)
     v_after += braking[landings]
     carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
     settled = -1  # frames up to here hold their final values
@@ -689,8 +690,11 @@ def _footfall(data: GroundingInput) -> GroundingResult:
             owed = np.where((idx > settled)[:, None], carry, 0.0)
             return horizontal[frames] + owed + com_h[frames]
 
-        velocities = [v for v in (v_before[index], v_after[index]) if not np.isnan(v[0])]
-        v = np.mean(velocities, axis=0) if velocities else np.zeros(2)
+        # each side's median counts by its number of stance samples (a median's variance goes as
+        # 1/n): the few frames of a brief touch-down, or at the clip's edge, count little
+        sides = [(v, float(count)) for v, count in ((v_before[index], n_before[index]), (v_after[index], n_after[index]))
+                 if not np.isnan(v[0])]
+        v = sum(count * side for side, count in sides) / sum(count for _, count in sides) if sides else np.zeros(2)
         t = np.arange(n - k + 1)[:, None] * dt
         flight_com = world_com(slice(k, k + 1))[0] + v * t
         new = flight_com - com_h[k:n + 1]
@@ -749,19 +753,22 @@ def _pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gra
 
 
 def _window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray, stops: np.ndarray,
-                    first: int) -> np.ndarray:
+                    first: int, return_counts: bool = False):
     """Per window [start, stop) of transitions (clipped to [first, len)), the median of ``velocity``
     (F-1, 2) over its ``usable`` transitions; NaN where fewer than two are."""
     out = np.full((len(starts), 2), np.nan)
     if not len(starts):
-        return out
+        return (out, np.zeros(0, int)) if return_counts else out
     width = int((stops - starts).max())
     index = starts[:, None] + np.arange(width)[None, :]
     valid = (index >= first) & (index < stops[:, None]) & (index < len(velocity))
     index = np.clip(index, 0, len(velocity) - 1)
     valid &= usable[index]
     values = np.where(valid[..., None], velocity[index], np.nan)
-    enough = valid.sum(axis=1) >= 2
+    counts = valid.sum(axis=1)
+    enough = counts >= 2
     if enough.any():
         out[enough] = np.nanmedian(values[enough], axis=1)
+    if return_counts:
+        return out, counts
     return out
