@@ -106,6 +106,26 @@ def test_three_channel_root_gains_position_channels():
     assert b"\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n" in out
 
 
+@pytest.mark.parametrize("newline", [b"\n", b"\r\n"], ids=["LF", "CRLF"])
+def test_a_root_without_a_channels_line_gains_one(newline):
+    """A ROOT with no CHANNELS line at all (its child carries every channel; `make fuzz` found
+    it): a line 'CHANNELS 3 Xposition Yposition Zposition' goes in after its OFFSET, with its
+    indentation and line ending, and the values in front of each frame; all else is kept."""
+    data = _synthetic(newline).replace(b"\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+                                       + newline, b"")
+    data = data.replace(b"1 2 3 10 20 30 ", b"")  # the ROOT's six values
+    motion = bvh.parse_bvh(data)
+    assert motion.skeleton.joints[0].channels == () and motion.skeleton.n_channels == 6
+    out = bvh.render(motion, 0, np.array([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]))
+    assert b"\tOFFSET 0 0 0" + newline + b"\tCHANNELS 3 Xposition Yposition Zposition" + newline in out
+    grown = bvh.parse_bvh(out)
+    assert grown.skeleton.joints[0].channels == ("Xposition", "Yposition", "Zposition")
+    assert grown.values[:, :3].tolist() == [[1, 2, 3], [4, 5, 6]]
+    assert grown.values[:, 3:].tolist() == motion.values.tolist()
+    assert out.replace(b"\tCHANNELS 3 Xposition Yposition Zposition" + newline, b"").replace(
+        b"1.000000 2.000000 3.000000 ", b"").replace(b"4.000000 5.000000 6.000000 ", b"") == data
+
+
 def test_utf8_bom_is_kept():
     data = b"\xef\xbb\xbf" + _synthetic()
     motion = bvh.parse_bvh(data)

@@ -55,6 +55,7 @@ class Joint:
     is_end_site: bool
     line: int  # 1-based line of the ROOT/JOINT/End Site keyword
     channels_line: int | None = None  # 0-based index into BvhText.header_lines
+    offset_line: int | None = None  # 0-based index into BvhText.header_lines
 
     def channel_column(self, name: str) -> int | None:
         return self.first_channel + self.channels.index(name) if name in self.channels else None
@@ -215,7 +216,7 @@ class _HierarchyParser:
         self.expect("{")
         index = len(self.joints)
         joint = dict(name=name, parent=parent, offset=None, channels=(), first_channel=self.column,
-                     is_end_site=is_end, line=line, channels_line=None)
+                     is_end_site=is_end, line=line, channels_line=None, offset_line=None)
         self.joints.append(joint)
         while True:
             token, tline = self.take()
@@ -223,7 +224,7 @@ class _HierarchyParser:
             if token == "}":
                 break
             if upper == "OFFSET":
-                joint["offset"] = self.parse_offset(tline)
+                joint["offset"], joint["offset_line"] = self.parse_offset(tline), tline - 1
             elif upper == "CHANNELS":
                 if is_end:
                     raise BvhError("an End Site cannot have CHANNELS", tline)
@@ -590,11 +591,19 @@ def render_parts(motion: Motion, joint: int, translation: np.ndarray, decimals: 
         replace_columns, replace_tokens = [], []
     insert_column = insert_tokens = None
     if not present:
-        if target.channels_line is None:
-            raise BvhError(f"joint '{target.name}' has no CHANNELS line to add position channels to")
         insert_column = target.first_channel
         insert_tokens = np.array(format_values(translation, decimals), dtype=object).reshape(n_frames, 3)
-        header[target.channels_line] = _with_position_channels(header[target.channels_line], target)
+        if target.channels_line is not None:
+            header[target.channels_line] = _with_position_channels(header[target.channels_line], target)
+        else:  # a joint with no CHANNELS line at all: one goes in after its OFFSET line
+            line = header[target.offset_line] if target.offset_line is not None else b""
+            if len(line.split()) != 4 or line.split()[0].upper() != b"OFFSET":
+                raise BvhError(f"joint '{target.name}' has no CHANNELS line to add position channels to, "
+                               "and its OFFSET shares a line with other statements")
+            body = line.rstrip(b"\r\n")
+            indent = body[: len(body) - len(body.lstrip())]
+            ending = line[len(body):] or b"\n"
+            header.insert(target.offset_line + 1, indent + b"CHANNELS 3 Xposition Yposition Zposition" + ending)
     elif len(present) < 3:
         missing = [n for n in POSITION_CHANNELS if n not in present]
         raise BvhError(f"joint '{target.name}' has only some position channels (lacks {' '.join(missing)})")
