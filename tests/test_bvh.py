@@ -108,7 +108,7 @@ def test_three_channel_root_gains_position_channels():
 
 @pytest.mark.parametrize("newline", [b"\n", b"\r\n"], ids=["LF", "CRLF"])
 def test_a_root_without_a_channels_line_gains_one(newline):
-    """A ROOT with no CHANNELS line at all (its child carries every channel; `make fuzz` found
+    """A ROOT with no CHANNELS line at all (only its child has channels; `make fuzz` found
     it): a line 'CHANNELS 3 Xposition Yposition Zposition' goes in after its OFFSET, with its
     indentation and line ending, and the values in front of each frame; all else is kept."""
     data = _synthetic(newline).replace(b"\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
