@@ -228,8 +228,7 @@ def test_window_medians_count_their_stance_samples():
     velocity = np.arange(40, dtype=float).reshape(20, 2)  # transition i: (2i, 2i + 1)
     usable = np.ones(20, bool)
     usable[5:8] = False
-    medians, counts = _window_medians(velocity, usable, np.array([0, 4, 18]), np.array([4, 10, 24]), 1,
-                                      return_counts=True)
+    medians, counts = _window_medians(velocity, usable, np.array([0, 4, 18]), np.array([4, 10, 24]), 1)
     assert counts.tolist() == [3, 3, 2]  # [1, 4) from first=1; 4, 8, 9; 18, 19
     assert medians[1].tolist() == [16.0, 17.0]  # transitions 4, 8, 9: velocities 8/9, 16/17, 18/19
 

@@ -113,8 +113,10 @@ def test_sequential_pinning_steps_match_the_python_twin(monkeypatch):
     for delta, weight, dt in cases:
         for reverse in (False, True):
             start = np.array([0.003, -0.001])
+            planar = (np.ascontiguousarray(delta[..., 0]), np.ascontiguousarray(delta[..., 1]),
+                      np.ascontiguousarray(weight))
             monkeypatch.setattr(grounding, "_speedups", speedups)
-            with_c = grounding._sequential_steps(delta, weight, start, dt, 0.15, 3, reverse=reverse)
+            with_c = grounding._sequential_steps(*planar, start, dt, 0.15, 3, reverse=reverse)
             monkeypatch.setattr(grounding, "_speedups", None)
-            without = grounding._sequential_steps(delta, weight, start, dt, 0.15, 3, reverse=reverse)
+            without = grounding._sequential_steps(*planar, start, dt, 0.15, 3, reverse=reverse)
             assert with_c.tobytes() == without.tobytes()

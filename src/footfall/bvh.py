@@ -597,7 +597,8 @@ def render_parts(motion: Motion, joint: int, translation: np.ndarray, decimals: 
             header[target.channels_line] = _with_position_channels(header[target.channels_line], target)
         else:  # a joint with no CHANNELS line at all: one goes in after its OFFSET line
             line = header[target.offset_line] if target.offset_line is not None else b""
-            if len(line.split()) != 4 or line.split()[0].upper() != b"OFFSET":
+            words = line.split()
+            if len(words) != 4 or words[0].upper() != b"OFFSET":
                 raise BvhError(f"joint '{target.name}' has no CHANNELS line to add position channels to, "
                                "and its OFFSET shares a line with other statements")
             body = line.rstrip(b"\r\n")

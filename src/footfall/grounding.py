@@ -530,11 +530,12 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
     # mean, which a foot with three low points outvotes a foot with one (a fast foot landing
     # beside the planted heel). Where both directions agree, that step holds.
     if len(step) > 1:
-        forward = _sequential_steps(delta, weight, step[0], dt, speed_scale, iterations, reverse=False)
-        backward = _sequential_steps(delta, weight, step[-1], dt, speed_scale, iterations, reverse=True)
+        planar = (np.ascontiguousarray(along), np.ascontiguousarray(across), np.ascontiguousarray(weight))
+        forward = _sequential_steps(*planar, step[0], dt, speed_scale, iterations, reverse=False)
+        backward = _sequential_steps(*planar, step[-1], dt, speed_scale, iterations, reverse=True)
         agree = np.hypot(*(forward - backward).T) < 0.5 * speed_scale * dt
         step, robust = refine(np.where(agree[:, None], forward, step))
-        del forward, backward
+        del forward, backward, planar
     window = int(round(COM_PRIOR_SECONDS / dt)) | 1
     if com_steps is not None and window >= 3 and len(step) > window:
         world_com = step + com_steps
@@ -548,14 +549,12 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
     return step, robust
 
 
-def _sequential_steps(delta: np.ndarray, weight: np.ndarray, start: np.ndarray, dt: float, speed_scale: float,
-                      iterations: int, reverse: bool) -> np.ndarray:
-    """(F-1, 2) the robust pinning step of each transition (delta: (F-1, K, 2) body-relative
-    motion of the points, weight: their height weights), frame by frame, each started from
-    the previous frame's (the next one's with ``reverse``); ``start`` for the first."""
-    along = np.ascontiguousarray(delta[..., 0])
-    across = np.ascontiguousarray(delta[..., 1])
-    weight = np.ascontiguousarray(weight, dtype=np.float64)
+def _sequential_steps(along: np.ndarray, across: np.ndarray, weight: np.ndarray, start: np.ndarray, dt: float,
+                      speed_scale: float, iterations: int, reverse: bool) -> np.ndarray:
+    """(F-1, 2) the robust pinning step of each transition (along, across: (F-1, K) C-contiguous
+    body-relative motion of the points in x and z; weight: their height weights), frame by
+    frame, each started from the previous frame's (the next one's with ``reverse``); ``start``
+    for the first."""
     out = np.empty((len(along), 2))
     if _speedups is not None:
         _speedups.sequential_steps(along, across, weight, along.shape[1], float(start[0]), float(start[1]),
@@ -670,13 +669,12 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     takeoffs = np.array([k for k, _ in flights], dtype=np.intp)
     landings = np.array([n for _, n in flights], dtype=np.intp)
     stance_steps = ~airborne[:-1] & ~airborne[1:]
-    v_before, n_before = _window_medians(com_velocity, stance_steps, takeoffs - prior, takeoffs, first, True)
+    v_before, n_before = _window_medians(com_velocity, stance_steps, takeoffs - prior, takeoffs, first)
     # after a landing the ground brakes the body at once (0.4-0.8 m/s within 0.2 s after a jump):
     # each post-landing velocity is carried back to the landing with the deceleration the
     # inverted-pendulum relation (braking, above) gives, before the median. On the take-off side
     # the same correction made flights worse (README "Accuracy"), so it is not applied there.
-    v_after, n_after = _window_medians(com_velocity - braking[:-1], stance_steps, landings, landings + prior, first,
-                                       True)
+    v_after, n_after = _window_medians(com_velocity - braking[:-1], stance_steps, landings, landings + prior, first)
     v_after += braking[landings]
     carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
     settled = -1  # frames up to here hold their final values
@@ -753,12 +751,12 @@ def _pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gra
 
 
 def _window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray, stops: np.ndarray,
-                    first: int, return_counts: bool = False):
+                    first: int) -> tuple[np.ndarray, np.ndarray]:
     """Per window [start, stop) of transitions (clipped to [first, len)), the median of ``velocity``
-    (F-1, 2) over its ``usable`` transitions; NaN where fewer than two are."""
+    (F-1, 2) over its ``usable`` transitions (NaN where fewer than two are), and their number."""
     out = np.full((len(starts), 2), np.nan)
     if not len(starts):
-        return (out, np.zeros(0, int)) if return_counts else out
+        return out, np.zeros(0, int)
     width = int((stops - starts).max())
     index = starts[:, None] + np.arange(width)[None, :]
     valid = (index >= first) & (index < stops[:, None]) & (index < len(velocity))
@@ -769,6 +767,4 @@ def _window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray
     enough = counts >= 2
     if enough.any():
         out[enough] = np.nanmedian(values[enough], axis=1)
-    if return_counts:
-        return out, counts
-    return out
+    return out, counts

@@ -14,14 +14,17 @@ import numpy as np
 
 from .bvh import Motion
 from .kinematics import forward_kinematics
-from .pipeline import Options, Result, ground_motion
+from .pipeline import Options, Result, body_relative_points, ground_motion
 
 MAX_FRAMES = 6000
 
 
-def _world(motion: Motion, body, frames: np.ndarray) -> np.ndarray:
-    pose = forward_kinematics(motion.with_values(motion.values[frames]), carrier=-1)
-    return pose.positions @ body.canonical.T  # (frames, joints, 3), metres
+def _world(motion: Motion, body, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(frames, joints, 3) world positions in metres, and (frames, points, 3) the contact
+    points', on the given frames (a point off its joint, a toe-less foot's toes, where it is)."""
+    sampled = motion.with_values(motion.values[frames])
+    pose = forward_kinematics(sampled, carrier=-1)
+    return pose.positions @ body.canonical.T, body_relative_points(sampled, body, pose)[0]
 
 
 def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
@@ -29,21 +32,10 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
     frames = np.arange(0, before.n_frames, stride)
     body = result.body
     skeleton = before.skeleton
-    world_before = _world(before, body, frames)
-    world_after = _world(after, body, frames)
+    world_before, _ = _world(before, body, frames)
+    world_after, contacts = _world(after, body, frames)
     contact_joints = [p.joint for p in body.contact_points]
     planted = (result.grounding.contact[frames] > 0.5) & ~result.grounding.airborne[frames, None]
-    # the contact points where they are: a point off its joint (a toe-less foot's toes) is
-    # carried by the joint's rotation
-    contacts = world_after[:, contact_joints].copy()
-    offset = [k for k, p in enumerate(body.contact_points) if np.any(p.local_offset)]
-    if offset:
-        joints = tuple(sorted({body.contact_points[k].joint for k in offset}))
-        rotations = forward_kinematics(after.with_values(after.values[frames]), carrier=-1, joints=joints,
-                                       keep_rotations=joints).rotations
-        for k in offset:
-            point = body.contact_points[k]
-            contacts[:, k] += (rotations[point.joint] @ point.local_offset) @ body.canonical.T
     return {
         "title": Path(before.path).name if before.path else "input",
         "fps": round(1.0 / (result.frame_time * stride), 3),
@@ -55,7 +47,7 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
         "after": np.round(world_after, 3).tolist(),
         "contact_joints": contact_joints,
         "contacts": np.round(contacts, 3).tolist(),
-        "virtual": [k for k in offset],  # contact points off their joint: drawn joined to it
+        "virtual": [k for k, p in enumerate(body.contact_points) if np.any(p.local_offset)],  # drawn joined to their joint
         "planted": planted.astype(int).tolist(),
         "airborne": result.grounding.airborne[frames].astype(int).tolist(),
         "flights": [[int(a), int(b)] for a, b in result.grounding.flights],
