@@ -25,6 +25,7 @@ def test_the_truth_scores_zero(truth):
                 "floor_offset_m", "v_rmse_aligned_m", "flight_v_rmse_aligned_m", "apex_err_aligned_m"):
         assert s[key] == pytest.approx(0.0, abs=1e-12), key
     assert s["skate_mps"] == pytest.approx(s["skate_truth_mps"])
+    assert s["skate_planted_mps"] == pytest.approx(s["skate_planted_truth_mps"])
     assert s["rec_path_m"] == pytest.approx(s["path_m"])
 
 
@@ -48,6 +49,21 @@ def test_floor_aligned_metrics_keep_errors_in_the_air(truth):
     s = score(truth, low, 0)
     assert s["floor_offset_m"] == pytest.approx(0.0, abs=1e-9)
     assert s["flight_v_rmse_aligned_m"] == pytest.approx(0.10) and s["apex_err_aligned_m"] == pytest.approx(0.10, abs=0.01)
+
+
+def test_planted_skating_sees_sliding_not_jitter(truth):
+    """1 mm of random jitter on a correct path moves the per-frame metric by ~0.1 m/s at 120 fps
+    and the planted one (a speed over 0.1 s) by a tenth of that; a steady 0.2 m/s slide adds its
+    speed in full."""
+    base = score(truth, truth.translation, 0)
+    jitter = truth.translation + np.random.default_rng(1).normal(0.0, 0.001, truth.translation.shape)
+    shaken = score(truth, jitter, 0)
+    assert shaken["skate_mps"] > base["skate_mps"] + 0.08  # the per-frame metric counts jitter
+    assert shaken["skate_planted_mps"] < base["skate_planted_mps"] + 0.02
+    slide = truth.translation.copy()
+    slide[:, 2] += 0.2 * truth.frame_time * np.arange(len(slide))
+    slid = score(truth, slide, 0)
+    assert slid["skate_planted_mps"] == pytest.approx(0.2, abs=base["skate_planted_mps"] + 1e-9)
 
 
 def test_a_known_drift_gives_the_known_numbers(truth):

@@ -26,6 +26,8 @@ CLASSES = ("walk", "run", "jump", "dance", "other")
 CONTACT_HEIGHT = 0.03  # m above the capture's floor: a point this low ...
 CONTACT_SPEED = 0.5  # m/s ... and this slow is in true contact
 PENETRATION_DEPTH = 0.02  # m below the floor
+PLANTED_SPEED = 0.1  # m/s over PLANTED_SECONDS: a point this still in the truth is planted
+PLANTED_SECONDS = 0.1  # speeds over ~0.1 s: capture jitter (~1 mm a frame) is not sliding
 
 
 @dataclass(frozen=True)
@@ -164,6 +166,16 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
     in_contact = low & (speed_gt < CONTACT_SPEED)
     out["skate_mps"] = float(speed_rec[in_contact].mean()) if in_contact.any() else None
     out["skate_truth_mps"] = float(speed_gt[in_contact].mean()) if in_contact.any() else None
+    # skating where the truth's point is planted, as speeds over ~0.1 s: the per-frame speeds
+    # above are mostly jitter at 120 fps (they fall with the frame rate) and count a rolling foot
+    lag = max(1, int(round(PLANTED_SECONDS / truth.frame_time)))
+    span = lag * truth.frame_time
+    slide_gt = np.linalg.norm(world_gt[lag:, :, [0, 2]] - world_gt[:-lag, :, [0, 2]], axis=2) / span
+    slide_rec = np.linalg.norm(world_rec[lag:, :, [0, 2]] - world_rec[:-lag, :, [0, 2]], axis=2) / span
+    planted = (np.maximum(world_gt[lag:, :, 1], world_gt[:-lag, :, 1]) < truth.floor + CONTACT_HEIGHT) \
+        & (slide_gt < PLANTED_SPEED)
+    out["skate_planted_mps"] = float(slide_rec[planted].mean()) if planted.any() else None
+    out["skate_planted_truth_mps"] = float(slide_gt[planted].mean()) if planted.any() else None
     out["penetration_frac"] = float(np.mean((world_rec[..., 1] < -PENETRATION_DEPTH).any(axis=1)))
     return out
 
@@ -222,7 +234,8 @@ SUMMARY_METRICS = [("drift_pct", "drift %", 1), ("h_rmse_m", "h RMSE m", 3), ("f
                    ("apex_err_m", "apex err m", 3), ("floor_offset_m", "floor offset m", 3),
                    ("flight_v_rmse_aligned_m", "flight v RMSE, floor-aligned m", 3),
                    ("apex_err_aligned_m", "apex err, floor-aligned m", 3), ("skate_mps", "skate m/s", 3),
-                   ("skate_truth_mps", "skate, truth m/s", 3), ("penetration_frac", "penetration", 3),
+                   ("skate_truth_mps", "skate, truth m/s", 3), ("skate_planted_mps", "skate, planted m/s", 3),
+                   ("skate_planted_truth_mps", "skate, planted, truth m/s", 3), ("penetration_frac", "penetration", 3),
                    ("seconds", "s per clip", 3)]
 
 
