@@ -7,7 +7,7 @@ import pytest
 
 from footfall import bvh
 from footfall.evaluate import score, truth_from
-from footfall.grounding import METHODS
+from footfall.grounding import GRAVITY, JITTER, METHODS, _fall_after_landing
 from footfall.pipeline import Options, ground_motion
 
 from conftest import BUNDLED, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
@@ -262,6 +262,34 @@ def test_small_jetes_at_30_fps_keep_the_planted_heel():
 
 
 @needs_shared
+def test_the_fall_after_a_landing_is_priced_beyond_free_fall():
+    """After a flight lands, a supported COM can fall no faster than the landing parabola goes
+    on: following it costs nothing, 3 m/s^2 more for 0.2 s costs ~0.6 m/s."""
+    dt, g = 1 / 120, GRAVITY
+    t = np.arange(0, 121) * dt
+    v0 = 2.0
+    parabola = 1.0 + v0 * t - 0.5 * g * t * t  # take-off at frame 0, landing at frame 48 (0.4 s)
+    k, n, stop = 0, 48, 72
+    assert _fall_after_landing(parabola, k, n, stop, dt, g) == 0.0
+    faster = parabola.copy()
+    after = t[n:] - t[n]
+    faster[n:] -= 0.5 * 3.0 * after * after + JITTER * (after > 0)
+    assert _fall_after_landing(faster, k, n, stop, dt, g) == pytest.approx(3.0 * (stop - n) * dt, rel=0.02)
+
+
+@needs_shared
+def test_a_flight_searched_again_after_the_long_one_before_it():
+    """CMU 05_16 (turning leaps): the first search's take-off for the hop at 280-288 fell inside
+    the leap before it (its "stance" was in the air), and the refined leap swallowed it; the big
+    leap after (316-360) then merged with the hop, landing inside the leap. Now the hop is searched
+    again from the refined landing, and a landing inside the next flight pays for the fall its
+    remainder would be as stance. Each true flight overlaps a found one."""
+    path = next(p for p in SHARED_CLIPS if "05_16" in p.name)
+    found = ground_motion(stripped(path)).grounding.flights
+    for a, b in flights_of(manifest(SHARED)[path.name]):
+        assert any(k < b and a < n for k, n in found), ((a, b), found)
+
+
 @pytest.mark.parametrize("path", SHARED_CLIPS, ids=lambda p: p.name)
 def test_every_shared_clip_grounds(path):
     result = ground_motion(stripped(path))

@@ -239,7 +239,8 @@ def _first_landing(com_glued: np.ndarray, k: int, v: float, dt: float, gravity: 
 
 
 def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: int = 0,
-                      tolerance: float = JITTER, min_lift: float = 0.01) -> list[tuple[int, int]]:
+                      tolerance: float = JITTER, min_lift: float = 0.01,
+                      start: int | None = None) -> list[tuple[int, int]]:
     """Flights as [k, n): k the last frame on the floor, n the first frame back on it.
 
     The supported centre of mass ``com_glued`` (the height with the lowest contact on the
@@ -248,7 +249,8 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
     than ``tolerance``, the capture's jitter); the body then keeps its take-off velocity
     (continuous: there is no impulse at take-off) under gravity until that parabola meets
     the supported height again, the landing (where an impact may change the velocity).
-    Lifts below ``min_lift`` are jitter, not flights."""
+    Lifts below ``min_lift`` are jitter, not flights. The search begins at ``start`` (default
+    ``first + 2``), the stance from ``first``."""
     n_frames = len(com_glued)
     flights = []
     span = _floor_span(dt)
@@ -257,7 +259,7 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
     breaks = np.zeros(n_frames, bool)  # where the glued path falls off its own continuation
     breaks[:-1] = com_glued[1:] < com_glued[:-1] + full[:-1] * dt - g_step - tolerance
     candidates = np.flatnonzero(breaks)
-    k = first + 2
+    k = first + 2 if start is None else start
     on_floor_since = first  # velocities come from frames on the floor only
     while k < n_frames - 2:
         if k - span >= on_floor_since:  # a full window on the floor: jump to the next break
@@ -384,11 +386,12 @@ def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, d
 
 
 def _refine_across(refine, flights: list, index: int, earliest: int, latest: int,
-                   n_frames: int, may_be_false: bool = True) -> tuple[int, int, float]:
+                   n_frames: int, may_be_false: bool = True, fall_after=None) -> tuple[int, int, float]:
     """refine_flight (as ``refine(k, n, earliest, latest)``) for flight ``index`` when the
     touch-down after it is brief: the landing is searched near that touch-down and near the next
     take-off, and the explanation with the least total velocity mismatch wins, counting the next
-    flight's own mismatch while it remains."""
+    flight's own mismatch while it remains; ``fall_after(k2, n2, stop)``, when given, prices a
+    landing inside the next flight, whose remainder becomes stance."""
     k, n = flights[index]
     k_next, n_next = flights[index + 1]
     beyond = flights[index + 2][0] - 1 if index + 2 < len(flights) else n_frames - 1
@@ -402,9 +405,24 @@ def _refine_across(refine, flights: list, index: int, earliest: int, latest: int
         if n2 < k_next:  # the next flight remains
             after = refine(k_next, n_next, n2 + 1, beyond)[2]
             total += after if np.isfinite(after) else 0.0
+        elif fall_after is not None and n2 + 1 < n_next:  # the rest of the next flight is now stance
+            total += fall_after(k2, n2, n_next)
         if total < best_total - 1e-12:
             best, best_total = (k2, n2, mismatch), total
     return best
+
+
+def _fall_after_landing(com_glued: np.ndarray, k: int, n: int, stop: int, dt: float, gravity: float,
+                        tolerance: float = JITTER) -> float:
+    """The velocity (m/s) the supported COM would lose beyond free fall over n..stop after the
+    flight (k, n) lands: supported, it can fall no faster than the landing's own parabola
+    continued. A depth d below it after t seconds is 2 d / t of velocity lost (at a steady
+    excess acceleration); the largest over the span, 0 if it never goes below."""
+    duration = (n - k) * dt
+    v_landing = (com_glued[n] - com_glued[k]) / duration - 0.5 * gravity * duration
+    t = np.arange(1, stop - n + 1) * dt
+    below = com_glued[n] + v_landing * t - 0.5 * gravity * t * t - tolerance - com_glued[n + 1:stop + 1]
+    return float(max(0.0, np.max(2.0 * below / t))) if len(t) else 0.0
 
 
 def _flight_heights(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: float) -> np.ndarray:
@@ -597,6 +615,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         for k, n in flights:
             stance[max(0, k - margin):n + margin + 1] = False
     refined = []
+    shortest_stance = max(margin, int(round(MIN_STANCE_SECONDS / dt)))
     floor_velocity = _floor_velocities(com_glued, dt)
     landing_velocity = _landing_velocities(com_glued, dt)
     fall_loss = _fall_losses(com_glued, floor_velocity, dt, g, JITTER)
@@ -613,6 +632,9 @@ def _footfall(data: GroundingInput) -> GroundingResult:
                                         min_landing=min_landing)
         return solved[key]
 
+    def fall_after(k: int, n: int, stop: int) -> float:
+        return _fall_after_landing(com_glued, k, n, stop, dt, g)
+
     index = 0
     while index < len(flights):
         k, n = flights[index]
@@ -628,12 +650,21 @@ def _footfall(data: GroundingInput) -> GroundingResult:
             planted = _planted_touch_down(pad_velocity, flights[index][0], flights[index][1],
                                           flights[index + 1][0], dt, first)
             k2, n2, mismatch = _refine_across(refine, flights, index, earliest, latest, n_frames,
-                                              may_be_false=not planted)
+                                              may_be_false=not planted, fall_after=fall_after)
         else:
             k2, n2, mismatch = refine(k, n, earliest, latest)
         refined.append((k2, n2) if np.isfinite(mismatch) else (k, n))
         index += 1
-        while index < len(flights) and flights[index][0] <= refined[-1][1]:
+        landing = refined[-1][1]
+        while index < len(flights) and flights[index][0] <= landing:
+            if flights[index][1] > landing + shortest_stance:
+                # a take-off found inside the refined flight, landing well after it: that search
+                # ran on a "stance" that was in the air. Search again from the refined landing,
+                # after the shortest stance (the impact's first frames would read as falls)
+                stop = flights[index + 1][0] if index + 1 < len(flights) else n_frames
+                again = ballistic_flights(com_glued[:stop], dt, g, first=landing, start=landing + shortest_stance)
+                flights[index:index + 1] = again
+                continue
             index += 1  # swallowed by the flight just refined
     flights = refined
     # the integrated horizontal deceleration while supported: the ground's force runs from the
