@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from footfall import bvh
-from footfall.body import infer_body
+from footfall.body import choose_carrier, infer_body, segment_masses
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
 from conftest import BUNDLED
@@ -153,6 +153,20 @@ def test_missing_toes_only_where_the_foot_ends_at_its_ball():
     assert toes @ reach > 0  # forward
     assert _missing_toes(skeleton, (ankle, tip), rest, up) is None  # ends at the toe tip
     assert _missing_toes(skeleton, (ankle, ball, tip), rest, up) is None  # has its toes
+
+
+def test_fingers_weigh_as_part_of_the_hand():
+    """DAZ's skeleton names its middle finger "rMid1": it matched no segment class and took two
+    trunk shares (6 % of the body in each hand, swinging with the arms). Every segment below a
+    hand is the hand's: each hand weighs de Leva's 0.61 %, and the whole body 1."""
+    motion = bvh.load(next(p for p in BUNDLED if "daz" in p.name))
+    skeleton = motion.skeleton
+    masses = segment_masses(skeleton, choose_carrier(skeleton, motion.values).value)
+    assert sum(m for _, _, m in masses) == pytest.approx(1.0)
+    for hand in ("lHand", "rHand"):
+        index = skeleton.index(hand)
+        below = sum(m for parent, _, m in masses if skeleton.is_descendant(parent, index))
+        assert below == pytest.approx(0.0061, abs=1e-4), hand
 
 
 def test_units_override():

@@ -26,6 +26,11 @@ _FOOT_NAME = re.compile(r"foot|toe|ankle|heel|ball", re.IGNORECASE)
 _HAND_NAME = re.compile(r"hand|finger|thumb|index|middle|ring|pinky|wrist|palm", re.IGNORECASE)
 
 # de Leva (1996) segment mass fractions (male), matched to joint names
+# First match wins, so CMU's and Mixamo's "LeftUpLeg" weighs as a shank, not a thigh (4.3 % of the
+# body, not 14.2 %). The anatomical order was measured (README "Accuracy"): the take-off-side
+# stance velocity then varies more with the swinging legs and the flights' speed came out worse
+# (median error 0.20 -> 0.22 m/s, jumps 0.23 -> 0.35), drift about the same (dance better, jumps
+# and runs worse), and the truth's own COM no more ballistic in flight. A choice, measured.
 _SEGMENT_CLASSES = [
     ("foot", re.compile(r"foot|ankle|toe", re.I), 0.0137),
     ("hand", re.compile(r"hand|wrist|finger|thumb|index|middle|ring|pinky", re.I), 0.0061),
@@ -35,6 +40,7 @@ _SEGMENT_CLASSES = [
     ("thigh", re.compile(r"thigh|upleg|femur", re.I), 0.1416),
     ("head", re.compile(r"head|neck|eye|jaw", re.I), 0.0694),
 ]
+_INHERITED = ("hand", "foot")  # what hangs below a hand (fingers) or a foot (toes) is part of it
 _TRUNK_FRACTION = 0.4346
 
 
@@ -371,8 +377,23 @@ def _side(name: str) -> str:
 def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, float], ...]:
     """(joint, child, mass fraction) per segment, from de Leva (1996) by joint name.
 
-    A segment runs from a joint to its child; a class found on several segments shares
-    its fraction; the trunk fraction goes to segments that match no class."""
+    A segment runs from a joint to its child and is named by the joint; a class found on several
+    segments shares its fraction; the trunk fraction goes to segments that match no class.
+    Segments below a hand or foot belong to it (DAZ's "rMid1", a finger, matched no class
+    and took two trunk shares: 6 % of the body in each hand)."""
+
+    def named(index: int) -> str:
+        name = skeleton.joints[index].name
+        return next((label for label, pattern, _ in _SEGMENT_CLASSES if pattern.search(name)), "trunk")
+
+    def inherited(index: int) -> str | None:
+        for ancestor in skeleton.ancestors(index):
+            if ancestor == carrier:
+                return None
+            if named(ancestor) in _INHERITED:
+                return named(ancestor)
+        return None
+
     segments = []
     for child, spec in enumerate(skeleton.joints):
         parent = spec.parent
@@ -381,7 +402,7 @@ def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, fl
         if np.linalg.norm(spec.offset) == 0 and not spec.channels:
             continue
         name = skeleton.joints[parent].name
-        label = next((label for label, pattern, _ in _SEGMENT_CLASSES if pattern.search(name)), "trunk")
+        label = inherited(parent) or named(parent)
         side = "" if label in ("trunk", "head") else _side(name)  # the trunk and head are one piece
         segments.append((parent, child, label, side))
     fractions = {label: f for label, _, f in _SEGMENT_CLASSES}
