@@ -662,8 +662,8 @@ def _footfall(data: GroundingInput) -> GroundingResult:
                 # ran on a "stance" that was in the air. Search again from the refined landing,
                 # after the shortest stance (the impact's first frames would read as falls)
                 stop = flights[index + 1][0] if index + 1 < len(flights) else n_frames
-                again = ballistic_flights(com_glued[:stop], dt, g, first=landing, start=landing + shortest_stance)
-                flights[index:index + 1] = again
+                again = ballistic_flights(com_glued[landing:stop], dt, g, first=0, start=shortest_stance)
+                flights[index:index + 1] = [(landing + a, landing + b) for a, b in again]
                 continue
             index += 1  # swallowed by the flight just refined
     flights = refined
