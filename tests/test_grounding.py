@@ -7,8 +7,8 @@ import pytest
 
 from footfall import bvh
 from footfall.evaluate import score, truth_from
-from footfall.grounding import GRAVITY, JITTER, METHODS, _fall_after_landing
-from footfall.pipeline import Options, ground_motion
+from footfall.grounding import GRAVITY, JITTER, METHODS, _fall_after_landing, jitters
+from footfall.pipeline import Options, ground_motion, strip_bytes
 
 from conftest import BUNDLED, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
 
@@ -288,6 +288,47 @@ def test_a_flight_searched_again_after_the_long_one_before_it():
     found = ground_motion(stripped(path)).grounding.flights
     for a, b in flights_of(manifest(SHARED)[path.name]):
         assert any(k < b and a < n for k, n in found), ((a, b), found)
+
+
+def _jittered(path, degrees: float, step: int = 1) -> bvh.Motion:
+    """The clip (every ``step``-th frame) with white noise on every joint angle, as pose estimation
+    gives (each frame solved on its own), its carrier's translation stripped."""
+    motion = bvh.load(path)
+    values = np.concatenate([motion.values[:1], motion.values[step::step]])
+    columns = [j.first_channel + k for j in motion.skeleton.joints for k, c in enumerate(j.channels)
+               if c.endswith("rotation")]
+    values[1:, columns] += np.random.default_rng(0).normal(0.0, degrees, (len(values) - 1, len(columns)))
+    noisy = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * step))
+    return bvh.parse_bvh(strip_bytes(noisy))
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
+def test_a_clean_capture_is_not_filtered(path):
+    """Optical mocap is not smoothed: the bundled clips at 120 and 30 fps are under the jitter
+    gate (their outputs are the same as without it)."""
+    for step in (1, 4):
+        result = ground_motion(_jittered(path, 0.0, step))
+        assert result.grounding.input_jitter is None, step
+
+
+def test_jitter_makes_no_micro_flights():
+    """1 degree of frame-to-frame noise on every joint angle (pose estimation) on the bundled walk
+    at 120 fps: unfiltered it made 14 flights and drifted 25 % (paper-pin 7 %); filtered at 6 Hz
+    it has none and drifts under 10 %, and the report says so."""
+    truth, _ = truth_from(bvh.load(WALK), Options())
+    result = ground_motion(_jittered(WALK, 1.0))
+    assert result.grounding.input_jitter is not None and result.summary()["input_jitter_mm"] > 1.0
+    assert result.grounding.flights == []
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 10.0
+
+
+def test_a_jittered_jump_keeps_its_one_flight():
+    truth, _ = truth_from(bvh.load(JUMP), Options(), flights=flights_of(manifest()[JUMP.name]))
+    result = ground_motion(_jittered(JUMP, 1.0))
+    (a, b), = truth.flights
+    assert len(result.grounding.flights) == 1
+    k, n = result.grounding.flights[0]
+    assert abs(k - a) <= 6 and abs(n - b) <= 6, (result.grounding.flights, truth.flights)
 
 
 @pytest.mark.parametrize("path", SHARED_CLIPS, ids=lambda p: p.name)

@@ -120,6 +120,9 @@ def _describe(summary: dict, output: str) -> str:
     if summary.get("toes_added"):
         lines.append(f"  toes        added ahead of the ball on {', '.join(summary['toes_added'])} "
                      "(the feet have no toe joint: push-off pivots about the toes' tip)")
+    if summary.get("input_jitter_mm") is not None:
+        lines.append(f"  jitter      the input jitters {summary['input_jitter_mm']:g} mm frame to frame (pose "
+                     "estimation?): smoothed at 6 Hz before grounding")
     lines += [
         f"  method      {summary['method']}",
         f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"

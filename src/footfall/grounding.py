@@ -28,6 +28,51 @@ GRAVITY = 9.81  # m/s^2
 JITTER = 0.0015  # m: the capture's jitter, below which the supported COM's fall is not evidence
 METHODS = ("footfall", "paper-pin", "paper-inertia")
 
+# Pose-estimation output jitters frame to frame (each frame solved on its own); optical mocap does
+# not. Jitter beyond what the body's motion explains is filtered before grounding (README "Noise").
+JITTER_FLOOR = 0.0005  # m of frame-to-frame noise in the body-relative centre of mass, beyond ...
+JITTER_MOTION = 0.1  # ... this share of g dt^2, which fast motion alone reaches at 24-30 fps
+SMOOTH_SECONDS = 0.022  # Gaussian sigma: -3 dB at 6 Hz, the usual cut-off for gait markers (Winter)
+
+
+def frame_noise(series: np.ndarray) -> float:
+    """Robust frame-to-frame noise (m) of (frames, ...) positions: the spread (MAD) of their 4th
+    differences, which white noise of sigma gives as sqrt(70) sigma and smooth motion barely
+    moves; the mean over the columns."""
+    if len(series) < 20:
+        return 0.0
+    fourth = np.diff(series, n=4, axis=0)
+    spread = 1.4826 * np.median(np.abs(fourth - np.median(fourth, axis=0)), axis=0)
+    return float(np.mean(spread) / np.sqrt(70.0))
+
+
+def jitters(com: np.ndarray, dt: float, gravity: float, first: int) -> float | None:
+    """The body-relative COM's horizontal frame-to-frame noise (m) when it is beyond what motion
+    explains (JITTER_FLOOR + JITTER_MOTION g dt^2), else None. The 23 shared captures: 0.05-0.29 mm
+    at 120 fps and up to 1.2 mm at 30; with 0.5 degrees of jitter on every joint angle 1.3 mm and more."""
+    noise = frame_noise(com[first:, [0, 2]])
+    return noise if noise > JITTER_FLOOR + JITTER_MOTION * gravity * dt * dt else None
+
+
+def low_pass(series: np.ndarray, dt: float, first: int) -> np.ndarray:
+    """Zero-phase Gaussian smoothing along frames (sigma SMOOTH_SECONDS), the ends reflected;
+    frames before ``first`` (a reference pose) are kept as they are."""
+    sigma = SMOOTH_SECONDS / dt
+    half = int(math.ceil(3 * sigma))
+    if half < 1 or len(series) - first <= 2 * half:
+        return series
+    kernel = np.exp(-0.5 * (np.arange(-half, half + 1) / sigma) ** 2)
+    kernel /= kernel.sum()
+    part = series[first:]
+    padded = np.concatenate([part[half:0:-1], part, part[-2:-half - 2:-1]], axis=0)
+    flat = padded.reshape(len(padded), -1)
+    smooth = np.empty((len(part), flat.shape[1]))
+    for column in range(flat.shape[1]):
+        smooth[:, column] = np.convolve(flat[:, column], kernel, "valid")
+    out = series.copy()
+    out[first:] = smooth.reshape(part.shape)
+    return out
+
 
 @dataclass(frozen=True)
 class GroundingInput:
@@ -52,6 +97,7 @@ class GroundingResult:
     warnings: list[str] = field(default_factory=list)
     radii: np.ndarray | None = None  # (points,) contact pad radii used, metres
     clearance: np.ndarray | None = None  # (frames,) height of the lowest contact pad above the floor, metres
+    input_jitter: float | None = None  # m: the input's frame-to-frame noise, when it was filtered out
 
 
 def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
@@ -600,6 +646,9 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     dt, g, first = data.frame_time, data.gravity, data.first
     points = despike(data.points, 0.03)
     com = despike(data.com, 0.03)
+    noise = jitters(com, dt, g, first)
+    if noise is not None:  # jitter beyond what motion explains (pose estimation): filter it first
+        points, com = low_pass(points, dt, first), low_pass(com, dt, first)
     n_frames = points.shape[0]
     radii = np.zeros(points.shape[1]) if data.radii is None else np.asarray(data.radii, float)
     rest_radii = radii
@@ -739,6 +788,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     result = GroundingResult(translation, contact, airborne, [(k + 1, n) for k, n in flights], "footfall")
     result.radii = radii
     result.clearance = heights_world.min(axis=1) - data.ground
+    result.input_jitter = noise
     return result
 
 
