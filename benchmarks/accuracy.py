@@ -12,6 +12,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
 from footfall import bvh, evaluate
 from footfall.pipeline import Options
 
@@ -27,15 +29,24 @@ def replace_region(readme: Path, name: str, body: str) -> None:
     readme.write_text(text[:start] + "\n" + body + "\n" + text[end:])
 
 
-def at_lower_rate(files: list[Path], info: dict, step: int, methods: list[str]) -> tuple[list, dict]:
+def at_lower_rate(files: list[Path], info: dict, step: int, methods: list[str],
+                  jitter_degrees: float = 0.0) -> tuple[list, dict]:
     """The clips with every ``step``-th frame kept (120 -> 30 fps for step 4), evaluated: the
-    manifest's flight frames scaled alike."""
+    manifest's flight frames scaled alike. ``jitter_degrees``: white noise of that standard
+    deviation added to every joint angle of every frame (pose estimation's frame-to-frame
+    jitter; seeded, so the tables repeat)."""
     rows = []
     with tempfile.TemporaryDirectory() as folder:
         for path in files:
             motion = bvh.load(path)
             target = Path(folder) / path.name
-            target.write_bytes(bvh.format_bvh(motion.skeleton, motion.values[::step], motion.frame_time * step))
+            values = motion.values[::step].copy()
+            if jitter_degrees:
+                columns = [j.first_channel + k for j in motion.skeleton.joints for k, c in enumerate(j.channels)
+                           if c.endswith("rotation")]
+                noise = np.random.default_rng(0).normal(0.0, jitter_degrees, (len(values) - 1, len(columns)))
+                values[1:, columns] += noise  # frame 0 kept: it may be the reference pose
+            target.write_bytes(bvh.format_bvh(motion.skeleton, values, motion.frame_time * step))
             clip = dict(info.get(path.name) or {})
             clip["flights"] = [((a + step - 1) // step, b // step) for a, b in clip.get("flights") or []]
             rows.append(evaluate.evaluate_file(target, methods, Options(), clip))
@@ -66,6 +77,19 @@ def main() -> int:
     text += ("\n## The same clips at 30 fps\n\nEvery 4th frame of each clip (frame times x4, the "
              "manifest's flight frames scaled alike): the frame rate many other captures have.\n\n"
              + evaluate.markdown_tables(low_rows, low_summary, low_methods) + "\n")
+    text += ("\n## The same clips with pose-estimation jitter\n\nWhite noise added to every joint angle "
+             "of every frame (seeded), then stripped and grounded; median drift % per class, footfall / "
+             "paper-pin. footfall filters input that jitters beyond what motion explains (README "
+             "\"noise\"); the clean clips above are never filtered.\n\n")
+    labels = list(summary)
+    text += "| rate | jitter | " + " | ".join(f"{label} ({summary[label]['clips']})" for label in labels) + " |\n"
+    text += "|---|---|" + "---|" * len(labels) + "\n"
+    for step, rate in ((1, "120 fps"), (4, "30 fps")):
+        for degrees in (0.5, 1.0, 2.0):
+            _, noisy = at_lower_rate(files, info, step, low_methods, jitter_degrees=degrees)
+            cells = [f"{noisy[label]['footfall']['drift_pct']:.1f} / {noisy[label]['paper-pin']['drift_pct']:.1f}"
+                     for label in labels]
+            text += f"| {rate} | {degrees:g} deg | " + " | ".join(cells) + " |\n"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text)
     compact = ["| class | " + " | ".join(METHODS) + " |", "|---|" + "---|" * len(METHODS)]
