@@ -322,6 +322,17 @@ def test_jitter_makes_no_micro_flights():
     assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 10.0
 
 
+def test_smoothing_can_be_forced_or_refused():
+    """--smooth / --no-smooth override the gate: forced on a clean walk (it costs accuracy on clean
+    captures: all clips 4.3 -> 6.1 % at 120 fps), refused on the jittered one (its false flights
+    come back)."""
+    forced = ground_motion(stripped(WALK), Options(smooth=True))
+    assert forced.grounding.smoothed_how == "given" and forced.summary()["smoothed_how"] == "given"
+    assert not np.allclose(forced.translation, ground_motion(stripped(WALK)).translation)
+    refused = ground_motion(_jittered(WALK, 1.0), Options(smooth=False))
+    assert refused.grounding.smoothed_how is None and len(refused.grounding.flights) >= 5
+
+
 def test_a_jittered_jump_keeps_its_one_flight():
     truth, _ = truth_from(bvh.load(JUMP), Options(), flights=flights_of(manifest()[JUMP.name]))
     result = ground_motion(_jittered(JUMP, 1.0))

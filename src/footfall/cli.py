@@ -85,7 +85,8 @@ def _read(path: str, debug: bool = False) -> bvh.Motion:
     return bvh.load(path)
 
 
-def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole: float = 0.0) -> Options:
+def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole: float = 0.0,
+             smooth: bool | None = None) -> Options:
     if method not in METHODS:
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
     if up is not None and up not in ("y", "z", "x"):
@@ -103,7 +104,7 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
     if not 0.0 <= sole < 0.2:
         raise _fail(f"--sole is metres of sole under the feet, 0 to 0.2, not {sole}", 2)
     return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
-                   ground=ground_height, contacts=contacts, tpose=tpose, sole=sole)
+                   ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth)
 
 
 def _describe(summary: dict, output: str) -> str:
@@ -120,9 +121,10 @@ def _describe(summary: dict, output: str) -> str:
     if summary.get("toes_added"):
         lines.append(f"  toes        added ahead of the ball on {', '.join(summary['toes_added'])} "
                      "(the feet have no toe joint: push-off pivots about the toes' tip)")
-    if summary.get("input_jitter_mm") is not None:
-        lines.append(f"  jitter      the input jitters {summary['input_jitter_mm']:g} mm frame to frame (pose "
-                     "estimation?): smoothed at 6 Hz before grounding")
+    if summary.get("smoothed_how"):
+        how = ("given (--smooth)" if summary.get("smoothed_how") == "given" else
+               f"the input jitters {summary['input_jitter_mm']:g} mm frame to frame (pose estimation?)")
+        lines.append(f"  smoothing   at 6 Hz before grounding: {how}")
     lines += [
         f"  method      {summary['method']}",
         f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"
@@ -217,6 +219,7 @@ def ground(
     contacts: Optional[str] = typer.Option(None, "--contacts", help="Contact points: feet (ankle, toe and toe tip pads), ends (every End Site: the paper's default), all (feet, knees, hands). Default: feet; ends for the paper methods."),
     tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame)."),
     sole: float = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: the lowest foot joint touches the floor."),
+    smooth: Optional[bool] = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so)."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
     jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
@@ -226,7 +229,7 @@ def ground(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Ground BVH files: fill in the carrier joint's translation so the body travels over the floor."""
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole)
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth)
     if output is None and not in_place:
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))

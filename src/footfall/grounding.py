@@ -85,6 +85,7 @@ class GroundingInput:
     point_rotations: list | None = None  # per point, (frames, 3, 3) world rotation of its joint
     point_kinds: tuple[str, ...] | None = None  # "ankle", "toe", "toe tip", ...
     radii: np.ndarray | None = None  # (points,) metres: the pad below each joint centre that touches the floor
+    smooth: bool | None = None  # low-pass the input first: None when it jitters (see jitters), or always / never
 
 
 @dataclass
@@ -98,6 +99,7 @@ class GroundingResult:
     radii: np.ndarray | None = None  # (points,) contact pad radii used, metres
     clearance: np.ndarray | None = None  # (frames,) height of the lowest contact pad above the floor, metres
     input_jitter: float | None = None  # m: the input's frame-to-frame noise, when it was filtered out
+    smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
 
 
 def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
@@ -646,8 +648,9 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     dt, g, first = data.frame_time, data.gravity, data.first
     points = despike(data.points, 0.03)
     com = despike(data.com, 0.03)
-    noise = jitters(com, dt, g, first)
-    if noise is not None:  # jitter beyond what motion explains (pose estimation): filter it first
+    noise = jitters(com, dt, g, first) if data.smooth is None else None
+    smoothed = {None: "jitter" if noise is not None else None, True: "given", False: None}[data.smooth]
+    if smoothed:  # jitter beyond what motion explains (pose estimation), or asked: filter it first
         points, com = low_pass(points, dt, first), low_pass(com, dt, first)
     n_frames = points.shape[0]
     radii = np.zeros(points.shape[1]) if data.radii is None else np.asarray(data.radii, float)
@@ -789,6 +792,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     result.radii = radii
     result.clearance = heights_world.min(axis=1) - data.ground
     result.input_jitter = noise
+    result.smoothed_how = smoothed
     return result
 
 

@@ -29,6 +29,7 @@ class Options:
     contacts: str | None = None  # "feet" | "ends" | "all"; default: feet, or ends for the paper's methods
     tpose: bool | None = None  # frame 0 is a reference pose; default inferred
     sole: float = 0.0  # metres of sole below the rest pose's lowest foot point
+    smooth: bool | None = None  # smooth at 6 Hz first; default: when the input jitters (pose estimation)
 
 
 @dataclass
@@ -93,6 +94,7 @@ class Result:
                            if np.any(p.local_offset)],
             "input_jitter_mm": (None if getattr(self.grounding, "input_jitter", None) is None
                                 else round(1000.0 * float(self.grounding.input_jitter), 2)),
+            "smoothed_how": getattr(self.grounding, "smoothed_how", None),
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
             "distance_m": round(float(steps.sum()), 4),
@@ -207,7 +209,8 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
                           gravity=GRAVITY,
                           point_rotations=point_rotations, point_kinds=tuple(p.kind for p in body.contact_points),
                           radii=np.array([p.radius * float(body.units.value) + options.sole
-                                          for p in body.contact_points]))
+                                          for p in body.contact_points]),
+                          smooth=options.smooth)
     grounding = solve(data, options.method)
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
