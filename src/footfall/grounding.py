@@ -648,8 +648,11 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     dt, g, first = data.frame_time, data.gravity, data.first
     points = despike(data.points, 0.03)
     com = despike(data.com, 0.03)
-    noise = jitters(com, dt, g, first) if data.smooth is None else None
-    smoothed = {None: "jitter" if noise is not None else None, True: "given", False: None}[data.smooth]
+    if data.smooth is None:  # inferred: the input jitters beyond what motion explains, or not
+        noise = jitters(com, dt, g, first)
+        smoothed = "jitter" if noise is not None else None
+    else:
+        noise, smoothed = None, ("given" if data.smooth else None)
     if smoothed:  # jitter beyond what motion explains (pose estimation), or asked: filter it first
         points, com = low_pass(points, dt, first), low_pass(com, dt, first)
     n_frames = points.shape[0]
