@@ -169,6 +169,17 @@ def test_fingers_weigh_as_part_of_the_hand():
         assert below == pytest.approx(0.0061, abs=1e-4), hand
 
 
+def test_knees_rest_on_their_kneecaps():
+    """--contacts all adds the knees with a pad of 0.12 shank lengths (the kneecap's front, ~5 cm
+    before the joint centre), so a kneeling body does not sink its knees into the floor."""
+    motion = bvh.load(next(p for p in BUNDLED if "02_01_walk" in p.name))
+    body = infer_body(motion, contacts="all")
+    knees = [p for p in body.contact_points if p.kind == "knee"]
+    assert len(knees) == 2
+    for knee in knees:
+        assert 0.04 < knee.radius * float(body.units.value) < 0.06, knee
+
+
 def test_units_override():
     body = infer_body(bvh.load(WALK), units="cm")
     assert body.units.value == 0.01 and "given" in body.units.how

@@ -259,6 +259,7 @@ def rest_up(rest_positions: np.ndarray, carrier: int, feet) -> np.ndarray:
 
 
 BALL_REACH = 0.38  # ankle-to-end over knee-to-ankle: below it a toe-less foot ends at the ball (CMU: 0.32; its toe tip: 0.45)
+KNEE_PAD = 0.12  # the kneecap's front over the shank length (~5 cm before the joint centre of a 0.43 m shank)
 TOE_LENGTH = 0.5  # the toes (ball to tip) over the ankle-to-ball length (CMU's skeleton: 0.48)
 
 
@@ -318,8 +319,10 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
     if mode == "all":
         for f, chain in enumerate(feet):
             knee = skeleton.joints[chain[0]].parent
-            if knee >= 0:
-                points.append(ContactPoint(skeleton.joints[knee].name, knee, np.zeros(3), -1, "knee"))
+            if knee >= 0:  # kneeling rests on the kneecap, KNEE_PAD of the shank before the joint centre
+                shank = float(np.linalg.norm(rest_positions[chain[0]] - rest_positions[knee]))
+                points.append(ContactPoint(skeleton.joints[knee].name, knee, np.zeros(3), -1, "knee",
+                                           KNEE_PAD * shank))
         for i, j in enumerate(skeleton.joints):
             if j.is_end_site and _HAND_NAME.search(skeleton.joints[j.parent].name):
                 points.append(ContactPoint(j.name, i, np.zeros(3), -1, "hand"))
