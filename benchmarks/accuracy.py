@@ -29,8 +29,8 @@ def replace_region(readme: Path, name: str, body: str) -> None:
     readme.write_text(text[:start] + "\n" + body + "\n" + text[end:])
 
 
-def at_lower_rate(files: list[Path], info: dict, step: int, methods: list[str],
-                  jitter_degrees: float = 0.0) -> tuple[list, dict]:
+def evaluate_variant(files: list[Path], info: dict, step: int, methods: list[str],
+                     jitter_degrees: float = 0.0) -> tuple[list, dict]:
     """The clips with every ``step``-th frame kept (120 -> 30 fps for step 4), evaluated: the
     manifest's flight frames scaled alike. ``jitter_degrees``: white noise of that standard
     deviation added to every joint angle of every frame (pose estimation's frame-to-frame
@@ -73,7 +73,7 @@ def main() -> int:
             f"`{folder}`. Medians per motion class; metric definitions in the README.\n\n"
             + tables + "\n")
     low_methods = ["footfall", "paper-pin"]
-    low_rows, low_summary = at_lower_rate(files, info, 4, low_methods)
+    low_rows, low_summary = evaluate_variant(files, info, 4, low_methods)
     text += ("\n## The same clips at 30 fps\n\nEvery 4th frame of each clip (frame times x4, the "
              "manifest's flight frames scaled alike): the frame rate many other captures have.\n\n"
              + evaluate.markdown_tables(low_rows, low_summary, low_methods) + "\n")
@@ -86,7 +86,7 @@ def main() -> int:
     text += "|---|---|" + "---|" * len(labels) + "\n"
     for step, rate in ((1, "120 fps"), (4, "30 fps")):
         for degrees in (0.5, 1.0, 2.0):
-            _, noisy = at_lower_rate(files, info, step, low_methods, jitter_degrees=degrees)
+            _, noisy = evaluate_variant(files, info, step, low_methods, jitter_degrees=degrees)
             cells = [f"{noisy[label]['footfall']['drift_pct']:.1f} / {noisy[label]['paper-pin']['drift_pct']:.1f}"
                      for label in labels]
             text += f"| {rate} | {degrees:g} deg | " + " | ".join(cells) + " |\n"

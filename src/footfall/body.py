@@ -393,8 +393,9 @@ def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, fl
         for ancestor in skeleton.ancestors(index):
             if ancestor == carrier:
                 return None
-            if named(ancestor) in _INHERITED:
-                return named(ancestor)
+            label = named(ancestor)
+            if label in _INHERITED:
+                return label
         return None
 
     segments = []

@@ -160,24 +160,23 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
         out["flight_v_rmse_aligned_m"] = out["apex_err_aligned_m"] = None
     world_gt = truth.points[f:] + gt[:, None, :]
     world_rec = truth.points[f:] + rec[:, None, :]
-    speed_gt = np.linalg.norm(np.diff(world_gt[..., [0, 2]], axis=0), axis=2) / truth.frame_time
-    speed_rec = np.linalg.norm(np.diff(world_rec[..., [0, 2]], axis=0), axis=2) / truth.frame_time
-    low = np.maximum(world_gt[1:, :, 1], world_gt[:-1, :, 1]) < truth.floor + CONTACT_HEIGHT
-    in_contact = low & (speed_gt < CONTACT_SPEED)
-    out["skate_mps"] = float(speed_rec[in_contact].mean()) if in_contact.any() else None
-    out["skate_truth_mps"] = float(speed_gt[in_contact].mean()) if in_contact.any() else None
-    # skating where the truth's point is planted, as speeds over ~0.1 s: the per-frame speeds
-    # above are mostly jitter at 120 fps (they fall with the frame rate) and count a rolling foot
-    lag = max(1, int(round(PLANTED_SECONDS / truth.frame_time)))
-    span = lag * truth.frame_time
-    slide_gt = np.linalg.norm(world_gt[lag:, :, [0, 2]] - world_gt[:-lag, :, [0, 2]], axis=2) / span
-    slide_rec = np.linalg.norm(world_rec[lag:, :, [0, 2]] - world_rec[:-lag, :, [0, 2]], axis=2) / span
-    planted = (np.maximum(world_gt[lag:, :, 1], world_gt[:-lag, :, 1]) < truth.floor + CONTACT_HEIGHT) \
-        & (slide_gt < PLANTED_SPEED)
-    out["skate_planted_mps"] = float(slide_rec[planted].mean()) if planted.any() else None
-    out["skate_planted_truth_mps"] = float(slide_gt[planted].mean()) if planted.any() else None
+    # skating: the per-frame speeds are mostly jitter at 120 fps (they fall with the frame rate)
+    # and count a rolling foot; "planted" takes speeds over ~0.1 s where the truth's point is still
+    planted_lag = max(1, int(round(PLANTED_SECONDS / truth.frame_time)))
+    for key, lag, still in (("skate", 1, CONTACT_SPEED), ("skate_planted", planted_lag, PLANTED_SPEED)):
+        speed_gt = _horizontal_speeds(world_gt, lag, truth.frame_time)
+        speed_rec = _horizontal_speeds(world_rec, lag, truth.frame_time)
+        low = np.maximum(world_gt[lag:, :, 1], world_gt[:-lag, :, 1]) < truth.floor + CONTACT_HEIGHT
+        chosen = low & (speed_gt < still)
+        out[f"{key}_mps"] = float(speed_rec[chosen].mean()) if chosen.any() else None
+        out[f"{key}_truth_mps"] = float(speed_gt[chosen].mean()) if chosen.any() else None
     out["penetration_frac"] = float(np.mean((world_rec[..., 1] < -PENETRATION_DEPTH).any(axis=1)))
     return out
+
+
+def _horizontal_speeds(world: np.ndarray, lag: int, frame_time: float) -> np.ndarray:
+    """(frames - lag, points) horizontal speed of each point over ``lag`` frames, m/s."""
+    return np.linalg.norm(world[lag:, :, [0, 2]] - world[:-lag, :, [0, 2]], axis=2) / (lag * frame_time)
 
 
 def evaluate_file(path: Path, methods: list[str], options: Options, info: dict | None = None) -> dict:

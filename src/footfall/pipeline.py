@@ -92,9 +92,9 @@ class Result:
             "contact_points": [f"{p.name} ({p.kind})" for p in self.body.contact_points],
             "toes_added": [self.source.skeleton.joints[p.joint].name for p in self.body.contact_points
                            if np.any(p.local_offset)],
-            "input_jitter_mm": (None if getattr(self.grounding, "input_jitter", None) is None
-                                else round(1000.0 * float(self.grounding.input_jitter), 2)),
-            "smoothed_how": getattr(self.grounding, "smoothed_how", None),
+            "input_jitter_mm": (None if self.grounding.input_jitter is None
+                                else round(1000.0 * self.grounding.input_jitter, 2)),
+            "smoothed_how": self.grounding.smoothed_how,
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
             "distance_m": round(float(steps.sum()), 4),
