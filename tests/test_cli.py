@@ -50,6 +50,22 @@ def test_ground_says_when_it_adds_toes(tmp_path):
     assert b"toes " not in plain.stderr
 
 
+def test_ground_warns_when_the_frame_rate_looks_too_high(tmp_path):
+    """The bundled jump with a Frame Time 4x too short: the report warns and names 120 fps, the
+    JSON summary carries it; --fps 120 (the true rate) silences it."""
+    jump = next(p for p in BUNDLED if "02_04_jump" in p.name)
+    motion = bvh.load(jump)
+    fast = tmp_path / "fast.bvh"
+    fast.write_bytes(bvh.format_bvh(motion.skeleton, motion.values, motion.frame_time / 4))
+    done = run("ground", fast, "-o", tmp_path / "a.bvh", "--report", tmp_path / "r.jsonl")
+    assert done.returncode == 0, done.stderr
+    assert "looks too high; likely about 120 fps" in done.stderr.decode()
+    summary = json.loads((tmp_path / "r.jsonl").read_text().splitlines()[0])
+    assert summary["fps_likely"] == 120
+    given = run("ground", fast, "-o", tmp_path / "b.bvh", "--fps", "120")
+    assert given.returncode == 0 and b"too high" not in given.stderr
+
+
 def test_sole_lifts_the_body_by_its_thickness(tmp_path):
     plain, shod = tmp_path / "plain.bvh", tmp_path / "shod.bvh"
     assert run("ground", SAMPLE, "-o", plain, "-q").returncode == 0

@@ -10,7 +10,7 @@ from footfall.evaluate import score, truth_from
 from footfall.grounding import GRAVITY, JITTER, METHODS, _fall_after_landing, jitters
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
-from conftest import BUNDLED, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
+from conftest import BUNDLED, DATA, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
 
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 JUMP = next(p for p in BUNDLED if "02_04_jump" in p.name)
@@ -347,3 +347,40 @@ def test_every_shared_clip_grounds(path):
     result = ground_motion(stripped(path))
     assert np.all(np.isfinite(result.translation))
     assert result.body.unit_name in ("cmu", "cm")
+
+
+def _rate_checks(clip: bvh.Motion, fps: float):
+    grounding = ground_motion(clip, Options(fps=fps)).grounding
+    return grounding.likely_fps, [w for w in grounding.warnings if "frame rate" in w]
+
+
+@pytest.mark.parametrize("decimate", [False, True], ids=["120fps", "30fps"])
+def test_a_jump_played_four_times_too_fast_names_its_true_rate(decimate):
+    """A floor only pushes: while supported the COM cannot fall faster than gravity. Declared 4x
+    its true rate (a 30 fps take with a 120 fps Frame Time), the jump's landing and squat fall at
+    16x their true accelerations; the check must say so and name the true rate; at the true
+    rate it must stay silent."""
+    clip = stripped(JUMP)
+    true_fps = 1.0 / clip.frame_time
+    if decimate:
+        clip, true_fps = _every_fourth_frame(clip), true_fps / 4
+    assert _rate_checks(clip, true_fps) == (None, [])
+    likely, warnings = _rate_checks(clip, 4 * true_fps)
+    assert likely == pytest.approx(true_fps, rel=0.01)
+    assert len(warnings) == 1 and f"likely about {likely:g} fps" in warnings[0]
+
+
+def test_no_frame_rate_warning_on_clips_at_their_true_rate():
+    """No false alarm: the bundled clips at 120 and 30 fps (the shared 23 are checked below)."""
+    for path in BUNDLED + [DATA / "sample_walk_in_place.bvh"]:
+        clip = stripped(path)
+        for motion in (clip, _every_fourth_frame(clip)):
+            assert _rate_checks(motion, 1.0 / motion.frame_time) == (None, []), path.name
+
+
+@needs_shared
+@pytest.mark.parametrize("path", SHARED_CLIPS, ids=lambda p: p.name)
+def test_no_frame_rate_warning_on_the_shared_clips(path):
+    clip = stripped(path)
+    for motion in (clip, _every_fourth_frame(clip)):
+        assert _rate_checks(motion, 1.0 / motion.frame_time) == (None, [])

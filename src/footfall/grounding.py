@@ -100,6 +100,7 @@ class GroundingResult:
     clearance: np.ndarray | None = None  # (frames,) height of the lowest contact pad above the floor, metres
     input_jitter: float | None = None  # m: the input's frame-to-frame noise, when it was filtered out
     smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
+    likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
 
 
 def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
@@ -796,7 +797,57 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     result.clearance = heights_world.min(axis=1) - data.ground
     result.input_jitter = noise
     result.smoothed_how = smoothed
+    result.likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, result.flights, dt, g, first), dt)
+    if warning:
+        result.warnings.append(warning)
     return result
+
+
+# A floor only pushes: while supported the centre of mass cannot fall faster than gravity. Motion
+# played too fast (a 30 fps take declared at 120 fps looks 16x harder in its accelerations) does;
+# motion played too slow breaks no such law, so only a rate too high is told (README "Limits").
+RATE_CHECK_EXCESS = 0.5  # g: the support's mean fall beyond free fall that says so (true rates: <= 0.21)
+RATE_CHECK_FRAMES = 12  # supported frames, at least, to judge
+RATE_WITHIN_GRAVITY = 0.02  # g: the mean excess at which a lower rate is said to explain the falls
+COMMON_RATES = (24, 25, 30, 48, 50, 60, 90, 100, 120, 144, 150, 180, 200, 240, 250, 300, 360, 480, 500, 960)
+
+
+def supported_falls(com_y: np.ndarray, flights: list[tuple[int, int]], dt: float, gravity: float,
+                    first: int) -> np.ndarray:
+    """The world COM's downward acceleration, in g, on each supported frame (outside the flights
+    [take-off, landing) and the 40 ms beside them, where joins kink), smoothed like the flight test."""
+    margin = max(3, int(round(0.04 / dt)))
+    supported = np.ones(len(com_y), bool)
+    supported[:first + margin] = False
+    supported[len(com_y) - margin:] = False
+    for a, b in flights:
+        supported[max(0, a - 1 - margin):b + margin + 1] = False
+    if len(com_y) < 3 or not supported.any():
+        return np.zeros(0)
+    acceleration = np.gradient(np.gradient(_smoothed(com_y, dt, first), dt), dt)
+    return -acceleration[supported] / gravity
+
+
+def frame_rate_check(falls: np.ndarray, dt: float) -> tuple[float | None, str | None]:
+    """(likely frame rate, warning) when the supported body falls faster than gravity allows
+    (``falls``: from supported_falls): the rate is the highest common one at which it would not
+    (0 when even 24 fps is too fast). (None, None) when it does not, or on too few frames."""
+    if len(falls) < RATE_CHECK_FRAMES:
+        return None, None
+    excess = float(np.mean(np.maximum(falls - 1.0, 0.0)))
+    if excess <= RATE_CHECK_EXCESS:
+        return None, None
+    rate = 1.0 / dt
+    # at rate c the same frames take (rate / c) times longer: accelerations scale by (c / rate)^2
+    lower = [c for c in COMMON_RATES if c < rate * 0.99
+             and np.mean(np.maximum(falls * (c / rate) ** 2 - 1.0, 0.0)) < RATE_WITHIN_GRAVITY]
+    likely = float(max(lower)) if lower else 0.0
+    named = (f"likely about {likely:g} fps, the highest common rate at which those falls stay within "
+             f"gravity" if lower else "likely below 24 fps: even there those falls exceed gravity")
+    return likely, (f"while supported the body falls faster than gravity allows (by {excess:.1f} g on average "
+                    f"over {len(falls)} supported frames, up to {np.percentile(falls, 99):.0f} g): the frame "
+                    f"rate used, {rate:.4g} fps, looks too high; {named}. Check the file's Frame Time, or "
+                    f"pass --fps")
 
 
 SMOOTHING_SECONDS = 0.075  # capture jitter swamps per-frame accelerations; physics holds over ~75 ms

@@ -77,6 +77,7 @@ class Result:
             "frames": self.source.n_frames,
             "fps": round(1.0 / self.frame_time, 3),
             "fps_how": self.fps_how,
+            "fps_likely": self.grounding.likely_fps,
             "duration_s": round(self.source.n_frames * self.frame_time, 3),
             "units": self.body.unit_name,
             "metres_per_unit": scale,
