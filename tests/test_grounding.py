@@ -384,3 +384,41 @@ def test_no_frame_rate_warning_on_the_shared_clips(path):
     clip = stripped(path)
     for motion in (clip, _every_fourth_frame(clip)):
         assert _rate_checks(motion, 1.0 / motion.frame_time) == (None, [])
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
+def test_the_supported_body_keeps_its_speed_when_a_point_slides(path):
+    """Friction pushes a body by about its weight at most, so within 0.1 s its speed stays within
+    ~1 m/s of its running median. A toe rolling off at push-off is the lowest point but slides:
+    pinning it moved the body at up to 8 m/s for a few frames in the bundled runs (3.4 and 4.3
+    m/s off the capture's velocity). There the body keeps the median."""
+    truth, _ = truth_from(bvh.load(path), Options())
+    grounding = ground_motion(stripped(path)).grounding
+    dt = bvh.load(path).frame_time
+    off = np.hypot(*(np.diff(grounding.translation[:, [0, 2]], axis=0)
+                     - np.diff(truth.translation[:, [0, 2]], axis=0)).T) / dt
+    supported = ~grounding.airborne[:-1] & ~grounding.airborne[1:]
+    supported[:truth.first + 1] = False
+    assert off[supported].max() < 1.5
+
+
+@needs_shared
+def test_leaps_with_a_brushing_foot_stay_on_course():
+    """CMU 05_16 (jetes en tournant): leaving a hop for a turning leap, the push-off toe skims the
+    floor for 3 frames at 5-7 m/s (the capture has it 2-4 cm up) while the other foot is 40 cm
+    up; pinned, it threw the body 14 cm at 6.6 m/s (drift 8.7 %). With the friction bound: 2.6 %."""
+    path = SHARED / "cmu_05_16_dance_jete_en_tournant.bvh"
+    truth, _ = truth_from(bvh.load(path), Options(), flights=flights_of(manifest(SHARED)[path.name]))
+    result = ground_motion(stripped(path))
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 5.0
+
+
+@needs_shared
+def test_the_daz_vertical_jump_drifts_less_than_paper_pin():
+    """The DAZ release of the vertical jump drifted 10.0 % against paper-pin's 9.2 (its pinned
+    push-off toe rolled at 1-2 m/s): the issue asks for no clip worse than paper-pin."""
+    path = SHARED / "cmu_02_04_jump_vertical_balance__daz_release.bvh"
+    truth, _ = truth_from(bvh.load(path), Options())
+    drift = {m: score(truth, ground_motion(stripped(path), Options(method=m)).grounding.translation, 0.0)["drift_pct"]
+             for m in ("footfall", "paper-pin")}
+    assert drift["footfall"] < drift["paper-pin"]

@@ -557,7 +557,8 @@ COM_PRIOR_SECONDS = 0.2  # the centre of mass keeps its horizontal velocity over
 
 
 def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com_steps: np.ndarray | None = None,
-                   height_scale: float = 0.02, speed_scale: float = 0.15, iterations: int = 3):
+                   height_scale: float = 0.02, speed_scale: float = 0.15, iterations: int = 3,
+                   gravity: float = GRAVITY):
     """Per frame transition (i-1 -> i), the horizontal body step that keeps planted points still.
 
     Soft weights: a point counts by how near the floor it is (both frames) and, robustly,
@@ -566,8 +567,10 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
     starts the robust weights from the running median of the first pass's world COM velocity
     (over COM_PRIOR_SECONDS) instead of from the frame's own consensus: the body cannot change
     speed within a few frames, so a foot that touches down while still moving fast (a skimming
-    heel strike) does not take the support from the foot that is planted. Between the two, a
-    forward and a backward sweep start each frame from its neighbour's step (_sequential_steps)."""
+    heel strike) does not take the support from the foot that is planted; the median counts
+    supported transitions only, and a step that would leave it by more than friction allows
+    keeps it. Between the two, a forward and a backward sweep start each frame from its
+    neighbour's step (_sequential_steps)."""
     delta = delta3[..., [0, 2]]  # (F-1, K, 2) body-relative motion of the contact points
     low = np.maximum(heights_world[1:], heights_world[:-1])
     weight = np.exp(-0.5 * (np.maximum(low, 0.0) / height_scale) ** 2) + 1e-12
@@ -607,12 +610,34 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
     if com_steps is not None and window >= 3 and len(step) > window:
         world_com = step + com_steps
         stride = max(1, window // 6)  # the median every few frames, linear between: it varies slowly
+        # the running median of the world COM velocity over supported transitions (a pad within
+        # height_scale of the floor in both frames): in flight the pinning follows nothing
+        supported = low.min(axis=1) < height_scale
         windows = np.lib.stride_tricks.sliding_window_view(world_com, window, axis=0)[::stride]
         middle = np.median(windows, axis=-1)
+        counts = np.lib.stride_tricks.sliding_window_view(supported, window)[::stride].sum(axis=-1)
+        partial = (counts >= 2) & (counts < window)
+        if partial.any():  # the median of the supported values alone: unsupported ones sort last
+            part = np.sort(np.where(np.lib.stride_tricks.sliding_window_view(supported, window)[::stride][partial][:, None, :],
+                                    windows[partial], np.inf), axis=-1)
+            n = counts[partial][:, None, None]
+            middle[partial] = 0.5 * (np.take_along_axis(part, (n - 1) // 2, axis=-1)
+                                     + np.take_along_axis(part, n // 2, axis=-1))[..., 0]
         centres = window // 2 + stride * np.arange(len(middle))
         frames = np.arange(len(world_com))
         smooth = np.column_stack([np.interp(frames, centres, middle[:, axis]) for axis in range(2)])
-        step, robust = refine(smooth - com_steps)
+        prior = smooth - com_steps
+        step, robust = refine(prior)
+        # friction bounds the ground's horizontal push to about the body's weight: within half the
+        # window the COM cannot leave that median by more than g * window / 2 (~1 m/s). A step
+        # beyond it follows a point that slides (a toe rolling off, or skimming the floor as it
+        # leaves), not the support: there the body keeps the median velocity (the paper's inertia)
+        wild = np.hypot(*(step - prior).T) > gravity * COM_PRIOR_SECONDS / 2 * dt
+        if wild.any():
+            step[wild] = prior[wild]
+            x = along[wild] + prior[wild, 0:1]
+            z = across[wild] + prior[wild, 1:2]
+            robust[wild] = weight[wild] / (1.0 + (np.hypot(x, z) / dt / speed_scale) ** 2)
     return step, robust
 
 
@@ -741,7 +766,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     rolling = radii + np.array([PLANTAR_TISSUE if kind in ("ankle", "toe", "toe tip") else 0.0
                                 for kind in (data.point_kinds or ("",) * len(radii))])
     step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, rolling), heights_world, dt,
-                                   com_steps=np.diff(com[:, [0, 2]], axis=0))
+                                   com_steps=np.diff(com[:, [0, 2]], axis=0), gravity=g)
     contact = np.zeros(heights.shape)
     contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
     step[:first] = 0.0
