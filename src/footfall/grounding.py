@@ -618,8 +618,8 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
         counts = np.lib.stride_tricks.sliding_window_view(supported, window)[::stride].sum(axis=-1)
         partial = (counts >= 2) & (counts < window)
         if partial.any():  # the median of the supported values alone: unsupported ones sort last
-            part = np.sort(np.where(np.lib.stride_tricks.sliding_window_view(supported, window)[::stride][partial][:, None, :],
-                                    windows[partial], np.inf), axis=-1)
+            mask = np.lib.stride_tricks.sliding_window_view(supported, window)[::stride][partial]
+            part = np.sort(np.where(mask[:, None, :], windows[partial], np.inf), axis=-1)
             n = counts[partial][:, None, None]
             middle[partial] = 0.5 * (np.take_along_axis(part, (n - 1) // 2, axis=-1)
                                      + np.take_along_axis(part, n // 2, axis=-1))[..., 0]
@@ -629,10 +629,12 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
         prior = smooth - com_steps
         step, robust = refine(prior)
         # friction bounds the ground's horizontal push to about the body's weight: within half the
-        # window the COM cannot leave that median by more than g * window / 2 (~1 m/s). A step
-        # beyond it follows a point that slides (a toe rolling off, or skimming the floor as it
-        # leaves), not the support: there the body keeps the median velocity (the paper's inertia)
-        wild = np.hypot(*(step - prior).T) > gravity * COM_PRIOR_SECONDS / 2 * dt
+        # window the COM cannot leave that median by more than g * window / 2 (~1 m/s), plus
+        # three sigmas of the solution's own frame-to-frame noise (jittery input deviates by noise
+        # alone). A step beyond it follows a point that slides (a toe rolling off, or skimming
+        # the floor as it leaves), not the support: there the body keeps the median velocity
+        noise = frame_noise(np.cumsum(step + com_steps, axis=0))
+        wild = np.hypot(*(step - prior).T) > gravity * COM_PRIOR_SECONDS / 2 * dt + 3.0 * np.sqrt(2.0) * noise
         if wild.any():
             step[wild] = prior[wild]
             x = along[wild] + prior[wild, 0:1]
