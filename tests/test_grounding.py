@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -407,7 +409,7 @@ def test_the_supported_body_keeps_its_speed_when_a_point_slides(path):
 def test_leaps_with_a_brushing_foot_stay_on_course():
     """CMU 05_16 (jetes en tournant): leaving a hop for a turning leap, the push-off toe skims the
     floor for 3 frames at 5-7 m/s (the capture has it 2-4 cm up) while the other foot is 40 cm
-    up; pinned, it threw the body 14 cm at 6.6 m/s (drift 8.7 %). With the friction bound: 2.6 %."""
+    up; pinned, it threw the body 14 cm at 6.6 m/s (drift 8.7 %). With the friction bound: 2.4 %."""
     path = SHARED / "cmu_05_16_dance_jete_en_tournant.bvh"
     truth, _ = truth_from(bvh.load(path), Options(), flights=flights_of(manifest(SHARED)[path.name]))
     result = ground_motion(stripped(path))
@@ -423,3 +425,26 @@ def test_the_daz_vertical_jump_drifts_less_than_paper_pin():
     drift = {m: score(truth, ground_motion(stripped(path), Options(method=m)).grounding.translation, 0.0)["drift_pct"]
              for m in ("footfall", "paper-pin")}
     assert drift["footfall"] < drift["paper-pin"]
+
+
+SMPL_NAMES = {"Hips": "Pelvis", "LHipJoint": "L_Pelvis", "LeftUpLeg": "L_Hip", "LeftLeg": "L_Knee",
+              "LeftFoot": "L_Ankle", "LeftToeBase": "L_Foot", "RHipJoint": "R_Pelvis", "RightUpLeg": "R_Hip",
+              "RightLeg": "R_Knee", "RightFoot": "R_Ankle", "RightToeBase": "R_Foot", "LowerBack": "Spine1",
+              "Spine": "Spine2", "Spine1": "Spine3",
+              "LeftShoulder": "L_Collar", "LeftArm": "L_Shoulder", "LeftForeArm": "L_Elbow", "LeftHand": "L_Wrist",
+              "RightShoulder": "R_Collar", "RightArm": "R_Shoulder", "RightForeArm": "R_Elbow", "RightHand": "R_Wrist"}
+
+
+@needs_shared
+def test_a_brief_touch_down_between_leaps_borrows_the_stances_around_it():
+    """05_16 with SMPL-style joint names (the centre of mass shifts: thigh and clavicle masses
+    change class) reads a 6-frame touch-down inside a leap, all of whose pads slide at 3-7 m/s.
+    A velocity median over those frames alone is no reference: it threw the leap 0.9 m (drift
+    41.7 %; 18.3 before the friction bound). Under half the window supported, the median takes
+    the nearest supported frames, before and after."""
+    path = SHARED / "cmu_05_16_dance_jete_en_tournant.bvh"
+    text = re.sub(r"\b(ROOT|JOINT) (\w+)", lambda m: f"{m[1]} {SMPL_NAMES.get(m[2], m[2])}", path.read_text())
+    motion = bvh.parse_bvh(text.encode())
+    truth, _ = truth_from(motion, Options(), flights=flights_of(manifest(SHARED)[path.name]))
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 12.0

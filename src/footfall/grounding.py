@@ -611,19 +611,28 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
         world_com = step + com_steps
         stride = max(1, window // 6)  # the median every few frames, linear between: it varies slowly
         # the running median of the world COM velocity over supported transitions (a pad within
-        # height_scale of the floor in both frames): in flight the pinning follows nothing
+        # height_scale of the floor in both frames): in flight the pinning follows nothing. Where
+        # under half of the window is supported (a brief touch-down between two flights, whose
+        # pads may all slide), the nearest `window` supported transitions, before and after
         supported = low.min(axis=1) < height_scale
         windows = np.lib.stride_tricks.sliding_window_view(world_com, window, axis=0)[::stride]
+        in_window = np.lib.stride_tricks.sliding_window_view(supported, window)[::stride]
+        counts = in_window.sum(axis=-1)
         middle = np.median(windows, axis=-1)
-        counts = np.lib.stride_tricks.sliding_window_view(supported, window)[::stride].sum(axis=-1)
-        partial = (counts >= 2) & (counts < window)
-        if partial.any():  # the median of the supported values alone: unsupported ones sort last
-            mask = np.lib.stride_tricks.sliding_window_view(supported, window)[::stride][partial]
-            part = np.sort(np.where(mask[:, None, :], windows[partial], np.inf), axis=-1)
+        centres = window // 2 + stride * np.arange(len(middle))
+        partial = (2 * counts >= window) & (counts < window)
+        if partial.any():  # the median of the supported values alone: the others sort last
+            part = np.sort(np.where(in_window[partial][:, None, :], windows[partial], np.inf), axis=-1)
             n = counts[partial][:, None, None]
             middle[partial] = 0.5 * (np.take_along_axis(part, (n - 1) // 2, axis=-1)
                                      + np.take_along_axis(part, n // 2, axis=-1))[..., 0]
-        centres = window // 2 + stride * np.arange(len(middle))
+        sparse = 2 * counts < window
+        indices = np.flatnonzero(supported)
+        if sparse.any() and len(indices) >= window:
+            nearest = np.median(np.lib.stride_tricks.sliding_window_view(world_com[indices], window, axis=0), axis=-1)
+            at = indices[window // 2 + np.arange(len(nearest))]
+            for axis in range(2):
+                middle[sparse, axis] = np.interp(centres[sparse], at, nearest[:, axis])
         frames = np.arange(len(world_com))
         smooth = np.column_stack([np.interp(frames, centres, middle[:, axis]) for axis in range(2)])
         prior = smooth - com_steps
