@@ -406,7 +406,7 @@ def test_the_supported_body_keeps_its_speed_when_a_point_slides(path):
 
 
 @needs_shared
-def test_leaps_with_a_brushing_foot_stay_on_course():
+def test_a_toe_skimming_the_floor_into_a_turning_leap_is_not_pinned():
     """CMU 05_16 (jetes en tournant): leaving a hop for a turning leap, the push-off toe skims the
     floor for 3 frames at 5-7 m/s (the capture has it 2-4 cm up) while the other foot is 40 cm
     up; pinned, it threw the body 14 cm at 6.6 m/s (drift 8.7 %). With the friction bound: 2.4 %."""
