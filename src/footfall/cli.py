@@ -214,7 +214,7 @@ def ground(
     joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation (default: the ROOT, or the child below a static ROOT)."),
     up: Optional[str] = typer.Option(None, "--up", help="Up axis of the file: y or z (default: inferred from the legs)."),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length."),
-    fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong."),
+    fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong (ground warns, naming a likely rate, when the motion looks played too fast: the supported body falls faster than gravity)."),
     ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres."),
     contacts: Optional[str] = typer.Option(None, "--contacts", help="Contact points: feet (ankle, toe and toe tip pads), ends (every End Site: the paper's default), all (feet, knees, hands). Default: feet; ends for the paper methods."),
     tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame)."),
