@@ -395,9 +395,10 @@ def test_the_supported_body_keeps_its_speed_when_a_point_slides(path):
     pinning it moved the body at up to 8 m/s for a few frames in the bundled runs (3.4 and 4.3
     m/s off the capture's velocity). There the body keeps the median (now 1.8 and 1.1 m/s off
     at most; the walk and the jump 0.5 and 0.9, as before)."""
-    truth, _ = truth_from(bvh.load(path), Options())
+    motion = bvh.load(path)
+    truth, _ = truth_from(motion, Options())
     grounding = ground_motion(stripped(path)).grounding
-    dt = bvh.load(path).frame_time
+    dt = motion.frame_time
     off = np.hypot(*(np.diff(grounding.translation[:, [0, 2]], axis=0)
                      - np.diff(truth.translation[:, [0, 2]], axis=0)).T) / dt
     supported = ~grounding.airborne[:-1] & ~grounding.airborne[1:]

@@ -264,6 +264,20 @@ def _landing_velocities(series: np.ndarray, dt: float) -> np.ndarray:
     return out
 
 
+def _impact_frames(dt: float) -> int:
+    """Frames of a touch-down's impact (~40 ms, at least 3): no stance is shorter, and the
+    supported motion kinks over them."""
+    return max(3, int(round(0.04 / dt)))
+
+
+def _near_flights(n_frames: int, flights: list[tuple[int, int]], margin: int) -> np.ndarray:
+    """(F,) True on the frames of each flight [k, n] and ``margin`` frames either side."""
+    near = np.zeros(n_frames, bool)
+    for k, n in flights:
+        near[max(0, k - margin):n + margin + 1] = True
+    return near
+
+
 def _first_landing(com_glued: np.ndarray, k: int, v: float, dt: float, gravity: float):
     """First frame after k where the parabola from (k, v) meets the supported height, and the
     largest lift before it; (None, lift) when it never does."""
@@ -328,7 +342,7 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
         if lift >= min_lift and landing - k >= 2:
             flights.append((k, landing))
             on_floor_since = landing
-            k = landing + max(3, int(round(0.04 / dt)))  # the impact; no stance is shorter than ~40 ms
+            k = landing + _impact_frames(dt)
         else:
             k += 1
     return flights
@@ -343,7 +357,7 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
     ends keeps the feet above the floor in between and joins the supported motion without a
     jump in velocity at either end: legs are compliant, so the centre of mass neither leaves
     nor meets the floor with an impulse. Returns (k, n, summed velocity mismatch, m/s)."""
-    span = max(3, int(round(0.04 / dt)))
+    span = _impact_frames(dt)
     if floor_velocity is None:
         floor_velocity = _floor_velocities(com_glued, dt)
     if landing_velocity is None:
@@ -696,16 +710,14 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     radii = np.zeros(points.shape[1]) if data.radii is None else np.asarray(data.radii, float)
     rest_radii = radii
     stance = None
-    margin = max(3, int(round(0.04 / dt)))
+    margin = _impact_frames(dt)
     for _ in range(2):  # calibrate the feet on stance frames, find the flights, again
         radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance)
         heights = points[..., 1] - radii  # the bottom of each contact pad
         glued_y = data.ground - heights.min(axis=1)
         com_glued = com[:, 1] + glued_y
         flights = ballistic_flights(com_glued, dt, g, first)
-        stance = np.ones(n_frames, bool)
-        for k, n in flights:
-            stance[max(0, k - margin):n + margin + 1] = False
+        stance = ~_near_flights(n_frames, flights, margin)
     refined = []
     shortest_stance = max(margin, int(round(MIN_STANCE_SECONDS / dt)))
     floor_velocity = _floor_velocities(com_glued, dt)
@@ -833,7 +845,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     result.clearance = heights_world.min(axis=1) - data.ground
     result.input_jitter = noise
     result.smoothed_how = smoothed
-    result.likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, result.flights, dt, g, first), dt)
+    result.likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, flights, dt, g, first), dt)
     if warning:
         result.warnings.append(warning)
     return result
@@ -850,18 +862,16 @@ COMMON_RATES = (24, 25, 30, 48, 50, 60, 90, 100, 120, 144, 150, 180, 200, 240, 2
 
 def supported_falls(com_y: np.ndarray, flights: list[tuple[int, int]], dt: float, gravity: float,
                     first: int) -> np.ndarray:
-    """The world COM's downward acceleration, in g, on each supported frame (outside the flights
-    [take-off, landing) and the 40 ms beside them, where joins kink), smoothed like the flight test."""
-    margin = max(3, int(round(0.04 / dt)))
-    supported = np.ones(len(com_y), bool)
+    """The world COM's downward acceleration, in g, on each supported frame: outside the flights
+    [k, n] (the last frame on the floor, the first back on it) and the impact frames beside
+    them, where joins kink, and the clip's ends; smoothed like the flight test."""
+    margin = _impact_frames(dt)
+    supported = ~_near_flights(len(com_y), flights, margin)
     supported[:first + margin] = False
     supported[len(com_y) - margin:] = False
-    for a, b in flights:
-        supported[max(0, a - 1 - margin):b + margin + 1] = False
     if len(com_y) < 3 or not supported.any():
         return np.zeros(0)
-    acceleration = np.gradient(np.gradient(_smoothed(com_y, dt, first), dt), dt)
-    return -acceleration[supported] / gravity
+    return -_smoothed_acceleration(com_y, dt, first)[supported] / gravity
 
 
 def frame_rate_check(falls: np.ndarray, dt: float) -> tuple[float | None, str | None]:
@@ -913,6 +923,13 @@ def _smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
     return out
 
 
+def _smoothed_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarray:
+    """(F,) second derivative of ``series`` after _smoothed (zeros for under three frames)."""
+    if len(series) <= 2:
+        return np.zeros(len(series))
+    return np.gradient(np.gradient(_smoothed(series, dt, first), dt), dt)
+
+
 def _pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float,
                            first: int) -> np.ndarray:
     """(F, 2) horizontal COM acceleration while supported, from the inverted-pendulum relation:
@@ -920,8 +937,7 @@ def _pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gra
     vertical part is m (g + a_v), so a_h = (g + a_v) (COM - support)_h / (COM height). ``lever``:
     _support_lever; ``height``: the supported COM's height above the floor, a_v from it, smoothed
     like the flight test."""
-    smooth = _smoothed(height, dt, first)
-    vertical = np.gradient(np.gradient(smooth, dt), dt) if len(smooth) > 2 else np.zeros(len(smooth))
+    vertical = _smoothed_acceleration(height, dt, first)
     return (gravity + vertical)[:, None] * lever / np.maximum(height, 0.3)[:, None]
 
 
