@@ -643,10 +643,15 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
         sparse = 2 * counts < window
         indices = np.flatnonzero(supported)
         if sparse.any() and len(indices) >= window:
-            nearest = np.median(np.lib.stride_tricks.sliding_window_view(world_com[indices], window, axis=0), axis=-1)
-            at = indices[window // 2 + np.arange(len(nearest))]
+            # the median of each run of `window` consecutive supported transitions sits at its
+            # middle one; the sparse centres interpolate between the two runs around them, so
+            # only those runs are taken
+            at = indices[window // 2:len(indices) - window + window // 2 + 1]
+            after = np.searchsorted(at, centres[sparse])
+            runs = np.unique(np.clip(np.concatenate([after - 1, after]), 0, len(at) - 1))
+            nearest = np.median(world_com[indices[runs[:, None] + np.arange(window)]], axis=1)
             for axis in range(2):
-                middle[sparse, axis] = np.interp(centres[sparse], at, nearest[:, axis])
+                middle[sparse, axis] = np.interp(centres[sparse], at[runs], nearest[:, axis])
         frames = np.arange(len(world_com))
         smooth = np.column_stack([np.interp(frames, centres, middle[:, axis]) for axis in range(2)])
         prior = smooth - com_steps
