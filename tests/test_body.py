@@ -1,5 +1,6 @@
 """Inference of units, up axis, carrier joint and reference frame, on real clips and on
-real clips transformed into other conventions (metres, Z-up, a static ROOT above Hips)."""
+real clips transformed into other conventions (metres, Z-up, a static ROOT above Hips, another
+studio's skeleton: bones along each joint's X, a joint_Root on the floor, six channels a joint)."""
 
 from __future__ import annotations
 
@@ -9,14 +10,16 @@ import numpy as np
 import pytest
 
 from footfall import bvh
-from footfall.body import choose_carrier, infer_body, segment_masses
+from footfall.body import choose_carrier, infer_body, leg_root, rest_stands, segment_masses, _rest_positions
+from footfall.evaluate import evaluate_file
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
-from conftest import BUNDLED
+from conftest import BUNDLED, bones_along_x
 
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 DAZ = next(p for p in BUNDLED if "daz" in p.name)
 RUN = next(p for p in BUNDLED if "09_06_run" in p.name)
+JUMP = next(p for p in BUNDLED if "02_04_jump" in p.name and "daz" not in p.name)
 DAZ_RUN = next(p for p in BUNDLED if "09_01_run__daz" in p.name)
 
 
@@ -242,3 +245,62 @@ def test_z_up_and_static_root_give_the_same_ground_path():
     assert np.abs(wrapped.grounding.translation - plain.grounding.translation).max() < 1e-6
     # the Hips' local channels live under the rotated root: written back they must rebuild the world path
     assert np.abs(wrapped.translation - plain.translation).max() < 1e-6  # Rx(90)^T undoes the Z-up turn
+
+
+CMU_UNIT = 0.0254 / 0.45  # metres: the cgspeed release's unit
+
+
+def _every_fourth_after_the_first(motion: bvh.Motion) -> bvh.Motion:
+    return bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[::4][1:], motion.frame_time * 4))
+
+
+def test_another_studios_skeleton_is_read_like_the_original():
+    """Bones along each joint's X (the standing pose lives in the angles, the zero-angle pose is a
+    straight line), a joint_Root on the floor carrying the translation, six channels on every joint,
+    cm: the units, the up axis, the hips and the feet are those of the original. Before, the
+    zero-angle pose set them: CMU units, "the feet are above the hips along z", toe pads 6 cm deep."""
+    original = bvh.load(WALK)
+    other = bones_along_x(original, CMU_UNIT)
+    body = infer_body(other)
+    assert body.unit_name == "cm" and body.up.value == "y"
+    assert other.skeleton.joints[body.carrier.value].name == "joint_Root"
+    hips = leg_root(other.skeleton, body.carrier.value, body.feet)
+    assert other.skeleton.joints[hips].name == "Hips"
+    plain = infer_body(original)
+    assert [p.name for p in body.contact_points] == [p.name for p in plain.contact_points]
+    assert all(p.radius == 0 for p in body.contact_points)  # the straight line shows no pads
+    up = np.array([0.0, 1.0, 0.0])
+    assert rest_stands(_rest_positions(original, 0), 0, plain.feet, up)
+    assert not rest_stands(_rest_positions(other, 0), hips, body.feet, up)
+    # the link from the floor root to the hips weighs nothing: the same masses as from the hips
+    masses = {(other.skeleton.joints[a].name, other.skeleton.joints[b].name): m for a, b, m in segment_masses(other.skeleton, 0)}
+    from_hips = {(other.skeleton.joints[a].name, other.skeleton.joints[b].name): m for a, b, m in segment_masses(other.skeleton, hips)}
+    assert masses.keys() == from_hips.keys() and all(abs(masses[k] - from_hips[k]) < 1e-12 for k in masses)
+
+
+@pytest.mark.parametrize("path", [WALK, JUMP], ids=lambda p: p.stem)
+def test_another_studios_skeleton_grounds_like_the_original(path):
+    """The same capture through both skeletons, stripped and grounded at 30 fps: the same path
+    (the stripped joint_Root is static, so the hips below it carry the result in both)."""
+    original = _every_fourth_after_the_first(bvh.load(path))
+    other = bones_along_x(bvh.load(path), CMU_UNIT)
+    plain = ground_motion(bvh.parse_bvh(strip_bytes(original))).grounding
+    turned = ground_motion(bvh.parse_bvh(strip_bytes(other))).grounding
+    assert plain.flights == turned.flights
+    assert np.abs(turned.translation - plain.translation).max() < 1e-3  # metres; angles re-derived to 6 decimals
+
+
+def test_another_studios_toeless_foot_finds_its_toes_in_the_motion(tmp_path):
+    """The DAZ run's feet end at the ball. Its toes' tip lies ahead along the flat foot, which a
+    straight-line rest pose does not show: the motion does (the bone's direction along the floor
+    while that foot is the lowest). Scored against its own joint_Root by ``footfall eval`` (which
+    grounds through the joint the truth came from)."""
+    other = bones_along_x(bvh.load(DAZ_RUN), 0.01)
+    body = infer_body(other)
+    tips = [p for p in body.contact_points if p.name.endswith("(toes)")]
+    assert len(tips) == 2 and all(abs(np.linalg.norm(p.local_offset) - 6.35) < 0.2 for p in tips)  # cm, as the rest pose gives
+    path = tmp_path / "daz_run_turned.bvh"
+    path.write_bytes(bvh.format_bvh(other.skeleton, other.values, other.frame_time))
+    row = evaluate_file(path, ["footfall"], Options())
+    assert row["methods"]["footfall"]["drift_pct"] < 5.0  # 3.1 (1.1 in its own skeleton)
+    assert row["methods"]["footfall"]["v_rmse_m"] < 0.05

@@ -14,7 +14,7 @@ import pytest
 
 from footfall import bvh
 
-from conftest import BUNDLED, DATA
+from conftest import BUNDLED, DATA, bones_along_x
 
 FOOTFALL = str(Path(sys.executable).with_name("footfall"))
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
@@ -122,6 +122,23 @@ def test_info_tells_units_axis_carrier_and_reference():
     data = json.loads(done.stdout)
     assert data["units"] == "cmu" and data["up"] == "y" and data["carrier"] == "Hips"
     assert data["reference_frame"] == 0 and data["frames"] == 344 and data["rotation_orders"] == ["ZYX"]
+    assert data["rest_pose_stands"] is True
+
+
+def test_ground_tells_when_the_rest_pose_does_not_stand(tmp_path):
+    """Another studio's skeleton (joint axes along the bones, a joint_Root on the floor): the
+    report says the pads did not come from its zero-angle pose, and which units it measured."""
+    turned = bones_along_x(bvh.load(WALK), 0.0254 / 0.45)
+    source = tmp_path / "turned.bvh"
+    source.write_bytes(bvh.format_bvh(turned.skeleton, turned.values, turned.frame_time))
+    info = json.loads(run("info", source, "--json").stdout)
+    assert info["units"] == "cm" and info["up"] == "y" and info["rest_pose_stands"] is False
+    assert info["units_how"].startswith("leg length")
+    stripped = tmp_path / "stripped.bvh"
+    assert run("strip", source, "-o", stripped).returncode == 0
+    done = run("ground", stripped, "-o", tmp_path / "out.bvh")
+    assert done.returncode == 0
+    assert "rest pose   the zero-angle pose does not stand" in done.stderr.decode()
 
 
 def test_strip_variants(tmp_path):

@@ -80,6 +80,7 @@ class BodyModel:
     segment_masses: tuple[tuple[int, int, float], ...]  # (joint, child, mass fraction)
     warnings: tuple[str, ...] = ()
     lead_in: Inferred = Inferred(0, "")  # frames before the motion proper (a reference pose, a blend-in)
+    rest_pose: Inferred = Inferred(True, "")  # whether the zero-angle pose stands (the pads start from it)
 
     @property
     def motion_start(self) -> int:
@@ -263,7 +264,29 @@ KNEE_PAD = 0.12  # the kneecap's front over the shank length (~5 cm before the j
 TOE_LENGTH = 0.5  # the toes (ball to tip) over the ankle-to-ball length (CMU's skeleton: 0.48)
 
 
-def _missing_toes(skeleton: Skeleton, chain, rest_positions: np.ndarray, up_vector: np.ndarray):
+def _flat_foot_forward(motion: Motion, carrier: int, pose, feet, index: int, up_vector: np.ndarray) -> np.ndarray | None:
+    """For a rest pose that does not stand: the direction, in the frame of foot ``index``'s end,
+    in which its ankle-to-end bone points along the floor while that foot is the body's lowest
+    (its median over those frames): the flat foot's forward, which a standing rest pose shows."""
+    chain = feet[index]
+    ankle, end = chain[0], chain[-1]
+    rotation = forward_kinematics(motion, carrier, joints=[end], keep_rotations=(end,)).rotations[end]
+    heights = {f: pose.at_many(c) @ up_vector for f, c in enumerate(feet)}
+    lowest = np.min([h.min(axis=1) for h in heights.values()], axis=0)
+    mine = heights[index].min(axis=1)
+    reach = float(np.linalg.norm(pose.at(end) - pose.at(ankle), axis=1).mean())
+    supporting = mine <= lowest + 0.1 * reach  # within a tenth of the foot of the lowest point
+    bone = pose.at(end)[supporting] - pose.at(ankle)[supporting]
+    along = bone - (bone @ up_vector)[:, None] * up_vector
+    local = np.einsum("fji,fj->fi", rotation[supporting], along)  # R^T v: into the end's frame
+    local /= np.maximum(np.linalg.norm(local, axis=1, keepdims=True), 1e-12)
+    direction = np.median(local, axis=0) if len(local) else np.zeros(3)
+    size = float(np.linalg.norm(direction))
+    return direction / size if size > 1e-6 else None  # None: no frame shows the foot along the floor
+
+
+def _missing_toes(skeleton: Skeleton, chain, rest_positions: np.ndarray, up_vector: np.ndarray,
+                  forward_in_foot: np.ndarray | None = None):
     """For a foot without a toe joint whose end is the ball of the foot (nearer the ankle than
     a toe tip would be), the offset of the toes' tip from the ball in the foot's frame (file
     units): the ball-to-tip direction of the rest pose, flat on the floor, TOE_LENGTH of the
@@ -281,19 +304,43 @@ def _missing_toes(skeleton: Skeleton, chain, rest_positions: np.ndarray, up_vect
     length = float(np.linalg.norm(reach))
     if not shank > 0 or length >= BALL_REACH * shank:
         return None
+    if forward_in_foot is not None:  # from the motion (a rest pose that does not stand)
+        return TOE_LENGTH * length * forward_in_foot
     forward = reach - (reach @ up_vector) * up_vector
     if np.linalg.norm(forward) < 0.5 * length:  # not a foot lying flat in the rest pose
         return None
     return TOE_LENGTH * length * forward / np.linalg.norm(forward)
 
 
+LEG_HANGS = np.cos(np.deg2rad(30.0))  # a standing rest pose's leg (hips to ankle) within 30 degrees of up ...
+FOOT_REACHES = np.cos(np.deg2rad(45.0))  # ... and its foot (ankle to end) at least 45 degrees from it
+
+
+def rest_stands(rest_positions: np.ndarray, hips: int, feet, up_vector: np.ndarray) -> bool:
+    """Whether the zero-angle pose stands on flat feet: each leg hangs along the up axis and each
+    foot reaches away from it. Skeletons whose joint axes run along their bones (a Maya or
+    MotionBuilder export: every bone along its joint's X) hold the standing pose in the angles
+    instead, and their zero-angle pose, a straight line, says nothing of how the feet rest."""
+    for chain in feet:
+        leg = rest_positions[hips] - rest_positions[chain[0]]
+        foot = rest_positions[chain[-1]] - rest_positions[chain[0]]
+        if not np.linalg.norm(leg) > 0 or leg @ up_vector < LEG_HANGS * np.linalg.norm(leg):
+            return False
+        if np.linalg.norm(foot) > 0 and abs(foot @ up_vector) > FOOT_REACHES * np.linalg.norm(foot):
+            return False
+    return True
+
+
 def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vector: np.ndarray,
-                   mode: str = "feet") -> tuple[ContactPoint, ...]:
+                   mode: str = "feet", rest_is_standing: bool = True,
+                   toe_forward: dict | None = None) -> tuple[ContactPoint, ...]:
     """Candidate contact points. ``mode``: 'feet' (toe tip, toes, ankle),
     'ends' (every End Site, as the paper), or 'all' (feet plus knees and hands).
 
     Each point is the centre of a sphere whose radius (the sole, heel pad or toe pad below
-    the joint) the grounding calibrates per kind; see grounding.calibrate_feet."""
+    the joint) the grounding calibrates per kind; see grounding.calibrate_feet. The rest pose,
+    standing flat, sets the starting radii (each joint's height above the foot's lowest point);
+    when it does not stand (``rest_is_standing`` False), every radius starts at 0."""
     points: list[ContactPoint] = []
     if mode == "ends":
         for i, j in enumerate(skeleton.joints):
@@ -308,7 +355,11 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
     for f, chain in enumerate(feet):
         ankle, end = chain[0], chain[-1]
         rest_heights = rest_positions[list(chain)] @ up_vector
-        toes = _missing_toes(skeleton, chain, rest_positions, up_vector)
+        if not rest_is_standing:
+            rest_heights = np.zeros(len(chain))
+        toes = None
+        if rest_is_standing or (toe_forward or {}).get(f) is not None:
+            toes = _missing_toes(skeleton, chain, rest_positions, up_vector, (toe_forward or {}).get(f))
         for j, height in zip(chain, rest_heights):
             kind = "toe tip" if j == end and toes is None else ("ankle" if j == ankle else "toe")
             radius = float(height - rest_heights.min())  # the rest pose stands flat on its lowest foot point
@@ -347,19 +398,25 @@ def infer_up(pose, carrier: int, feet, frames: slice) -> Inferred:
     return Inferred(name, f"hips above feet along +{name.upper()} ({share:.0%} of the leg direction)")
 
 
-def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.ndarray) -> tuple[Inferred, str]:
+def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.ndarray,
+                standing: bool = True) -> tuple[Inferred, str]:
+    """Units from the hip height of the rest pose (``carrier``: the hips), or from the leg's
+    length, hips to toe tip, when that pose does not stand."""
     if not feet:
         return Inferred(UNITS_TO_M["cm"], "assumed cm: no feet found to measure"), "cm"
     heights = rest_positions @ up_vector
     drops = [heights[carrier] - heights[list(chain)].min() for chain in feet]
     lengths = [np.linalg.norm(np.diff(rest_positions[[carrier, *chain]], axis=0), axis=1).sum() for chain in feet]
-    height = float(np.median(drops)) if np.median(drops) > 0 else float(np.median(lengths))
+    measured = "rest-pose hip height"
+    height = float(np.median(drops))
+    if not standing or not height > 0:
+        measured, height = "leg length, hips to toe tip,", float(np.median(lengths))
     if height <= 0:
         return Inferred(UNITS_TO_M["cm"], "assumed cm: the skeleton has no leg length"), "cm"
     scores = {u: abs(np.log(height * s / TYPICAL_HIP_HEIGHT_M)) for u, s in UNITS_TO_M.items()}
     best = min(scores, key=scores.get)
-    how = (f"rest-pose hip height {height:.4g} file units = {height * UNITS_TO_M[best]:.2f} m in {best}"
-           f" (a standing adult's is ~{TYPICAL_HIP_HEIGHT_M} m)")
+    how = (f"{measured} {height:.4g} file units = {height * UNITS_TO_M[best]:.2f} m in {best}"
+           f" (a standing adult's hip height is ~{TYPICAL_HIP_HEIGHT_M} m)")
     return Inferred(UNITS_TO_M[best], how), best
 
 
@@ -398,10 +455,13 @@ def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, fl
                 return label
         return None
 
+    # a carrier above the hips (a joint_Root on the floor) is no body part: the links down to the
+    # hips carry no mass
+    above_hips = set(skeleton.ancestors(leg_root(skeleton, carrier, feet_by_name(skeleton, carrier))))
     segments = []
     for child, spec in enumerate(skeleton.joints):
         parent = spec.parent
-        if parent < 0 or child == carrier or not skeleton.is_descendant(child, carrier):
+        if parent < 0 or child in above_hips or not skeleton.is_descendant(child, carrier):
             continue
         if np.linalg.norm(spec.offset) == 0 and not spec.channels:
             continue
@@ -429,15 +489,40 @@ def positions_needed(skeleton: Skeleton, carrier: int) -> list[int]:
     needed = {carrier}
     parents = {j.parent for j in skeleton.joints}
     needed.update(i for i, j in enumerate(skeleton.joints) if i not in parents and skeleton.is_descendant(i, carrier))
-    for chain in feet_by_name(skeleton, carrier):
+    chains = feet_by_name(skeleton, carrier)
+    for chain in chains:
         needed.update(chain)
         needed.add(skeleton.joints[chain[0]].parent)
+    needed.add(leg_root(skeleton, carrier, chains))
     return sorted(j for j in needed if j >= 0)
 
 
 def _rest_positions(motion: Motion, carrier: int) -> np.ndarray:
-    rest = motion.with_values(np.zeros((1, motion.skeleton.n_channels)))
+    """Joint positions at zero angles. Position channels below the carrier replace their joints'
+    OFFSETs (files that give every joint six channels), so they keep their median values: zeroed,
+    the skeleton would fold onto its joints' parents."""
+    values = np.zeros((1, motion.skeleton.n_channels))
+    for index, joint in enumerate(motion.skeleton.joints):
+        if index != carrier and motion.skeleton.is_descendant(index, carrier):
+            for name in POSITION_CHANNELS:
+                column = joint.channel_column(name)
+                if column is not None:
+                    values[0, column] = np.median(motion.values[:, column])
+    rest = motion.with_values(values)
     return forward_kinematics(rest, carrier).positions[0]
+
+
+def leg_root(skeleton: Skeleton, carrier: int, feet) -> int:
+    """The joint where the legs meet (the hips): the nearest common ancestor of the feet, at or
+    below the carrier; the carrier itself for fewer than two feet. A ROOT on the floor above the
+    hips (joint_Root, a reference node) carries the translation but says nothing of the legs."""
+    if len(feet) < 2:
+        return carrier
+    common = set(skeleton.ancestors(feet[1][0]))
+    for joint in skeleton.ancestors(feet[0][0]):
+        if joint in common:
+            return joint if skeleton.is_descendant(joint, carrier) else carrier
+    return carrier
 
 
 def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = None,
@@ -459,6 +544,7 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         pose = forward_kinematics(motion, carrier.value, keep_positions=positions_needed(skeleton, carrier.value))
     rest = _rest_positions(motion, carrier.value)
     feet = find_feet(skeleton, carrier.value, pose, rest)
+    hips = leg_root(skeleton, carrier.value, feet)
     if not feet:
         warnings.append("no feet found (no End Site below the carrier named foot/toe/ankle): "
                         "every End Site is a contact candidate")
@@ -476,10 +562,11 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
             raise ValueError(f"unknown up axis {up!r}; use one of: y, z")
         up_axis = Inferred(up, "given (--up)")
     else:
-        up_axis = infer_up(pose, carrier.value, feet, slice(first, None))
-    up_in_rest = rest_up(rest, carrier.value, feet)
+        up_axis = infer_up(pose, hips, feet, slice(first, None))
+    up_in_rest = rest_up(rest, hips, feet)
+    standing = rest_stands(rest, hips, feet, up_in_rest)
     if units is None or units == "auto":
-        scale, unit_name = infer_units(rest, carrier.value, feet, up_in_rest)
+        scale, unit_name = infer_units(rest, hips, feet, up_in_rest, standing)
     elif isinstance(units, str) and units in UNITS_TO_M:
         scale, unit_name = Inferred(UNITS_TO_M[units], "given (--units)"), units
     else:
@@ -491,11 +578,21 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         if not value > 0:
             raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
         scale, unit_name = Inferred(value, "given (--units)"), f"{value:g} m"
-    points = contact_points(skeleton, feet, rest, up_in_rest, "ends" if not feet else contacts)
+    toe_forward = None
+    if not standing:  # the flat foot's forward, for a toe-less foot's toes, from the motion
+        up_file = np.zeros(3)
+        up_file["xyz".index(up_axis.value)] = 1.0
+        toe_forward = {f: _flat_foot_forward(motion, carrier.value, pose, feet, f, up_file)
+                       for f, chain in enumerate(feet) if len(chain) == 2}
+    points = contact_points(skeleton, feet, rest, up_in_rest, "ends" if not feet else contacts, standing, toe_forward)
     points = tuple(p for p in points if skeleton.is_descendant(p.joint, carrier.value) and p.joint != carrier.value)
     if not points:
         raise BvhError(f"nothing below '{skeleton.joints[carrier.value].name}' can touch the floor: "
                        "the skeleton has no End Site or joint under the joint that carries the translation")
+    rest_pose = Inferred(True, "the zero-angle pose stands on flat feet: the foot pads start from it") if standing else \
+        Inferred(False, "the zero-angle pose does not stand (its joints' axes run along the bones): the pads "
+                        "start at 0 and the heel's is calibrated from the motion"
+                        + ("; the toes' direction comes from the motion" if toe_forward else ""))
     return BodyModel(carrier=carrier, tpose_frame=reference, lead_in=lead_in, up=up_axis, units=scale, unit_name=unit_name,
                      feet=feet, contact_points=points, segment_masses=masses,
-                     warnings=tuple(warnings))
+                     warnings=tuple(warnings), rest_pose=rest_pose)

@@ -118,6 +118,8 @@ def _describe(summary: dict, output: str) -> str:
     ]
     if summary["reference_frame"] is not None or summary.get("motion_start"):
         lines.append(f"  reference   {summary['reference_how']}")
+    if summary.get("rest_pose_stands") is False:
+        lines.append(f"  rest pose   {summary['rest_pose_how']}")
     if summary.get("toes_added"):
         lines.append(f"  toes        added ahead of the ball on {', '.join(summary['toes_added'])} "
                      "(the feet have no toe joint: push-off pivots about the toes' tip)")
@@ -417,6 +419,7 @@ def info(
         "motion_start": body.motion_start,
         "feet": [" > ".join(skeleton.joints[j].name for j in chain) for chain in body.feet],
         "contact_points": [f"{p.name} ({p.kind})" for p in body.contact_points],
+        "rest_pose_stands": body.rest_pose.value, "rest_pose_how": body.rest_pose.how,
         "warnings": list(body.warnings),
     }
     if as_json:

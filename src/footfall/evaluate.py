@@ -182,6 +182,9 @@ def _horizontal_speeds(world: np.ndarray, lag: int, frame_time: float) -> np.nda
 def evaluate_file(path: Path, methods: list[str], options: Options, info: dict | None = None) -> dict:
     motion = bvh.load(path)
     truth, body = truth_from(motion, options, flights=(info or {}).get("flights") or None)
+    # the stripped file is grounded through the joint the truth came from: once a moving ROOT
+    # above the hips is zeroed, inference would pick the hips below it (a static ROOT's child)
+    options = Options(**{**options.__dict__, "joint": motion.skeleton.joints[body.carrier.value].name})
     stripped = bvh.parse_bvh(strip_bytes(motion, joint=options.joint), path=str(path))
     row = {"file": path.name, "class": (info or {}).get("class") or classify(path.name),
            "frames": motion.n_frames, "flights_true": [list(f) for f in truth.flights],

@@ -89,6 +89,8 @@ class Result:
             "reference_frame": self.body.tpose_frame.value,
             "reference_how": self.body.tpose_frame.how,
             "motion_start": self.body.motion_start,
+            "rest_pose_stands": self.body.rest_pose.value,
+            "rest_pose_how": self.body.rest_pose.how,
             "method": self.grounding.method,
             "contact_points": [f"{p.name} ({p.kind})" for p in self.body.contact_points],
             "toes_added": [self.source.skeleton.joints[p.joint].name for p in self.body.contact_points
