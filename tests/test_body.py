@@ -304,3 +304,19 @@ def test_another_studios_toeless_foot_finds_its_toes_in_the_motion(tmp_path):
     row = evaluate_file(path, ["footfall"], Options())
     assert row["methods"]["footfall"]["drift_pct"] < 5.0  # 3.1 (1.1 in its own skeleton)
     assert row["methods"]["footfall"]["v_rmse_m"] < 0.05
+
+
+def test_the_hips_are_where_every_foot_chain_meets(tmp_path):
+    """A heel End Site beside the toes makes two chains per foot; the hips are still the joint
+    where all four meet, not the first foot's ankle (where its two chains meet)."""
+    text = WALK.read_text()
+    for side in ("Left", "Right"):
+        at = text.index(f"JOINT {side}ToeBase")
+        indent = text[text.rindex("\n", 0, at) + 1:at]
+        text = text[:at] + f"End Site\n{indent}{{\n{indent}\tOFFSET 0 -0.3 -1.0\n{indent}}}\n{indent}" + text[at:]
+    heeled = bvh.parse_bvh(text.encode())
+    body = infer_body(heeled)
+    assert len(body.feet) == 4
+    assert heeled.skeleton.joints[leg_root(heeled.skeleton, 0, body.feet)].name == "Hips"
+    plain = infer_body(bvh.load(WALK))
+    assert body.unit_name == plain.unit_name and body.up.value == plain.up.value

@@ -518,7 +518,9 @@ def leg_root(skeleton: Skeleton, carrier: int, feet) -> int:
     hips (joint_Root, a reference node) carries the translation but says nothing of the legs."""
     if len(feet) < 2:
         return carrier
-    common = set(skeleton.ancestors(feet[1][0]))
+    common = set(skeleton.ancestors(feet[0][0]))
+    for chain in feet[1:]:  # every foot's: a foot may end in two chains (toes and a heel End Site)
+        common &= set(skeleton.ancestors(chain[0]))
     for joint in skeleton.ancestors(feet[0][0]):
         if joint in common:
             return joint if skeleton.is_descendant(joint, carrier) else carrier
