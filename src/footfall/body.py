@@ -594,7 +594,8 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     rest_pose = Inferred(True, "the zero-angle pose stands on flat feet: the foot pads start from it") if standing else \
         Inferred(False, "the zero-angle pose does not stand (its joints' axes run along the bones): the pads "
                         "start at 0 and the heel's is calibrated from the motion"
-                        + ("; the toes' direction comes from the motion" if toe_forward else ""))
+                        + ("; a toe-less foot's toes point where the motion lays it on the floor"
+                           if any(p.name.endswith("(toes)") for p in points) else ""))
     return BodyModel(carrier=carrier, tpose_frame=reference, lead_in=lead_in, up=up_axis, units=scale, unit_name=unit_name,
                      feet=feet, contact_points=points, segment_masses=masses,
                      warnings=tuple(warnings), rest_pose=rest_pose)
