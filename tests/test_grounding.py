@@ -349,6 +349,27 @@ def test_every_shared_clip_grounds(path):
     result = ground_motion(stripped(path))
     assert np.all(np.isfinite(result.translation))
     assert result.body.unit_name in ("cmu", "cm")
+    assert not [w for w in result.warnings if "below the floor" in w]  # none of them kneels or crawls
+
+
+def test_hands_through_the_floor_are_told():
+    """Feet-only contacts cannot carry a body on its knees or hands: the walk with forearms five
+    times as long drags its hands 10 cm through the floor, and the report must say so (with the
+    flag that fixes it); with --contacts all the hands carry the body instead, and nothing is told.
+    The bundled clips, which neither kneel nor crawl, are told nothing."""
+    from dataclasses import replace
+
+    clip = stripped(WALK)
+    joints = tuple(replace(j, offset=j.offset * 5.0) if j.name in ("LeftHand", "RightHand") else j
+                   for j in clip.skeleton.joints)
+    long_armed = bvh.parse_bvh(bvh.format_bvh(replace(clip.skeleton, joints=joints), clip.values, clip.frame_time))
+    told = [w for w in ground_motion(long_armed).warnings if "below the floor" in w]
+    assert len(told) == 1 and told[0].startswith("the hands go") and "--contacts all" in told[0]
+    carried = ground_motion(long_armed, Options(contacts="all"))
+    assert not [w for w in carried.warnings if "below the floor" in w]
+    assert carried.grounding.clearance[carried.body.motion_start:].min() > -0.02
+    for path in BUNDLED:
+        assert not [w for w in ground_motion(stripped(path)).warnings if "below the floor" in w], path.name
 
 
 def _rate_checks(clip: bvh.Motion, fps: float):

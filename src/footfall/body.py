@@ -374,10 +374,15 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
                 shank = float(np.linalg.norm(rest_positions[chain[0]] - rest_positions[knee]))
                 points.append(ContactPoint(skeleton.joints[knee].name, knee, np.zeros(3), -1, "knee",
                                            KNEE_PAD * shank))
-        for i, j in enumerate(skeleton.joints):
-            if j.is_end_site and _HAND_NAME.search(skeleton.joints[j.parent].name):
-                points.append(ContactPoint(j.name, i, np.zeros(3), -1, "hand"))
+        for i in hand_end_sites(skeleton):
+            points.append(ContactPoint(skeleton.joints[i].name, i, np.zeros(3), -1, "hand"))
     return tuple(points)
+
+
+def hand_end_sites(skeleton: Skeleton) -> list[int]:
+    """The End Sites below joints named like a hand (hand, finger, thumb, wrist...)."""
+    return [i for i, j in enumerate(skeleton.joints)
+            if j.is_end_site and _HAND_NAME.search(skeleton.joints[j.parent].name)]
 
 
 # ----------------------------------------------------------------------------- axes and units

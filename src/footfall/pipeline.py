@@ -12,7 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import bvh
-from .body import BodyModel, Inferred, choose_carrier, feet_by_name, infer_body, positions_needed, segment_masses
+from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, hand_end_sites, infer_body, positions_needed,
+                   segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
@@ -201,6 +202,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     if unkept:  # feet found by geometry, not by name: their joints were not kept by the first pass
         pose.kept.update(forward_kinematics(motion, carrier.value, joints=unkept, keep_positions=unkept).kept)
     points, point_rotations = body_relative_points(motion, body, pose, rotations)
+    others = _other_parts_heights(motion, body, pose) if contacts != "all" else None
     com = pose.com @ body.canonical.T
     rotations = None
     pose.kept.clear()  # every position needed is in `points` now
@@ -218,10 +220,47 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
     warnings = list(body.warnings) + list(grounding.warnings)
+    if others is not None:
+        warnings += _parts_below_floor(others, grounding.translation[:, 1] - options.ground, frame_time, first)
     result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
                     fps_how=fps_how, warnings=warnings, carrier_values=carrier_values)
     result.seconds = time.perf_counter() - started
     return result
+
+
+BELOW_FLOOR = 0.03  # m: a knee or hand joint centre this far under the floor is in it, pad or not
+BELOW_FLOOR_SECONDS = 0.1  # ... for this long (a glitch is shorter)
+
+
+def _other_parts_heights(motion: Motion, body: BodyModel, pose) -> dict[str, np.ndarray] | None:
+    """Canonical heights (frames,), metres, carrier translation left out, of the lowest knee and the
+    lowest hand End Site: the parts that kneel or crawl, when they are not contact points."""
+    skeleton = motion.skeleton
+    knees = [skeleton.joints[chain[0]].parent for chain in body.feet]
+    hands = hand_end_sites(skeleton)
+    used = {p.joint for p in body.contact_points}
+    up = body.canonical[1]  # the canonical height of a file-axes position
+    out = {}
+    for name, joints in (("knees", knees), ("hands", hands)):
+        joints = [j for j in joints if j >= 0 and j in pose.kept and j not in used]
+        if joints:
+            out[name] = (pose.at_many(joints) @ up).min(axis=1)
+    return out or None
+
+
+def _parts_below_floor(heights: dict[str, np.ndarray], carrier_height: np.ndarray, frame_time: float,
+                       first: int) -> list[str]:
+    """A warning per part (knees, hands) that goes BELOW_FLOOR under the floor for at least
+    BELOW_FLOOR_SECONDS: kneeling, sitting or crawling, which feet-only contacts cannot carry."""
+    out = []
+    for name, height in heights.items():
+        world = height[first:] + carrier_height[first:]
+        below = np.flatnonzero(world < -BELOW_FLOOR)
+        if len(below) * frame_time >= BELOW_FLOOR_SECONDS:
+            out.append(f"the {name} go {100 * -world.min():.0f} cm below the floor in {len(below)} frames "
+                       f"({first + below[0]}-{first + below[-1]}): kneeling or crawling? --contacts all lets "
+                       "knees and hands carry the body")
+    return out
 
 
 def strip_bytes(motion: Motion, *, keep_height: bool = False, drop_channels: bool = False,
