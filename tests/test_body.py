@@ -320,3 +320,21 @@ def test_the_hips_are_where_every_foot_chain_meets(tmp_path):
     assert heeled.skeleton.joints[leg_root(heeled.skeleton, 0, body.feet)].name == "Hips"
     plain = infer_body(bvh.load(WALK))
     assert body.unit_name == plain.unit_name and body.up.value == plain.up.value
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.stem)
+def test_the_joint_that_carries_the_translation_changes_nothing(path):
+    """The turned clip grounded through its floor root or through the hips below it: the same
+    flights, and paths that differ by the hips' height channel alone. Spikes were sought in the
+    body-relative points and centre of mass, which rise and fall with the hips under a floor root:
+    at 30 fps the 09_06 run's flights came out different (2.5 cm apart)."""
+    motion = bvh.load(path)
+    turned = bones_along_x(motion, float(infer_body(motion).units.value))
+    stripped = bvh.parse_bvh(strip_bytes(turned, joint="joint_Root"))
+    hips = turned.skeleton.joints[1].name
+    through_root = ground_motion(stripped, Options(joint="joint_Root")).grounding
+    through_hips = ground_motion(stripped, Options(joint=hips)).grounding
+    assert through_root.flights == through_hips.flights
+    apart = through_root.translation - through_hips.translation
+    apart[:, 1] += turned.values[:, turned.skeleton.joints[1].channel_column("Yposition")] * 0.01  # cm
+    assert np.abs(apart - apart[0]).max() < 1e-6

@@ -702,8 +702,11 @@ def _sequential_steps(along: np.ndarray, across: np.ndarray, weight: np.ndarray,
 
 def _footfall(data: GroundingInput) -> GroundingResult:
     dt, g, first = data.frame_time, data.gravity, data.first
-    points = despike(data.points, 0.03)
-    com = despike(data.com, 0.03)
+    # single-frame spikes are found in the points' offsets from the centre of mass: those do not
+    # depend on which joint carries the translation (a floor root's body-relative COM rises and
+    # falls with the hips, and a 3-frame median read a 30 fps leap's turn as a spike)
+    com = data.com
+    points = despike(data.points - com[:, None, :], 0.03) + com[:, None, :]
     if data.smooth is None:  # inferred: the input jitters beyond what motion explains, or not
         noise = jitters(com, dt, g, first)
         smoothed = "jitter" if noise is not None else None
