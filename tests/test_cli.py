@@ -36,6 +36,19 @@ def test_ground_writes_a_travelling_clip_and_reports(tmp_path):
     assert np.linalg.norm(grounded.values[-1, [0, 2]] - grounded.values[1, [0, 2]]) * 0.0564 > 2.5  # metres
 
 
+def test_ground_says_when_it_replaces_a_translation(tmp_path):
+    """A capture that already travels (the unstripped walk: 3.37 m in the manifest) is grounded
+    from its pose alone; the report says what was replaced, and the JSON has its length. A file
+    without translation (the sample walk in place) gets no such line."""
+    done = run("ground", WALK, "-o", tmp_path / "walk.bvh", "--report", tmp_path / "r.jsonl")
+    assert done.returncode == 0, done.stderr
+    assert "replaced    the input's own translation, which travelled 3.37 m" in done.stderr.decode()
+    summary = json.loads((tmp_path / "r.jsonl").read_text().splitlines()[0])
+    assert abs(summary["input_travel_m"] - 3.37) < 0.01
+    plain = run("ground", SAMPLE, "-o", tmp_path / "sample.bvh")
+    assert b"replaced" not in plain.stderr
+
+
 def test_ground_says_when_it_adds_toes(tmp_path):
     """The DAZ run's feet end at the balls: the report names the toes footfall adds, and the JSON
     summary lists them; the CMU walk, with toe joints, gets none."""

@@ -133,6 +133,11 @@ def _describe(summary: dict, output: str) -> str:
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
            f"{', ...' if len(summary['flights']) > 6 else ''})" if summary["flights"] else ""),
         f"  travelled   {summary['distance_m']:.2f} m along the path, {summary['net_displacement_m']:.2f} m net",
+    ]
+    if summary.get("input_travel_m", 0.0) > 0.01:
+        lines.append(f"  replaced    the input's own translation, which travelled {summary['input_travel_m']:.2f} m "
+                     "(footfall reads only the pose)")
+    lines += [
         f"  time        {summary['seconds']:.3f} s",
     ]
     lines += [f"  warning     {w}" for w in summary["warnings"]]

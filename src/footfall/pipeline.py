@@ -44,6 +44,7 @@ class Result:
     seconds: float = 0.0
     warnings: list[str] = field(default_factory=list)
     carrier_values: np.ndarray | None = field(default=None, repr=False)  # kept by release()
+    input_travel_m: float = 0.0  # horizontal path of the carrier's own translation in the input
 
     @property
     def carrier(self) -> int:
@@ -102,10 +103,23 @@ class Result:
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
             "distance_m": round(float(steps.sum()), 4),
+            "input_travel_m": round(self.input_travel_m, 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
             "warnings": list(self.warnings),
             "seconds": round(self.seconds, 4),
         }
+
+
+def _input_travel_m(motion: Motion, body: BodyModel, pose) -> float:
+    """Metres the carrier's own translation travels horizontally in the input (0 when it has no
+    position channels): what grounding replaces, for the report."""
+    spec = motion.skeleton.joints[body.carrier.value]
+    columns = [spec.channel_column(n) for n in POSITION_CHANNELS]
+    if any(c is None for c in columns) or motion.values.shape[1] == 0:
+        return 0.0
+    local = motion.values[body.motion_start:, columns]
+    world = np.einsum("fij,fj->fi", pose.carrier_parent_rotation[body.motion_start:], local) @ body.canonical.T
+    return float(np.linalg.norm(np.diff(world[:, [0, 2]], axis=0), axis=1).sum())
 
 
 def _released(motion: Motion, carrier: int) -> tuple[np.ndarray, Motion]:
@@ -206,6 +220,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     com = pose.com @ body.canonical.T
     rotations = None
     pose.kept.clear()  # every position needed is in `points` now
+    input_travel = _input_travel_m(motion, body, pose)
     carrier_values = None
     if release:
         carrier_values, motion = _released(motion, carrier.value)
@@ -223,7 +238,8 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     if others is not None:
         warnings += _parts_below_floor(others, grounding.translation[:, 1] - options.ground, frame_time, first)
     result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
-                    fps_how=fps_how, warnings=warnings, carrier_values=carrier_values)
+                    fps_how=fps_how, warnings=warnings, carrier_values=carrier_values,
+                    input_travel_m=input_travel)
     result.seconds = time.perf_counter() - started
     return result
 
