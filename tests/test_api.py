@@ -33,3 +33,25 @@ def test_ground_returns_arrays_and_save_takes_motion_or_result(tmp_path):
     footfall.save(result.motion, tmp_path / "b.bvh")
     assert (tmp_path / "a.bvh").read_bytes() == (tmp_path / "b.bvh").read_bytes() == result.to_bytes()
     assert oct(os.stat(tmp_path / "a.bvh").st_mode & 0o777) != "0o600"
+
+
+def test_the_viewer_draws_no_stick_from_the_hips_to_a_root_above_them():
+    """A floor root (another studio's joint_Root) sits below the hips: a bone drawn from it is a
+    pole from the pelvis to the floor. The viewer links every joint to its parent but that one;
+    a skeleton whose ROOT is the hips keeps every link."""
+    from footfall import bvh
+    from footfall.pipeline import ground_motion, strip_bytes
+    from footfall.view import viewer_data
+
+    from conftest import bones_along_x
+
+    walk = bvh.load(DATA / "cmu_02_01_walk.bvh")
+    turned = bones_along_x(walk, 0.0254 / 0.45)
+    stripped = bvh.parse_bvh(strip_bytes(turned))
+    result = ground_motion(stripped)
+    parents = viewer_data(stripped, result.motion, result)["parents"]
+    hips = stripped.skeleton.index("Hips")
+    assert parents[hips] == -1
+    assert [p for i, p in enumerate(parents) if i != hips] == [j.parent for i, j in enumerate(stripped.skeleton.joints) if i != hips]
+    plain = ground_motion(walk)
+    assert viewer_data(walk, plain.motion, plain)["parents"] == [j.parent for j in walk.skeleton.joints]

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .body import leg_root
 from .bvh import Motion
 from .kinematics import forward_kinematics
 from .pipeline import Options, Result, body_relative_points, ground_motion
@@ -36,12 +37,14 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
     world_after, contacts = _world(after, body, frames)
     contact_joints = [p.joint for p in body.contact_points]
     planted = (result.grounding.contact[frames] > 0.5) & ~result.grounding.airborne[frames, None]
+    above_hips = set(skeleton.ancestors(leg_root(skeleton, result.carrier, body.feet)))
     return {
         "title": Path(before.path).name if before.path else "input",
         "fps": round(1.0 / (result.frame_time * stride), 3),
         "stride": stride,
         "frames": frames.tolist(),
-        "parents": [j.parent for j in skeleton.joints],
+        # no stick from the hips up to a ROOT above them (a floor root, a static reference node)
+        "parents": [-1 if i in above_hips else j.parent for i, j in enumerate(skeleton.joints)],
         "names": [j.name for j in skeleton.joints],
         "before": np.round(world_before, 3).tolist(),
         "after": np.round(world_after, 3).tolist(),
