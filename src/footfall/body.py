@@ -3,7 +3,10 @@ points, up axis, units, and the centre of mass.
 
 Input of the grounding stage. Positions come from kinematics (file axes and units,
 carrier translation left out); ``BodyModel.canonical`` turns them into the frame the
-grounding works in: metres, +Y up, X and Z horizontal. Frames are 0-based.
+grounding works in: metres, +Y up, X and Z horizontal. Frames are 0-based. The hips are
+where the feet's chains meet (``leg_root``), which may lie below the carrier (a floor root);
+the rest pose is the zero-angle pose, with position channels at their medians, and it may not
+stand (``rest_stands``: joint axes along the bones), in which case nothing is read from its shape.
 """
 
 from __future__ import annotations
