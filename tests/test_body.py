@@ -306,9 +306,11 @@ def test_another_studios_toeless_foot_finds_its_toes_in_the_motion(tmp_path):
     assert row["methods"]["footfall"]["v_rmse_m"] < 0.05
 
 
-def test_the_hips_are_where_every_foot_chain_meets(tmp_path):
-    """A heel End Site beside the toes makes two chains per foot; the hips are still the joint
-    where all four meet, not the first foot's ankle (where its two chains meet)."""
+def test_a_heel_end_site_is_a_heel_pad_of_its_foot(tmp_path):
+    """A heel End Site beside the toes (some studios' skeletons): the foot is still one chain, the
+    longest from its ankle, and the heel End Site one more pad of it ("heel"), not a second,
+    toe-less foot with virtual toes pointing backwards; the hips, units and up axis are the
+    plain walk's, and so, within 1 %, is the path."""
     text = WALK.read_text()
     for side in ("Left", "Right"):
         at = text.index(f"JOINT {side}ToeBase")
@@ -316,10 +318,15 @@ def test_the_hips_are_where_every_foot_chain_meets(tmp_path):
         text = text[:at] + f"End Site\n{indent}{{\n{indent}\tOFFSET 0 -0.3 -1.0\n{indent}}}\n{indent}" + text[at:]
     heeled = bvh.parse_bvh(text.encode())
     body = infer_body(heeled)
-    assert len(body.feet) == 4
-    assert heeled.skeleton.joints[leg_root(heeled.skeleton, 0, body.feet)].name == "Hips"
     plain = infer_body(bvh.load(WALK))
+    names = lambda motion, feet: [[motion.skeleton.joints[j].name for j in chain] for chain in feet]  # noqa: E731
+    assert names(heeled, body.feet) == names(bvh.load(WALK), plain.feet)
+    assert [p.name for p in body.contact_points if p.kind == "heel"] == ["LeftFoot_End", "RightFoot_End"]
+    assert not any(p.name.endswith("(toes)") for p in body.contact_points)
+    assert heeled.skeleton.joints[leg_root(heeled.skeleton, 0, body.feet)].name == "Hips"
     assert body.unit_name == plain.unit_name and body.up.value == plain.up.value
+    travelled = [ground_motion(bvh.parse_bvh(strip_bytes(m))).summary()["distance_m"] for m in (heeled, bvh.load(WALK))]
+    assert abs(travelled[0] - travelled[1]) < 0.01 * travelled[1]
 
 
 @pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.stem)

@@ -206,8 +206,10 @@ def _end_sites_below(skeleton: Skeleton, carrier: int) -> list[int]:
 
 
 def feet_by_name(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, ...], ...]:
-    """Per foot, the joints from the ankle down to the end site, for chains named foot/toe/ankle."""
-    feet = []
+    """Per foot, the joints from the ankle down to the end site, for chains named foot/toe/ankle.
+    A foot whose ankle branches (a heel End Site beside the toes) is the longest chain from it;
+    the other ends are its ``heel_ends``."""
+    feet: dict[int, tuple[int, ...]] = {}
     for end in _end_sites_below(skeleton, carrier):
         chain = skeleton.ancestors(end)
         chain = chain[: chain.index(carrier)]  # end site .. just below carrier
@@ -215,8 +217,21 @@ def feet_by_name(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, ...], ...
         if _FOOT_NAME.search(names) and not _HAND_NAME.search(names):
             foot_joints = [j for j in chain if _FOOT_NAME.search(skeleton.joints[j].name)]
             ankle = foot_joints[-1] if foot_joints else chain[min(2, len(chain) - 1)]
-            feet.append(tuple(reversed(chain[: chain.index(ankle) + 1])))
-    return tuple(feet)
+            foot = tuple(reversed(chain[: chain.index(ankle) + 1]))
+            if ankle not in feet or _reach(skeleton, foot) > _reach(skeleton, feet[ankle]):
+                feet[ankle] = foot
+    return tuple(feet.values())
+
+
+def _reach(skeleton: Skeleton, chain) -> float:
+    """Length along a chain's bones (file units): its OFFSETs from the ankle to the end."""
+    return float(sum(np.linalg.norm(skeleton.joints[j].offset) for j in chain[1:]))
+
+
+def heel_ends(skeleton: Skeleton, chain) -> list[int]:
+    """The chain ends below a foot's ankle that are not on the foot's own chain (a heel End Site)."""
+    ankle = chain[0]
+    return [end for end in _end_sites_below(skeleton, ankle) if end not in chain]
 
 
 def find_feet(skeleton: Skeleton, carrier: int, pose, rest: np.ndarray | None = None) -> tuple[tuple[int, ...], ...]:
@@ -357,19 +372,24 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
         return tuple(points)
     for f, chain in enumerate(feet):
         ankle, end = chain[0], chain[-1]
+        heels = heel_ends(skeleton, chain)
         rest_heights = rest_positions[list(chain)] @ up_vector
+        heel_heights = rest_positions[heels] @ up_vector if heels else np.zeros(0)
+        lowest = min(rest_heights.min(), heel_heights.min()) if heels else rest_heights.min()
         if not rest_is_standing:
-            rest_heights = np.zeros(len(chain))
+            rest_heights, heel_heights, lowest = np.zeros(len(chain)), np.zeros(len(heels)), 0.0
         toes = None
         if rest_is_standing or (toe_forward or {}).get(f) is not None:
             toes = _missing_toes(skeleton, chain, rest_positions, up_vector, (toe_forward or {}).get(f))
         for j, height in zip(chain, rest_heights):
             kind = "toe tip" if j == end and toes is None else ("ankle" if j == ankle else "toe")
-            radius = float(height - rest_heights.min())  # the rest pose stands flat on its lowest foot point
+            radius = float(height - lowest)  # the rest pose stands flat on its lowest foot point
             points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, kind, radius))
+        for j, height in zip(heels, heel_heights):
+            points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, "heel", float(height - lowest)))
         if toes is not None:  # the toes' tip, ahead of the ball along the flat foot; it rests as low as the ball
             points.append(ContactPoint(skeleton.joints[end].name + " (toes)", end, toes, f, "toe tip",
-                                       float(rest_heights[-1] - rest_heights.min())))
+                                       float(rest_heights[-1] - lowest)))
     if mode == "all":
         for f, chain in enumerate(feet):
             knee = skeleton.joints[chain[0]].parent

@@ -794,7 +794,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     # heads and the toes): that sets how far its contact moves as the heel strikes and the toes
     # turn at push-off; heights keep the lowest pad at the floor, whose offset below the joints
     # no capture tells
-    rolling = radii + np.array([PLANTAR_TISSUE if kind in ("ankle", "toe", "toe tip") else 0.0
+    rolling = radii + np.array([PLANTAR_TISSUE if kind in ("ankle", "toe", "toe tip", "heel") else 0.0
                                 for kind in (data.point_kinds or ("",) * len(radii))])
     step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, rolling), heights_world, dt,
                                    com_steps=np.diff(com[:, [0, 2]], axis=0), gravity=g)
