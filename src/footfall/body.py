@@ -23,6 +23,7 @@ UNITS_TO_M = {"mm": 0.001, "cm": 0.01, "in": 0.0254, "cmu": 0.0254 / 0.45, "m": 
 UNIT_NAMES = {"mm": "millimetres", "cm": "centimetres", "in": "inches",
               "cmu": "CMU-ASF units (1/0.45 in = 5.644 cm)", "m": "metres"}
 TYPICAL_HIP_HEIGHT_M = 0.92  # standing adult, hip joint above the sole
+TYPICAL_LEG_LENGTH_M = 1.1  # adult, hip joint to toe tip along the bones (thigh, shank, foot)
 UP_AXES = {"y": 1, "z": 2, "x": 0}
 
 _FOOT_NAME = re.compile(r"foot|toe|ankle|heel|ball", re.IGNORECASE)
@@ -435,16 +436,17 @@ def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.nd
     heights = rest_positions @ up_vector
     drops = [heights[carrier] - heights[list(chain)].min() for chain in feet]
     lengths = [np.linalg.norm(np.diff(rest_positions[[carrier, *chain]], axis=0), axis=1).sum() for chain in feet]
-    measured = "rest-pose hip height"
+    measured, typical = "rest-pose hip height", ("a standing adult's hip height", TYPICAL_HIP_HEIGHT_M)
     height = float(np.median(drops))
     if not standing or not height > 0:
         measured, height = "leg length, hips to toe tip,", float(np.median(lengths))
+        typical = ("an adult's", TYPICAL_LEG_LENGTH_M)
     if height <= 0:
         return Inferred(UNITS_TO_M["cm"], "assumed cm: the skeleton has no leg length"), "cm"
-    scores = {u: abs(np.log(height * s / TYPICAL_HIP_HEIGHT_M)) for u, s in UNITS_TO_M.items()}
+    scores = {u: abs(np.log(height * s / typical[1])) for u, s in UNITS_TO_M.items()}
     best = min(scores, key=scores.get)
     how = (f"{measured} {height:.4g} file units = {height * UNITS_TO_M[best]:.2f} m in {best}"
-           f" (a standing adult's hip height is ~{TYPICAL_HIP_HEIGHT_M} m)")
+           f" ({typical[0]} is ~{typical[1]} m)")
     return Inferred(UNITS_TO_M[best], how), best
 
 
