@@ -345,3 +345,14 @@ def test_the_joint_that_carries_the_translation_changes_nothing(path):
     apart = through_root.translation - through_hips.translation
     apart[:, 1] += turned.values[:, turned.skeleton.joints[1].channel_column("Yposition")] * 0.01  # cm
     assert np.abs(apart - apart[0]).max() < 1e-6
+
+
+@pytest.mark.parametrize("unit", ["mm", "cm", "in", "cmu", "m"])
+def test_another_studios_skeleton_in_any_units(unit):
+    """Its zero-angle pose does not stand, so the units come from the leg's length (hips to toe
+    tip, against an adult's ~1.1 m): the bundled walk turned into that form, in each unit."""
+    from footfall.body import UNITS_TO_M
+
+    turned = bones_along_x(bvh.load(WALK), CMU_UNIT * 0.01 / UNITS_TO_M[unit])  # file units = `unit`
+    body = infer_body(turned)
+    assert body.unit_name == unit and body.units.how.startswith("leg length")
