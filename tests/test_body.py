@@ -356,3 +356,17 @@ def test_another_studios_skeleton_in_any_units(unit):
     turned = bones_along_x(bvh.load(WALK), CMU_UNIT * 0.01 / UNITS_TO_M[unit])  # file units = `unit`
     body = infer_body(turned)
     assert body.unit_name == unit and body.units.how.startswith("leg length")
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.stem)
+def test_a_symmetric_set_pose_is_a_reference_in_any_skeleton(path):
+    """CMU's T-pose frame 0 is told by its whole-degree angles; turned into another studio's form
+    its angles are no longer whole, and at 30 fps its jump to frame 1 is only ~5-10 typical steps.
+    It is still told: left and right feet, knees and hands level (a set pose) and a jump of 3 steps.
+    Without it, frame 0 is motion, and stays so. (The DAZ clips blend in over 4 frames at 120 fps,
+    which the lead-in rule tells; every 4th frame leaves a T-pose and a jump.)"""
+    motion = bvh.load(path)
+    scale = float(infer_body(motion).units.value)
+    with_pose = infer_body(bones_along_x(motion, scale, step=4, skip=0))
+    assert with_pose.tpose_frame.value == 0 and "symmetric" in with_pose.tpose_frame.how
+    assert infer_body(bones_along_x(motion, scale, step=4, skip=1)).tpose_frame.value is None

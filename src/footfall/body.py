@@ -171,6 +171,42 @@ def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
     return Inferred(None, "frame 0 is motion")
 
 
+SYMMETRIC_POSE = 0.03  # m: a set pose holds its left and right feet, knees and hands level within this
+
+
+def find_symmetric_reference(skeleton: Skeleton, values: np.ndarray, pose, feet, up_vector: np.ndarray,
+                             metres_per_unit: float) -> Inferred | None:
+    """Frame 0 is a reference pose when it jumps more than 3 typical steps to frame 1 and is
+    left-right symmetric: both feet, both knees and both hands level within SYMMETRIC_POSE (a T-,
+    A- or N-pose; a CMU T-pose: 0.6-2.4 cm, its first motion frames 3-58 cm). For skeletons whose
+    set pose has neither whole-degree nor zero angles (joint axes along the bones), where at 30 fps
+    the jump from it is only ~5-10 typical steps. None when it does not tell."""
+    if len(feet) != 2 or values.shape[0] < 3:
+        return None
+    _, step = _rotation_steps(skeleton, values)
+    if step is None:
+        return None
+    first, typical = step[0], float(np.median(step[1:]))
+    if not first > max(3.0 * typical, 1.0):
+        return None
+    sides = {side: [h for h in hand_end_sites(skeleton) if _side(skeleton.joints[skeleton.joints[h].parent].name) == side]
+             for side in ("l", "r")}
+    pairs = [([feet[0][-1]], [feet[1][-1]]), ([skeleton.joints[feet[0][0]].parent], [skeleton.joints[feet[1][0]].parent])]
+    if sides["l"] and sides["r"]:
+        pairs.append((sides["l"], sides["r"]))
+    level = []
+    for left, right in pairs:
+        if not all(j in pose.kept for j in left + right):
+            return None
+        heights = [float(np.mean([pose.at(j)[0] @ up_vector for j in side])) for side in (left, right)]
+        level.append(abs(heights[0] - heights[1]) * metres_per_unit)
+    if max(level) >= SYMMETRIC_POSE:
+        return None
+    return Inferred(0, f"frame 0 is a reference pose (left-right symmetric within {100 * max(level):.1f} cm, "
+                       f"{first:.1f} deg mean jump to frame 1, typical step {typical:.2f} deg): it is left out "
+                       "of the grounding")
+
+
 LEAD_IN_STEPS = 5.0  # a blend-in moves every joint this many typical steps per frame, or more
 LEAD_IN_SECONDS = 0.25  # ... for at most this long
 
@@ -610,6 +646,10 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         if not value > 0:
             raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
         scale, unit_name = Inferred(value, "given (--units)"), f"{value:g} m"
+    if tpose is None and reference.value is None and not lead_in.value:
+        up_file = np.zeros(3)
+        up_file["xyz".index(up_axis.value)] = 1.0
+        reference = find_symmetric_reference(skeleton, values, pose, feet, up_file, float(scale.value)) or reference
     toe_forward = None
     if not standing:  # the flat foot's forward, for a toe-less foot's toes, from the motion
         up_file = np.zeros(3)
