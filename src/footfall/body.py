@@ -191,7 +191,7 @@ def find_symmetric_reference(skeleton: Skeleton, values: np.ndarray, pose, feet,
         return None
     sides = {side: [h for h in hand_end_sites(skeleton) if _side(skeleton.joints[skeleton.joints[h].parent].name) == side]
              for side in ("l", "r")}
-    pairs = [([feet[0][-1]], [feet[1][-1]]), ([skeleton.joints[feet[0][0]].parent], [skeleton.joints[feet[1][0]].parent])]
+    pairs = [([feet[0][-1]], [feet[1][-1]]), ([knee_of(skeleton, feet[0])], [knee_of(skeleton, feet[1])])]
     if sides["l"] and sides["r"]:
         pairs.append((sides["l"], sides["r"]))
     level = []
@@ -429,7 +429,7 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
                                        float(rest_heights[-1] - lowest)))
     if mode == "all":
         for f, chain in enumerate(feet):
-            knee = skeleton.joints[chain[0]].parent
+            knee = knee_of(skeleton, chain)
             if knee >= 0:  # kneeling rests on the kneecap, KNEE_PAD of the shank before the joint centre
                 shank = float(np.linalg.norm(rest_positions[chain[0]] - rest_positions[knee]))
                 points.append(ContactPoint(skeleton.joints[knee].name, knee, np.zeros(3), -1, "knee",
@@ -437,6 +437,11 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
         for i in hand_end_sites(skeleton):
             points.append(ContactPoint(skeleton.joints[i].name, i, np.zeros(3), -1, "hand"))
     return tuple(points)
+
+
+def knee_of(skeleton: Skeleton, chain) -> int:
+    """The knee of a foot chain (its ankle's parent; -1 for none)."""
+    return skeleton.joints[chain[0]].parent
 
 
 def hand_end_sites(skeleton: Skeleton) -> list[int]:
@@ -558,7 +563,7 @@ def positions_needed(skeleton: Skeleton, carrier: int) -> list[int]:
     chains = feet_by_name(skeleton, carrier)
     for chain in chains:
         needed.update(chain)
-        needed.add(skeleton.joints[chain[0]].parent)
+        needed.add(knee_of(skeleton, chain))
     needed.add(leg_root(skeleton, carrier, chains))
     return sorted(j for j in needed if j >= 0)
 
@@ -646,14 +651,12 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         if not value > 0:
             raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
         scale, unit_name = Inferred(value, "given (--units)"), f"{value:g} m"
+    up_file = np.zeros(3)  # the up axis in the file's axes, for positions from the motion
+    up_file["xyz".index(up_axis.value)] = 1.0
     if tpose is None and reference.value is None and not lead_in.value:
-        up_file = np.zeros(3)
-        up_file["xyz".index(up_axis.value)] = 1.0
         reference = find_symmetric_reference(skeleton, values, pose, feet, up_file, float(scale.value)) or reference
     toe_forward = None
     if not standing:  # the flat foot's forward, for a toe-less foot's toes, from the motion
-        up_file = np.zeros(3)
-        up_file["xyz".index(up_axis.value)] = 1.0
         toe_forward = {f: _flat_foot_forward(motion, carrier.value, pose, feet, f, up_file)
                        for f, chain in enumerate(feet) if len(chain) == 2}
     points = contact_points(skeleton, feet, rest, up_in_rest, "ends" if not feet else contacts, standing, toe_forward)

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import bvh
-from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, hand_end_sites, infer_body, positions_needed,
-                   segment_masses)
+from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, hand_end_sites, infer_body, knee_of,
+                   positions_needed, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
@@ -252,7 +252,7 @@ def _other_parts_heights(motion: Motion, body: BodyModel, pose) -> dict[str, np.
     """Canonical heights (frames,), metres, carrier translation left out, of the lowest knee and the
     lowest hand End Site: the parts that kneel or crawl, when they are not contact points."""
     skeleton = motion.skeleton
-    knees = [skeleton.joints[chain[0]].parent for chain in body.feet]
+    knees = [knee_of(skeleton, chain) for chain in body.feet]
     hands = hand_end_sites(skeleton)
     used = {p.joint for p in body.contact_points}
     up = body.canonical[1]  # the canonical height of a file-axes position

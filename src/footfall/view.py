@@ -20,12 +20,13 @@ from .pipeline import Options, Result, body_relative_points, ground_motion
 MAX_FRAMES = 6000
 
 
-def _world(motion: Motion, body, frames: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(frames, joints, 3) world positions in metres, and (frames, points, 3) the contact
-    points', on the given frames (a point off its joint, a toe-less foot's toes, where it is)."""
+def _world(motion: Motion, body, frames: np.ndarray, contacts: bool = False):
+    """(frames, joints, 3) world positions in metres on the given frames; with ``contacts``, also
+    (frames, points, 3) the contact points' (a point off its joint, a toe-less foot's toes, where it is)."""
     sampled = motion.with_values(motion.values[frames])
     pose = forward_kinematics(sampled, carrier=-1)
-    return pose.positions @ body.canonical.T, body_relative_points(sampled, body, pose)[0]
+    world = pose.positions @ body.canonical.T
+    return (world, body_relative_points(sampled, body, pose)[0]) if contacts else world
 
 
 def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
@@ -33,8 +34,8 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
     frames = np.arange(0, before.n_frames, stride)
     body = result.body
     skeleton = before.skeleton
-    world_before, _ = _world(before, body, frames)
-    world_after, contacts = _world(after, body, frames)
+    world_before = _world(before, body, frames)
+    world_after, contacts = _world(after, body, frames, contacts=True)
     contact_joints = [p.joint for p in body.contact_points]
     planted = (result.grounding.contact[frames] > 0.5) & ~result.grounding.airborne[frames, None]
     above_hips = set(skeleton.ancestors(leg_root(skeleton, result.carrier, body.feet)))
