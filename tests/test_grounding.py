@@ -470,3 +470,24 @@ def test_a_brief_touch_down_between_leaps_borrows_the_stances_around_it():
     truth, _ = truth_from(motion, Options(), flights=flights_of(manifest(SHARED)[path.name]))
     result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
     assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 12.0
+
+
+@needs_shared
+def test_forward_jumps_land_when_the_feet_touch_down():
+    """CMU 01_01 (ten standing long jumps): the first guess of each landing, from the take-off
+    velocity, was 6-11 frames after the capture's lowest point reached its floor (the push-off
+    biases that velocity up), and the landing search reached back only 5 frames: the feet hung
+    ~4 cm over the floor for up to 75 ms and the parabola rose ~3 cm too high. Searched from
+    0.1 s before the guess: 0-8 frames after, median 1.5."""
+    path = SHARED / "cmu_01_01_forward_jumps_turn_around.bvh"
+    truth, _ = truth_from(bvh.load(path), Options(), flights=flights_of(manifest(SHARED)[path.name]))
+    grounding = ground_motion(stripped(path)).grounding
+    lowest = (truth.points[..., 1] + truth.translation[:, None, 1]).min(axis=1) - truth.floor
+    late = []
+    for a, b in truth.flights:
+        touch_down = b + int(np.argmax(lowest[b:] < 0.01))
+        landing = [n for k, n in grounding.flights if k <= b <= n + 10]
+        assert landing, f"no flight found over the capture's {a}-{b}"
+        late.append(landing[0] - touch_down)
+    assert len(late) == 10 and np.median(late) <= 3 and max(late) <= 8, late
+

@@ -245,6 +245,7 @@ def _floor_velocities(series: np.ndarray, dt: float) -> np.ndarray:
 
 
 LANDING_WEIGHT = 0.25
+LANDING_SEARCH_SECONDS = 0.1  # a flight's landing is searched from this long before the first guess
 MIN_STANCE_SECONDS = 0.12  # human ground contacts between flights last longer (sprinters': ~0.09 s)
 
 
@@ -364,7 +365,12 @@ def refine_flight(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: flo
         landing_velocity = _landing_velocities(com_glued, dt)
     takeoffs = np.arange(max(earliest, k - span), min(k + 2 * span, n - 2) + 1)
     reach = min(latest, n + max(3 * span, (n - k) // 2))
-    lowest = np.maximum(np.maximum(takeoffs + 3, n - span), min_landing)
+    # the first guess lands where the parabola from the take-off velocity meets the supported
+    # height; a push-off biases that velocity up (the toe's joint centre sinks ~1.5 cm in the
+    # last frames as the foot turns over the ball: ~0.3 m/s), and the landing with it by up to
+    # ~60 ms, so landings from LANDING_SEARCH_SECONDS before the guess are searched too
+    early = max(span, int(round(LANDING_SEARCH_SECONDS / dt)))
+    lowest = np.maximum(np.maximum(takeoffs + 3, n - early), min_landing)
     if takeoffs.size == 0 or reach < lowest.min():
         return (k, n, np.inf)
     v_takeoff = floor_velocity[takeoffs]
