@@ -491,3 +491,14 @@ def test_forward_jumps_land_when_the_feet_touch_down():
         late.append(landing[0] - touch_down)
     assert len(late) == 10 and np.median(late) <= 3 and max(late) <= 8, late
 
+
+def test_a_landing_does_not_jolt_the_body_sideways():
+    """The bundled vertical jump lands with its toe still sliding: pinned, the body's horizontal
+    velocity left the capture's by 1.0 m/s within the impact's 5 frames. The ground's horizontal
+    impulse is at most friction times its vertical one, which caps it: now 0.3."""
+    motion = bvh.load(JUMP)
+    truth, _ = truth_from(motion, Options())
+    grounding = ground_motion(stripped(JUMP)).grounding
+    (_, n), = grounding.flights
+    error = np.diff(grounding.translation[:, [0, 2]] - truth.translation[:, [0, 2]], axis=0) / motion.frame_time
+    assert np.hypot(*(error[n:n + 5] - error[n - 2]).T).max() < 0.5

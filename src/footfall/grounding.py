@@ -825,6 +825,15 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     # the same correction made flights worse (README "Accuracy"), so it is not applied there.
     v_after, n_after = _window_medians(com_velocity - braking[:-1], stance_steps, landings, landings + prior, first)
     v_after += braking[landings]
+    # through a landing's impact the ground's horizontal impulse is at most FRICTION times its
+    # vertical one: each frame's change in the pinned COM velocity is bounded by FRICTION times
+    # the change in the COM's vertical velocity (the support's, flight parabola included), plus
+    # three sigmas of the solution's frame-to-frame noise. A touching-down foot that still slides
+    # (the capture's feet often do for a few frames) then cannot jolt the body
+    impact = _impact_frames(dt)
+    vertical_velocity = np.zeros(n_frames)
+    vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
+    allowance = 3.0 * np.sqrt(2.0) * frame_noise(np.cumsum(step + np.diff(com_h, axis=0), axis=0)) / dt
     carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
     settled = -1  # frames up to here hold their final values
     segments = []  # (start, end, carry) to apply once the flights are done
@@ -844,11 +853,17 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         v = sum(count * side for side, count in sides) / sum(count for _, count in sides) if sides else np.zeros(2)
         t = np.arange(n - k + 1)[:, None] * dt
         flight_com = world_com(slice(k, k + 1))[0] + v * t
-        new = flight_com - com_h[k:n + 1]
+        stop = min(n + impact, (flights[index + 1][0] if index + 1 < len(flights) else n_frames) - 1)
+        if stop > n:  # the impact: the pinned velocity, within the friction cone from the flight's
+            pinned = (np.diff(horizontal[n:stop + 1], axis=0) + np.diff(com_h[n:stop + 1], axis=0)) / dt
+            landing = _friction_limited(pinned, v, np.diff(vertical_velocity[n:stop + 1]), allowance)
+            flight_com = np.concatenate([flight_com, flight_com[-1] + np.cumsum(landing, axis=0) * dt])
+        new = flight_com - com_h[k:k + len(flight_com)]
+        n_landed, n = n, k + len(flight_com) - 1
         carry = carry + (new[-1] - (horizontal[n] + carry))
         horizontal[k:n + 1] = new
         settled = n
-        contact[k + 1:n] = 0.0
+        contact[k + 1:n_landed] = 0.0
     if settled + 1 < n_frames:
         segments.append((settled + 1, n_frames, carry.copy()))
     for start, end, owed in segments:
@@ -953,6 +968,26 @@ def _pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gra
     like the flight test."""
     vertical = _smoothed_acceleration(height, dt, first)
     return (gravity + vertical)[:, None] * lever / np.maximum(height, 0.3)[:, None]
+
+
+FRICTION = 0.5  # shoe on floor: the lower end of the available friction (0.5-1.0)
+
+
+def _friction_limited(pinned: np.ndarray, start: np.ndarray, vertical_change: np.ndarray,
+                      allowance: float) -> np.ndarray:
+    """(n, 2) horizontal velocities that follow ``pinned`` (n, 2) from ``start`` (2,), each change
+    at most FRICTION * |vertical_change| (n,) + ``allowance`` (m/s): a friction cone per frame."""
+    out = np.empty_like(pinned)
+    velocity = np.asarray(start, float).copy()
+    for j in range(len(pinned)):  # sequential: each frame starts from the last one's velocity
+        change = pinned[j] - velocity
+        bound = FRICTION * abs(vertical_change[j]) + allowance
+        size = float(np.hypot(change[0], change[1]))
+        if size > bound:
+            change *= bound / size
+        velocity = velocity + change
+        out[j] = velocity
+    return out
 
 
 def _window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray, stops: np.ndarray,
