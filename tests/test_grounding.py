@@ -502,3 +502,17 @@ def test_a_landing_does_not_jolt_the_body_sideways():
     (_, n), = grounding.flights
     error = np.diff(grounding.translation[:, [0, 2]] - truth.translation[:, [0, 2]], axis=0) / motion.frame_time
     assert np.hypot(*(error[n:n + 5] - error[n - 2]).T).max() < 0.5
+
+
+@pytest.mark.parametrize("path", [WALK, RUN], ids=lambda p: p.name)
+def test_a_raised_floor_only_raises_the_body(path):
+    """`--ground` is the floor's height: the same motion on a floor 0.5 m up is the same path
+    0.5 m up. The contact weights measured each pad's height from 0 instead of from the floor,
+    so on a raised floor every pad read as lifted and the pinning changed (the shared clips'
+    median drift 4.0 -> 4.6 % with the floor at 1 cm)."""
+    clip = stripped(path)
+    level = ground_motion(clip).grounding
+    raised = ground_motion(clip, Options(ground=0.5)).grounding
+    assert raised.flights == level.flights
+    np.testing.assert_allclose(raised.translation, level.translation + [0.0, 0.5, 0.0], atol=1e-9)
+    np.testing.assert_allclose(raised.clearance, level.clearance, atol=1e-9)

@@ -576,7 +576,7 @@ def contact_displacements(points: np.ndarray, rotations: list | None, radii: np.
 COM_PRIOR_SECONDS = 0.2  # the centre of mass keeps its horizontal velocity over ~0.2 s (a quarter stride)
 
 
-def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com_steps: np.ndarray | None = None,
+def _pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_steps: np.ndarray | None = None,
                    height_scale: float = 0.02, speed_scale: float = 0.15, iterations: int = 3,
                    gravity: float = GRAVITY):
     """Per frame transition (i-1 -> i), the horizontal body step that keeps planted points still.
@@ -592,7 +592,7 @@ def _pinning_steps(delta3: np.ndarray, heights_world: np.ndarray, dt: float, com
     keeps it. Between the two, a forward and a backward sweep start each frame from its
     neighbour's step (_sequential_steps)."""
     delta = delta3[..., [0, 2]]  # (F-1, K, 2) body-relative motion of the contact points
-    low = np.maximum(heights_world[1:], heights_world[:-1])
+    low = np.maximum(above_floor[1:], above_floor[:-1])
     weight = np.exp(-0.5 * (np.maximum(low, 0.0) / height_scale) ** 2) + 1e-12
     step = -(weight[..., None] * delta).sum(axis=1) / weight.sum(axis=1, keepdims=True)
 
@@ -795,14 +795,14 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         com_y = _flight_heights(com_glued, k, n, dt, g)
         y[k:n + 1] = np.maximum(com_y - com[k:n + 1, 1], glued_y[k:n + 1])
         airborne[k + 1:n] = True
-    heights_world = heights + y[:, None]
+    above_floor = heights + y[:, None] - data.ground  # pad bottoms above the floor
     # a foot rolls on the plantar tissue under its joints (~1.5 cm under the heel, the metatarsal
     # heads and the toes): that sets how far its contact moves as the heel strikes and the toes
     # turn at push-off; heights keep the lowest pad at the floor, whose offset below the joints
     # no capture tells
     rolling = radii + np.array([PLANTAR_TISSUE if kind in ("ankle", "toe", "toe tip", "heel") else 0.0
                                 for kind in (data.point_kinds or ("",) * len(radii))])
-    step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, rolling), heights_world, dt,
+    step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, rolling), above_floor, dt,
                                    com_steps=np.diff(com[:, [0, 2]], axis=0), gravity=g)
     contact = np.zeros(heights.shape)
     contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
@@ -871,7 +871,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     translation = np.column_stack([horizontal[:, 0], y, horizontal[:, 1]])
     result = GroundingResult(translation, contact, airborne, [(k + 1, n) for k, n in flights], "footfall")
     result.radii = radii
-    result.clearance = heights_world.min(axis=1) - data.ground
+    result.clearance = above_floor.min(axis=1)
     result.input_jitter = noise
     result.smoothed_how = smoothed
     result.likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, flights, dt, g, first), dt)
