@@ -977,17 +977,17 @@ def _friction_limited(pinned: np.ndarray, start: np.ndarray, vertical_change: np
                       allowance: float) -> np.ndarray:
     """(n, 2) horizontal velocities that follow ``pinned`` (n, 2) from ``start`` (2,), each change
     at most FRICTION * |vertical_change| (n,) + ``allowance`` (m/s): a friction cone per frame."""
-    out = np.empty_like(pinned)
-    velocity = np.asarray(start, float).copy()
-    for j in range(len(pinned)):  # sequential: each frame starts from the last one's velocity
-        change = pinned[j] - velocity
-        bound = FRICTION * abs(vertical_change[j]) + allowance
-        size = float(np.hypot(change[0], change[1]))
+    out = []
+    vx, vz = float(start[0]), float(start[1])
+    for (px, pz), dv in zip(pinned.tolist(), np.abs(vertical_change).tolist()):  # sequential: from the last frame's
+        cx, cz = px - vx, pz - vz
+        bound = FRICTION * dv + allowance
+        size = math.hypot(cx, cz)
         if size > bound:
-            change *= bound / size
-        velocity = velocity + change
-        out[j] = velocity
-    return out
+            cx, cz = cx * bound / size, cz * bound / size
+        vx, vz = vx + cx, vz + cz
+        out.append((vx, vz))
+    return np.array(out).reshape(len(pinned), 2)
 
 
 def _window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray, stops: np.ndarray,
