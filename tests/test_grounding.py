@@ -516,3 +516,17 @@ def test_a_raised_floor_only_raises_the_body(path):
     assert raised.flights == level.flights
     np.testing.assert_allclose(raised.translation, level.translation + [0.0, 0.5, 0.0], atol=1e-9)
     np.testing.assert_allclose(raised.clearance, level.clearance, atol=1e-9)
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
+def test_the_floor_meets_the_tissue_under_the_joints(path):
+    """Joint centres sit inside the foot: the capture's lowest one stands 2-5 cm over its floor
+    while the foot is down. With the lowest pad's joint centre on the floor the bundled clips sat
+    1-3 cm low (vertical RMSE 0.028-0.034 m); with the 1.5 cm of plantar tissue the feet already
+    roll on below it, 0.018-0.027."""
+    truth, _ = truth_from(bvh.load(path), Options())
+    result = ground_motion(stripped(path))
+    scores = score(truth, result.grounding.translation, 0.0)
+    assert scores["v_rmse_m"] < 0.028
+    assert abs(scores["floor_offset_m"]) < 0.016
+    assert result.grounding.clearance[truth.first:].min() > -1e-9

@@ -113,8 +113,9 @@ def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
     else:
         raise ValueError(f"unknown method {method!r}; use one of: {', '.join(METHODS)}")
     if data.first > 0:  # a reference pose: stands on the floor where the motion starts
+        lift = PLANTAR_TISSUE if method == "footfall" else 0.0  # the paper's End Sites touch the floor
         result.translation[: data.first] = result.translation[data.first]
-        result.translation[: data.first, 1] = data.ground - data.points[: data.first, :, 1].min(axis=1)
+        result.translation[: data.first, 1] = data.ground + lift - data.points[: data.first, :, 1].min(axis=1)
         result.airborne[: data.first] = False
     return result
 
@@ -503,7 +504,7 @@ def _flight_heights(com_glued: np.ndarray, k: int, n: int, dt: float, gravity: f
 
 
 ANKLE_RADII = np.arange(0.0, 0.0801, 0.005)
-PLANTAR_TISSUE = 0.015  # m of soft tissue under the foot's joints, for their rolling
+PLANTAR_TISSUE = 0.015  # m of soft tissue under the foot's joints: they roll on it, and it is what meets the floor
 _CALIBRATION_FRAMES = 24000
 
 
@@ -727,7 +728,9 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     margin = _impact_frames(dt)
     for _ in range(2):  # calibrate the feet on stance frames, find the flights, again
         radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance)
-        heights = points[..., 1] - radii  # the bottom of each contact pad
+        # the bottom of each contact pad: joint centres sit inside the foot, so the floor meets the
+        # tissue below them (CMU's captures hold their lowest joint centre 2-5 cm over their floor)
+        heights = points[..., 1] - radii - PLANTAR_TISSUE
         glued_y = data.ground - heights.min(axis=1)
         com_glued = com[:, 1] + glued_y
         flights = ballistic_flights(com_glued, dt, g, first)
