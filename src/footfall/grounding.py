@@ -801,8 +801,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     above_floor = heights + y[:, None] - data.ground  # pad bottoms above the floor
     # a foot rolls on the plantar tissue under its joints (~1.5 cm under the heel, the metatarsal
     # heads and the toes): that sets how far its contact moves as the heel strikes and the toes
-    # turn at push-off; heights keep the lowest pad at the floor, whose offset below the joints
-    # no capture tells
+    # turn at push-off; the same tissue is what meets the floor (heights, above)
     rolling = radii + np.array([PLANTAR_TISSUE if kind in ("ankle", "toe", "toe tip", "heel") else 0.0
                                 for kind in (data.point_kinds or ("",) * len(radii))])
     step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, rolling), above_floor, dt,
