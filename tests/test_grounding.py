@@ -530,3 +530,32 @@ def test_the_floor_meets_the_tissue_under_the_joints(path):
     assert scores["v_rmse_m"] < 0.028
     assert abs(scores["floor_offset_m"]) < 0.016
     assert result.grounding.clearance[truth.first:].min() > -1e-9
+
+
+@pytest.mark.parametrize("end", [130, 150])
+def test_a_take_cut_in_the_air_ends_in_the_air(end):
+    """The bundled vertical jump cut before its landing (take-off at frame 110, apex at 143): the
+    parabola from the take-off never meets the supported height again, and footfall left the
+    body supported, its feet glued to the floor at the apex (0.1 m and 0.4 m low). The body now
+    keeps its take-off velocity under gravity to the last frame. Its take-off velocity, from the
+    last 50 ms of stance, is 0.4 m/s under the capture's (no landing to correct it), so the
+    apex is still 0.1-0.15 m low."""
+    motion = bvh.load(JUMP)
+    clip = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[1:end], motion.frame_time))
+    truth, _ = truth_from(clip, Options())
+    grounding = ground_motion(bvh.parse_bvh(strip_bytes(clip))).grounding
+    assert grounding.flights[-1][1] == clip.n_frames and grounding.airborne[-1]
+    assert grounding.translation[:, 1].max() > truth.translation[:, 1].max() - 0.16
+    assert grounding.clearance.min() > -1e-9
+
+
+@needs_shared
+def test_a_supported_end_is_not_a_flight_cut_in_the_air():
+    """CMU 06_08 (sideways walk) ends with its lowest foot point 3-5 cm over the floor and the
+    supported centre of mass falling faster than gravity for a while, so the parabola from the
+    last 'take-off' (1.3 m/s up) meets no supported height before the end; but it would be back
+    below its take-off height by then: that is a supported body read wrong, not a take cut in
+    the air (read so, the body rose 13 cm over the last 0.3 s)."""
+    path = SHARED / "cmu_06_08_walk_sideways_dribble.bvh"
+    grounding = ground_motion(stripped(path)).grounding
+    assert not grounding.airborne[-20:].any()

@@ -305,7 +305,7 @@ def _first_landing(com_glued: np.ndarray, k: int, v: float, dt: float, gravity: 
 
 def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: int = 0,
                       tolerance: float = JITTER, min_lift: float = 0.01,
-                      start: int | None = None) -> list[tuple[int, int]]:
+                      start: int | None = None, unlanded: list | None = None) -> list[tuple[int, int]]:
     """Flights as [k, n): k the last frame on the floor, n the first frame back on it.
 
     The supported centre of mass ``com_glued`` (the height with the lowest contact on the
@@ -315,7 +315,9 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
     (continuous: there is no impulse at take-off) under gravity until that parabola meets
     the supported height again, the landing (where an impact may change the velocity).
     Lifts below ``min_lift`` are jitter, not flights. The search begins at ``start`` (default
-    ``first + 2``), the stance from ``first``."""
+    ``first + 2``), the stance from ``first``. A take-off whose parabola stays above the
+    supported height to the clip's end (a take cut in the air) is not a flight here; with
+    ``unlanded`` (a list) its (take-off frame, velocity) is appended there."""
     n_frames = len(com_glued)
     flights = []
     span = _floor_span(dt)
@@ -339,8 +341,10 @@ def ballistic_flights(com_glued: np.ndarray, dt: float, gravity: float, first: i
                 k += 1
                 continue
         landing, lift = _first_landing(com_glued, k, v, dt, gravity)
-        if landing is None:
-            break  # airborne to the end of the clip: leave it supported
+        if landing is None:  # airborne to the end of the clip
+            if unlanded is not None and lift >= min_lift and n_frames - 1 - k >= 2:
+                unlanded.append((k, v))
+            break
         if lift >= min_lift and landing - k >= 2:
             flights.append((k, landing))
             on_floor_since = landing
@@ -733,7 +737,8 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         heights = points[..., 1] - radii - PLANTAR_TISSUE
         glued_y = data.ground - heights.min(axis=1)
         com_glued = com[:, 1] + glued_y
-        flights = ballistic_flights(com_glued, dt, g, first)
+        unlanded: list = []
+        flights = ballistic_flights(com_glued, dt, g, first, unlanded=unlanded)
         stance = ~_near_flights(n_frames, flights, margin)
     refined = []
     shortest_stance = max(margin, int(round(MIN_STANCE_SECONDS / dt)))
@@ -798,6 +803,20 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         com_y = _flight_heights(com_glued, k, n, dt, g)
         y[k:n + 1] = np.maximum(com_y - com[k:n + 1, 1], glued_y[k:n + 1])
         airborne[k + 1:n] = True
+    # a take cut in the air: after its last landing the body takes off and does not come down
+    # before the clip ends, still above its take-off height (a parabola back below it with no
+    # landing found is a supported body read wrong). It keeps its take-off velocity under
+    # gravity to the end, the feet kept above the floor
+    cut_in_air = False
+    if unlanded and unlanded[0][0] > (flights[-1][1] + margin if flights else first):
+        k, v_up = unlanded[0]
+        t = np.arange(n_frames - k) * dt
+        com_y = com_glued[k] + v_up * t - 0.5 * g * t * t
+        cut_in_air = bool(com_y[-1] > com_glued[k])
+    if cut_in_air:
+        y[k:] = np.maximum(com_y - com[k:, 1], glued_y[k:])
+        airborne[k + 1:] = True
+        flights = flights + [(k, n_frames - 1)]
     above_floor = heights + y[:, None] - data.ground  # pad bottoms above the floor
     # a foot rolls on the plantar tissue under its joints (~1.5 cm under the heel, the metatarsal
     # heads and the toes): that sets how far its contact moves as the heel strikes and the toes
@@ -871,7 +890,10 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     for start, end, owed in segments:
         horizontal[start:end] += owed
     translation = np.column_stack([horizontal[:, 0], y, horizontal[:, 1]])
-    result = GroundingResult(translation, contact, airborne, [(k + 1, n) for k, n in flights], "footfall")
+    ranges = [(k + 1, n) for k, n in flights]
+    if cut_in_air:  # airborne through the last frame
+        ranges[-1] = (flights[-1][0] + 1, n_frames)
+    result = GroundingResult(translation, contact, airborne, ranges, "footfall")
     result.radii = radii
     result.clearance = above_floor.min(axis=1)
     result.input_jitter = noise
