@@ -536,7 +536,7 @@ def test_the_floor_meets_the_tissue_under_the_joints(path):
 def test_a_take_cut_in_the_air_ends_in_the_air(end):
     """The bundled vertical jump cut before its landing (take-off at frame 110, apex at 143): the
     parabola from the take-off never meets the supported height again, and footfall left the
-    body supported, its feet glued to the floor at the apex (0.1 m and 0.4 m low). The body now
+    body supported, its feet glued to the floor at the apex (0.32 m and 0.40 m low). The body now
     keeps its take-off velocity under gravity to the last frame. Its take-off velocity, from the
     last 50 ms of stance, is 0.4 m/s under the capture's (no landing to correct it), so the
     apex is still 0.1-0.15 m low."""
