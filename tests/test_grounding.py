@@ -559,3 +559,15 @@ def test_a_supported_end_is_not_a_flight_cut_in_the_air():
     path = SHARED / "cmu_06_08_walk_sideways_dribble.bvh"
     grounding = ground_motion(stripped(path)).grounding
     assert not grounding.airborne[-20:].any()
+
+
+@needs_shared
+def test_a_foot_point_rising_at_the_end_is_no_cut_jump():
+    """CMU 01_08 ends standing while its lowest foot point rises 5 cm in 75 ms (from 3.5 cm under
+    the capture's floor): the supported centre of mass falls faster than gravity and the
+    parabola from there (0.7 m/s up) meets no supported height before the end. A hop under 5 cm
+    cannot be told from that without its landing: the take stays supported (read as cut in
+    the air, the body rose 2.5 cm and the clip drifted past paper-pin at 30 fps)."""
+    path = SHARED / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh"
+    grounding = ground_motion(stripped(path)).grounding
+    assert not grounding.airborne[-12:].any()

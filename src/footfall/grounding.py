@@ -246,6 +246,7 @@ def _floor_velocities(series: np.ndarray, dt: float) -> np.ndarray:
 
 
 LANDING_WEIGHT = 0.25
+CUT_JUMP_HEIGHT = 0.05  # m: the smallest jump (take-off velocity^2 / 2g) told in a take cut in the air
 LANDING_SEARCH_SECONDS = 0.1  # a flight's landing is searched from this long before the first guess
 MIN_STANCE_SECONDS = 0.12  # human ground contacts between flights last longer (sprinters': ~0.09 s)
 
@@ -805,14 +806,16 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         airborne[k + 1:n] = True
     # a take cut in the air: after its last landing the body takes off and does not come down
     # before the clip ends, still above its take-off height (a parabola back below it with no
-    # landing found is a supported body read wrong). It keeps its take-off velocity under
-    # gravity to the end, the feet kept above the floor
+    # landing found is a supported body read wrong), on a jump at least CUT_JUMP_HEIGHT high
+    # (with no landing to tell, a smaller hop is a foot point dipping and rising: CMU 01_08's
+    # last 75 ms). It keeps its take-off velocity under gravity to the end, the feet kept above
+    # the floor
     cut_in_air = False
     if unlanded and unlanded[0][0] > (flights[-1][1] + margin if flights else first):
         k, v_up = unlanded[0]
         t = np.arange(n_frames - k) * dt
         com_y = com_glued[k] + v_up * t - 0.5 * g * t * t
-        cut_in_air = bool(com_y[-1] > com_glued[k])
+        cut_in_air = bool(com_y[-1] > com_glued[k]) and v_up * v_up / (2.0 * g) >= CUT_JUMP_HEIGHT
     if cut_in_air:
         y[k:] = np.maximum(com_y - com[k:, 1], glued_y[k:])
         airborne[k + 1:] = True
