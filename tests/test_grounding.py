@@ -571,3 +571,23 @@ def test_a_foot_point_rising_at_the_end_is_no_cut_jump():
     path = SHARED / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh"
     grounding = ground_motion(stripped(path)).grounding
     assert not grounding.airborne[-12:].any()
+
+
+def _every(path, step: int) -> bvh.Motion:
+    motion = bvh.load(path)
+    values = np.concatenate([motion.values[:1], motion.values[step::step]])
+    return bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * step))
+
+
+@pytest.mark.parametrize("path", [RUN, DAZ_RUN, JUMP], ids=lambda p: p.name)
+def test_jitter_at_30_fps_does_not_shorten_the_path(path):
+    """At 30 fps the 6 Hz filter leaves much of each frame's noise (its kernel spans 1.3 frames),
+    and contact weights found from that motion favour whichever point the noise moved along with
+    the consensus: with 1 degree of noise on every angle the shared clips' paths came out 12 %
+    short (2 % clean), the bundled runs drifting 6.9 and 10.7 %, the jump 17.9 %. The weights now
+    come from the motion smoothed over 1.4 frames (the contact state changes no faster than
+    ~40 ms), the step from those weights and each frame's own motion: 2.4, 5.5 and 5.7 %."""
+    truth, _ = truth_from(_every(path, 4), Options())
+    result = ground_motion(_jittered(path, 1.0, step=4))
+    assert result.grounding.smoothed_how == "jitter"
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 6.0

@@ -33,6 +33,7 @@ METHODS = ("footfall", "paper-pin", "paper-inertia")
 JITTER_FLOOR = 0.0005  # m of frame-to-frame noise in the body-relative centre of mass, beyond ...
 JITTER_MOTION = 0.1  # ... this share of g dt^2, which fast motion alone reaches at 24-30 fps
 SMOOTH_SECONDS = 0.022  # Gaussian sigma: -3 dB at 6 Hz, the usual cut-off for gait markers (Winter)
+WEIGHT_SMOOTH_FRAMES = 1.4  # Gaussian sigma, frames, of the motion jittery input's contact weights come from
 
 
 def frame_noise(series: np.ndarray) -> float:
@@ -54,10 +55,10 @@ def jitters(com: np.ndarray, dt: float, gravity: float, first: int) -> float | N
     return noise if noise > JITTER_FLOOR + JITTER_MOTION * gravity * dt * dt else None
 
 
-def low_pass(series: np.ndarray, dt: float, first: int) -> np.ndarray:
-    """Zero-phase Gaussian smoothing along frames (sigma SMOOTH_SECONDS), the ends reflected;
-    frames before ``first`` (a reference pose) are kept as they are."""
-    sigma = SMOOTH_SECONDS / dt
+def low_pass(series: np.ndarray, dt: float, first: int, sigma: float | None = None) -> np.ndarray:
+    """Zero-phase Gaussian smoothing along frames (sigma SMOOTH_SECONDS, or ``sigma`` frames),
+    the ends reflected; frames before ``first`` (a reference pose) are kept as they are."""
+    sigma = SMOOTH_SECONDS / dt if sigma is None else sigma
     half = int(math.ceil(3 * sigma))
     if half < 1 or len(series) - first <= 2 * half:
         return series
@@ -826,8 +827,25 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     # turn at push-off; the same tissue is what meets the floor (heights, above)
     rolling = radii + np.array([PLANTAR_TISSUE if kind in ("ankle", "toe", "toe tip", "heel") else 0.0
                                 for kind in (data.point_kinds or ("",) * len(radii))])
-    step, weights = _pinning_steps(contact_displacements(points, data.point_rotations, rolling), above_floor, dt,
-                                   com_steps=np.diff(com[:, [0, 2]], axis=0), gravity=g)
+    displacements = contact_displacements(points, data.point_rotations, rolling)
+    extra = math.sqrt(max(0.0, WEIGHT_SMOOTH_FRAMES ** 2 - (SMOOTH_SECONDS / dt) ** 2))  # frames
+    if smoothed and extra > 0.1:
+        # after the 6 Hz filter at 30 fps each frame keeps much of its own noise (the kernel spans
+        # 1.3 frames), and weights found from it favour whichever point the noise moved along
+        # with the consensus: with 1 degree of jitter the paths came out 12 % short (2 % clean).
+        # The contact state changes no faster than ~40 ms: the weights come from the motion
+        # smoothed over WEIGHT_SMOOTH_FRAMES, the step from those weights and each frame's own
+        # motion; where that steadier solution departs from its weighted mean (it kept its
+        # median velocity: a point slid), the step departs alike
+        steadier = contact_displacements(low_pass(points, dt, first, extra), data.point_rotations, rolling)
+        steadier_com = low_pass(com, dt, first, extra)
+        steady_step, weights = _pinning_steps(steadier, above_floor, dt, gravity=g,
+                                              com_steps=np.diff(steadier_com[:, [0, 2]], axis=0))
+        own_motion = displacements[..., [0, 2]] - steadier[..., [0, 2]]
+        step = steady_step - np.einsum("fk,fkc->fc", weights, own_motion) / weights.sum(axis=1)[:, None]
+    else:
+        step, weights = _pinning_steps(displacements, above_floor, dt, com_steps=np.diff(com[:, [0, 2]], axis=0),
+                                       gravity=g)
     contact = np.zeros(heights.shape)
     contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
     step[:first] = 0.0
