@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 
 from footfall import bvh
+from footfall.kinematics import forward_kinematics
+from footfall.pipeline import Options, body_relative_points, ground_motion, strip_bytes
 
 from conftest import BUNDLED, DATA, bones_along_x
 
@@ -204,3 +206,20 @@ def test_config_file_sets_defaults_and_flags_win(tmp_path):
     assert done.returncode == 0 and b"given (--units)" in done.stderr
     flag = run("ground", SAMPLE, "-o", tmp_path / "p.bvh", "--units", "auto", cwd=tmp_path)
     assert flag.returncode == 0 and b"cmu" in flag.stderr
+
+
+def test_the_report_says_what_meets_the_floor(tmp_path):
+    """The floor meets 1.5 cm of plantar tissue under the lowest foot joint, and the report says
+    how to put the joint itself there; following that advice does (the lowest joint centre over
+    the walk's motion frames stands 1.5 cm up by default, at 0 with --ground -0.015)."""
+    done = run("ground", WALK, "-o", tmp_path / "walk.bvh", "--report", tmp_path / "r.jsonl")
+    assert done.returncode == 0, done.stderr
+    assert ("floor       at 0 m, met by 1.5 cm of plantar tissue under the lowest foot joint "
+            "(--ground -0.015 puts the joint itself on it)") in done.stderr.decode()
+    assert "plantar tissue" in json.loads((tmp_path / "r.jsonl").read_text().splitlines()[0])["floor_how"]
+    clip = bvh.parse_bvh(strip_bytes(bvh.load(WALK)))
+    for ground, lowest in ((0.0, 0.015), (-0.015, 0.0)):
+        result = ground_motion(clip, Options(ground=ground))
+        points, _ = body_relative_points(clip, result.body, forward_kinematics(clip, result.carrier))
+        heights = points[..., 1] + result.grounding.translation[:, None, 1]
+        assert abs(heights[result.body.motion_start:].min() - lowest) < 1e-6

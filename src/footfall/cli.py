@@ -129,6 +129,7 @@ def _describe(summary: dict, output: str) -> str:
         lines.append(f"  smoothing   at 6 Hz before grounding: {how}")
     lines += [
         f"  method      {summary['method']}",
+        f"  floor       {summary['floor_how']}",
         f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
            f"{', ...' if len(summary['flights']) > 6 else ''})" if summary["flights"] else ""),

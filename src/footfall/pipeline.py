@@ -15,7 +15,7 @@ from . import bvh
 from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, hand_end_sites, infer_body, knee_of,
                    positions_needed, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
-from .grounding import GRAVITY, GroundingInput, GroundingResult, ground as solve
+from .grounding import GRAVITY, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
 
 
@@ -45,6 +45,7 @@ class Result:
     warnings: list[str] = field(default_factory=list)
     carrier_values: np.ndarray | None = field(default=None, repr=False)  # kept by release()
     input_travel_m: float = 0.0  # horizontal path of the carrier's own translation in the input
+    floor_how: str = ""  # what meets the floor, and where it is
 
     @property
     def carrier(self) -> int:
@@ -105,6 +106,7 @@ class Result:
             "distance_m": round(float(steps.sum()), 4),
             "input_travel_m": round(self.input_travel_m, 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
+            "floor_how": self.floor_how,
             "warnings": list(self.warnings),
             "seconds": round(self.seconds, 4),
         }
@@ -239,9 +241,20 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
         warnings += _parts_below_floor(others, grounding.translation[:, 1] - options.ground, frame_time, first)
     result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
                     fps_how=fps_how, warnings=warnings, carrier_values=carrier_values,
-                    input_travel_m=input_travel)
+                    input_travel_m=input_travel, floor_how=_floor_how(options))
     result.seconds = time.perf_counter() - started
     return result
+
+
+def _floor_how(options: Options) -> str:
+    where = f"at {options.ground:g} m"
+    if options.method != "footfall":
+        return f"{where}, met by the lowest contact point itself (the paper's)"
+    if options.sole:
+        return (f"{where}, met by {100 * PLANTAR_TISSUE:g} cm of plantar tissue and {100 * options.sole:g} cm"
+                " of sole (--sole) under the lowest foot joint")
+    return (f"{where}, met by {100 * PLANTAR_TISSUE:g} cm of plantar tissue under the lowest foot joint"
+            f" (--ground {options.ground - PLANTAR_TISSUE:g} puts the joint itself on it)")
 
 
 BELOW_FLOOR = 0.03  # m: a knee or hand joint centre this far under the floor is in it, pad or not
