@@ -326,7 +326,7 @@ def test_jitter_makes_no_micro_flights():
 
 def test_smoothing_can_be_forced_or_refused():
     """--smooth / --no-smooth override the gate: forced on a clean walk (it costs accuracy on clean
-    captures: all clips 4.3 -> 6.1 % at 120 fps), refused on the jittered one (its false flights
+    captures: all clips 4.0 -> 5.3 % at 120 fps), refused on the jittered one (its false flights
     come back)."""
     forced = ground_motion(stripped(WALK), Options(smooth=True))
     assert forced.grounding.smoothed_how == "given" and forced.summary()["smoothed_how"] == "given"
