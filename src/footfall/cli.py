@@ -223,7 +223,7 @@ def ground(
     up: Optional[str] = typer.Option(None, "--up", help="Up axis of the file: y or z (default: inferred from the legs)."),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length."),
     fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong (ground warns, naming a likely rate, when the motion looks played too fast: the supported body falls faster than gravity)."),
-    ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres."),
+    ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres. It meets 1.5 cm of plantar tissue under the lowest foot joint (--ground -0.015 puts the joint itself on the floor at 0)."),
     contacts: Optional[str] = typer.Option(None, "--contacts", help="Contact points: feet (ankle, toe and toe tip pads), ends (every End Site: the paper's default), all (feet, knees, hands). Default: feet; ends for the paper methods."),
     tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame)."),
     sole: float = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: 1.5 cm of plantar tissue under the lowest foot joint touches the floor (--ground -0.015 puts the joint itself there)."),
