@@ -545,6 +545,7 @@ def test_a_take_cut_in_the_air_ends_in_the_air(end):
     truth, _ = truth_from(clip, Options())
     grounding = ground_motion(bvh.parse_bvh(strip_bytes(clip))).grounding
     assert grounding.flights[-1][1] == clip.n_frames and grounding.airborne[-1]
+    assert not grounding.contact[grounding.flights[-1][0]:].any()  # nothing planted in the air
     assert grounding.translation[:, 1].max() > truth.translation[:, 1].max() - 0.16
     assert grounding.clearance.min() > -1e-9
 

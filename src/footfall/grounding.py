@@ -906,6 +906,8 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         horizontal[k:n + 1] = new
         settled = n
         contact[k + 1:n_landed] = 0.0
+    if cut_in_air:  # airborne through the last frame
+        contact[flights[-1][0] + 1:] = 0.0
     if settled + 1 < n_frames:
         segments.append((settled + 1, n_frames, carry.copy()))
     for start, end, owed in segments:
