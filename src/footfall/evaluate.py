@@ -10,7 +10,7 @@ from __future__ import annotations
 import csv
 import re
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -184,7 +184,7 @@ def evaluate_file(path: Path, methods: list[str], options: Options, info: dict |
     truth, body = truth_from(motion, options, flights=(info or {}).get("flights") or None)
     # the stripped file is grounded through the joint the truth came from: once a moving ROOT
     # above the hips is zeroed, inference would pick the hips below it (a static ROOT's child)
-    options = Options(**{**options.__dict__, "joint": motion.skeleton.joints[body.carrier.value].name})
+    options = replace(options, joint=motion.skeleton.joints[body.carrier.value].name)
     stripped = bvh.parse_bvh(strip_bytes(motion, joint=options.joint), path=str(path))
     row = {"file": path.name, "class": (info or {}).get("class") or classify(path.name),
            "frames": motion.n_frames, "flights_true": [list(f) for f in truth.flights],
@@ -195,7 +195,7 @@ def evaluate_file(path: Path, methods: list[str], options: Options, info: dict |
             translation = oracle_translation(truth)
             found: list = []
         else:
-            result = ground_motion(stripped, Options(**{**options.__dict__, "method": method}))
+            result = ground_motion(stripped, replace(options, method=method))
             translation = result.grounding.translation
             found = [list(f) for f in result.grounding.flights]
         seconds = time.perf_counter() - started

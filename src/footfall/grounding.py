@@ -872,7 +872,6 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     # the change in the COM's vertical velocity (the support's, flight parabola included), plus
     # three sigmas of the solution's frame-to-frame noise. A touching-down foot that still slides
     # (the capture's feet often do for a few frames) then cannot jolt the body
-    impact = _impact_frames(dt)
     vertical_velocity = np.zeros(n_frames)
     vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
     allowance = 3.0 * np.sqrt(2.0) * frame_noise(np.cumsum(step + np.diff(com_h, axis=0), axis=0)) / dt
@@ -895,19 +894,17 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         v = sum(count * side for side, count in sides) / sum(count for _, count in sides) if sides else np.zeros(2)
         t = np.arange(n - k + 1)[:, None] * dt
         flight_com = world_com(slice(k, k + 1))[0] + v * t
-        stop = min(n + impact, (flights[index + 1][0] if index + 1 < len(flights) else n_frames) - 1)
+        stop = min(n + margin, (flights[index + 1][0] if index + 1 < len(flights) else n_frames) - 1)
         if stop > n:  # the impact: the pinned velocity, within the friction cone from the flight's
             pinned = (np.diff(horizontal[n:stop + 1], axis=0) + np.diff(com_h[n:stop + 1], axis=0)) / dt
             landing = _friction_limited(pinned, v, np.diff(vertical_velocity[n:stop + 1]), allowance)
             flight_com = np.concatenate([flight_com, flight_com[-1] + np.cumsum(landing, axis=0) * dt])
         new = flight_com - com_h[k:k + len(flight_com)]
-        n_landed, n = n, k + len(flight_com) - 1
+        n = k + len(flight_com) - 1
         carry = carry + (new[-1] - (horizontal[n] + carry))
         horizontal[k:n + 1] = new
         settled = n
-        contact[k + 1:n_landed] = 0.0
-    if cut_in_air:  # airborne through the last frame
-        contact[flights[-1][0] + 1:] = 0.0
+    contact[airborne] = 0.0  # nothing is planted in the air
     if settled + 1 < n_frames:
         segments.append((settled + 1, n_frames, carry.copy()))
     for start, end, owed in segments:
