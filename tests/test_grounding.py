@@ -53,21 +53,29 @@ def _every_fourth_frame(motion: bvh.Motion) -> bvh.Motion:
     return bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * 4))
 
 
-def test_a_30_fps_jump_is_one_flight_at_its_true_height():
+@pytest.mark.parametrize("step", [4, 5], ids=["30fps", "24fps"])
+def test_a_low_rate_jump_is_one_flight_at_its_true_height(step):
     """At 30 fps the feet reaching down before landing look like a touch-down 0.1 s early, and
-    the landing squat like a second flight. The jump must still be one flight over the true
-    airborne frames, its apex within 3 cm of the truth (floor offset taken out)."""
+    the landing squat like a second flight. At 24 fps the landing was found a frame early (the
+    feet 13 cm over the floor), and the squat after it, falling faster than the early landing's
+    stance allowed, read as a second 0.25 s flight with the feet 10 cm over the floor (drift
+    21 %): every touch-down between flights is now weighed as real or false. The jump must be
+    one flight over the true airborne frames, its apex within 3 cm of the truth (floor offset
+    taken out), the feet on the floor through the squat."""
     (a, b), = flights_of(manifest()[JUMP.name])
-    a30, b30 = (a + 3) // 4, b // 4
-    truth_motion = _every_fourth_frame(bvh.load(JUMP))
-    clip = _every_fourth_frame(stripped(JUMP))
+    a_low, b_low = (a + step - 1) // step, b // step
+    truth_motion = _every(JUMP, step)
+    clip = bvh.parse_bvh(strip_bytes(truth_motion))
     result = ground_motion(clip)
-    overlapping = [f for f in result.grounding.flights if f[0] < b30 and f[1] > a30]
+    half_second = int(round(0.5 / clip.frame_time))  # a squat read as a flight starts within it
+    overlapping = [f for f in result.grounding.flights if f[0] < b_low + half_second and f[1] > a_low]
     assert len(overlapping) == 1
     start, end = overlapping[0]
-    assert abs(start - a30) <= 1 and abs(end - b30) <= 1
-    truth = truth_from(truth_motion, Options(), flights=[(a30, b30)])[0]
+    assert abs(start - a_low) <= 1 and abs(end - b_low) <= 1
+    truth = truth_from(truth_motion, Options(), flights=[(a_low, b_low)])[0]
     assert score(truth, result.grounding.translation, 0.0)["apex_err_aligned_m"] < 0.03
+    squat = slice(b_low + 2, b_low + int(round(0.3 / clip.frame_time)))
+    assert np.all(result.grounding.clearance[squat] < 0.02)
 
 
 def test_a_60_fps_run_keeps_its_stances():

@@ -464,7 +464,7 @@ def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, d
 def _refine_across(refine, flights: list, index: int, earliest: int, latest: int,
                    n_frames: int, may_be_false: bool = True, fall_after=None) -> tuple[int, int, float]:
     """refine_flight (as ``refine(k, n, earliest, latest)``) for flight ``index`` when the
-    touch-down after it is brief: the landing is searched near that touch-down and near the next
+    next flight follows: the landing is searched near the touch-down between them and near the next
     take-off, and the explanation with the least total velocity mismatch wins, counting the next
     flight's own mismatch while it remains; ``fall_after(k2, n2, stop)``, when given, prices a
     landing inside the next flight, whose remainder becomes stance."""
@@ -752,7 +752,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     pad_velocity = -np.diff(lever, axis=0) / dt  # the support's velocity relative to the COM
 
     def refine(k: int, n: int, earliest: int, latest: int, min_landing: int = 0) -> tuple[int, int, float]:
-        key = (k, n, earliest, latest, min_landing)  # a brief touch-down asks for the next flight twice
+        key = (k, n, earliest, latest, min_landing)  # a touch-down between flights asks for the next one twice
         if key not in solved:
             solved[key] = refine_flight(com_glued, k, n, dt, g, first, earliest, latest,
                                         floor_velocity=floor_velocity, landing_velocity=landing_velocity,
@@ -767,20 +767,17 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     while index < len(flights):
         k, n = flights[index]
         earliest = refined[-1][1] + 1 if refined else first
-        # a touch-down too brief to be a support phase (under MIN_STANCE_SECONDS) may be a false
-        # one, with the feet reaching down mid-flight: the landing may then move past it
-        latest = n_frames - 1
-        brief = False
+        # every touch-down between two flights may be a false one, with the feet reaching down
+        # mid-flight (or, at 24-30 fps, a landing found a frame early whose squat then read as a
+        # second flight): the landing is weighed near it and near the next take-off, and the
+        # explanation with the least total velocity mismatch wins, unless a foot stood planted
+        # while the body moved (a running stance)
         if index + 1 < len(flights):
-            brief = (flights[index + 1][0] - n) * dt < MIN_STANCE_SECONDS
-            latest = flights[index + 1][1] - 1 if brief else flights[index + 1][0] - 1
-        if brief:  # land near this touch-down, or near the next take-off (the touch-down was false)
-            planted = _planted_touch_down(pad_velocity, flights[index][0], flights[index][1],
-                                          flights[index + 1][0], dt, first)
-            k2, n2, mismatch = _refine_across(refine, flights, index, earliest, latest, n_frames,
-                                              may_be_false=not planted, fall_after=fall_after)
+            planted = _planted_touch_down(pad_velocity, k, n, flights[index + 1][0], dt, first)
+            k2, n2, mismatch = _refine_across(refine, flights, index, earliest, flights[index + 1][1] - 1,
+                                              n_frames, may_be_false=not planted, fall_after=fall_after)
         else:
-            k2, n2, mismatch = refine(k, n, earliest, latest)
+            k2, n2, mismatch = refine(k, n, earliest, n_frames - 1)
         refined.append((k2, n2) if np.isfinite(mismatch) else (k, n))
         index += 1
         landing = refined[-1][1]
