@@ -456,9 +456,11 @@ def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, d
     start = max(first, k - max(2, int(round(0.1 / dt))))
     if k - start < 1 or k_next - n < 1:
         return False
-    body = -np.median(pad_velocity[start:k], axis=0)
-    world = np.linalg.norm(body + pad_velocity[n:k_next].mean(axis=0))
-    return bool(world < 0.5 * np.linalg.norm(body))
+    window = np.sort(pad_velocity[start:k], axis=0)  # the median, as np.median, without its overhead
+    middle = len(window) // 2
+    body = -(window[middle] if len(window) % 2 else 0.5 * (window[middle - 1] + window[middle]))
+    world = body + pad_velocity[n:k_next].mean(axis=0)
+    return math.hypot(world[0], world[1]) < 0.5 * math.hypot(body[0], body[1])
 
 
 def _refine_across(refine, flights: list, index: int, earliest: int, latest: int,
@@ -470,7 +472,7 @@ def _refine_across(refine, flights: list, index: int, earliest: int, latest: int
     landing inside the next flight, whose remainder becomes stance."""
     k, n = flights[index]
     k_next, n_next = flights[index + 1]
-    beyond = flights[index + 2][0] - 1 if index + 2 < len(flights) else n_frames - 1
+    beyond = flights[index + 2][1] - 1 if index + 2 < len(flights) else n_frames - 1  # as the loop will ask
     best, best_total = (k, n, np.inf), np.inf
     options = ((n, 0), (k_next, k_next)) if may_be_false else ((n, 0),)
     for centre, min_landing in options:  # touch-down real, or false: land past it
