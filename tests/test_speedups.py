@@ -120,3 +120,32 @@ def test_sequential_pinning_steps_match_the_python_twin(monkeypatch):
             monkeypatch.setattr(grounding, "_speedups", None)
             without = grounding._sequential_steps(*planar, start, dt, 0.15, 3, reverse=reverse)
             assert with_c.tobytes() == without.tobytes()
+
+
+def test_robust_pinning_steps_match_the_numpy_twin(monkeypatch):
+    """_pinning_steps with its robust reweighting in C and in numpy: the same steps and weights,
+    to the bit, on a real walk (with and without the COM prior) and on random motion with zero
+    weights in it (numpy sums a few points one by one from the first; the C loop must too)."""
+    walk = next(p for p in BUNDLED if "02_01_walk" in p.name)
+    captured = {}
+    original = grounding._pinning_steps
+
+    def spy(delta3, above_floor, dt, *args, **kwargs):
+        captured.update(delta3=delta3.copy(), above_floor=above_floor.copy(), dt=dt, kwargs=kwargs)
+        return original(delta3, above_floor, dt, *args, **kwargs)
+
+    monkeypatch.setattr(grounding, "_pinning_steps", spy)
+    ground_motion(bvh.load(walk))
+    monkeypatch.setattr(grounding, "_pinning_steps", original)
+    rng = np.random.default_rng(5)
+    heights = np.abs(rng.normal(0, 0.03, (400, 5)))
+    heights[rng.random((400, 5)) < 0.3] = 5.0  # far above the floor: weight ~1e-12
+    cases = [(captured["delta3"], captured["above_floor"], captured["dt"], captured["kwargs"]),
+             (captured["delta3"], captured["above_floor"], captured["dt"], {}),
+             (rng.normal(0, 0.01, (399, 5, 3)), heights, 1 / 30, {})]
+    for delta3, above_floor, dt, kwargs in cases:
+        monkeypatch.setattr(grounding, "_speedups", speedups)
+        steps_c, robust_c = grounding._pinning_steps(delta3, above_floor, dt, **kwargs)
+        monkeypatch.setattr(grounding, "_speedups", None)
+        steps, robust = grounding._pinning_steps(delta3, above_floor, dt, **kwargs)
+        assert steps_c.tobytes() == steps.tobytes() and robust_c.tobytes() == robust.tobytes()

@@ -394,6 +394,66 @@ done:
     return result;
 }
 
+/* refine_steps(along, across, weight, n_points, step, dt, speed_scale, iterations, out_step, out_robust)
+ *   -> None
+ *   grounding._pinning_steps' refine: every transition's robust pinning step, each started from
+ *   ``step`` (transitions, 2), ``iterations`` times reweighted by the points' world speeds;
+ *   out_robust (transitions, points) gets the last weights. The numpy twin's sums in its order
+ *   (over a few points numpy adds them one by one from the first), so the same doubles. */
+static PyObject *refine_steps(PyObject *self, PyObject *args) {
+    Py_buffer along_buf, across_buf, weight_buf, step_buf, out_buf, robust_buf;
+    Py_ssize_t n_points;
+    double dt, speed_scale;
+    int iterations;
+    if (!PyArg_ParseTuple(args, "y*y*y*ny*ddiw*w*", &along_buf, &across_buf, &weight_buf, &n_points, &step_buf,
+                          &dt, &speed_scale, &iterations, &out_buf, &robust_buf)) return NULL;
+    PyObject *result = NULL;
+    Py_ssize_t n = n_points > 0 ? along_buf.len / 8 / n_points : 0;
+    if (n_points < 1 || n_points > 64 || across_buf.len != along_buf.len || weight_buf.len != along_buf.len ||
+        step_buf.len / 8 < 2 * n || out_buf.len / 8 < 2 * n || robust_buf.len != along_buf.len) {
+        PyErr_SetString(PyExc_ValueError, "refine_steps: bad shapes");
+        goto done;
+    }
+    const double *along = (const double *)along_buf.buf, *across = (const double *)across_buf.buf;
+    const double *weight = (const double *)weight_buf.buf, *start = (const double *)step_buf.buf;
+    double *out = (double *)out_buf.buf, *robust_out = (double *)robust_buf.buf;
+    Py_BEGIN_ALLOW_THREADS
+    double robust[64];
+    for (Py_ssize_t i = 0; i < n; i++) {
+        const double *a = along + i * n_points, *c = across + i * n_points, *w = weight + i * n_points;
+        double cur_x = start[2 * i], cur_z = start[2 * i + 1];
+        for (int it = 0; it < iterations; it++) {
+            for (Py_ssize_t j = 0; j < n_points; j++) {
+                double x = a[j] + cur_x, z = c[j] + cur_z;
+                double slide = sqrt(x * x + z * z) / dt / speed_scale;
+                robust[j] = w[j] / (slide * slide + 1.0);
+            }
+            double sum_x = robust[0] * a[0], sum_z = robust[0] * c[0], total = robust[0];
+            for (Py_ssize_t j = 1; j < n_points; j++) {
+                sum_x += robust[j] * a[j];
+                sum_z += robust[j] * c[j];
+                total += robust[j];
+            }
+            cur_x = -sum_x / total;
+            cur_z = -sum_z / total;
+        }
+        out[2 * i] = cur_x;
+        out[2 * i + 1] = cur_z;
+        memcpy(robust_out + i * n_points, robust, (size_t)n_points * sizeof(double));
+    }
+    Py_END_ALLOW_THREADS
+    Py_INCREF(Py_None);
+    result = Py_None;
+done:
+    PyBuffer_Release(&along_buf);
+    PyBuffer_Release(&across_buf);
+    PyBuffer_Release(&weight_buf);
+    PyBuffer_Release(&step_buf);
+    PyBuffer_Release(&out_buf);
+    PyBuffer_Release(&robust_buf);
+    return result;
+}
+
 static PyMethodDef methods[] = {
     {"first_landing", first_landing, METH_VARARGS, "first_landing(com, k, v, dt, gravity) -> (frame or -1, lift)"},
     {"refine_search", refine_search, METH_VARARGS,
@@ -401,6 +461,8 @@ static PyMethodDef methods[] = {
      "tolerance, landing_weight) -> (k2, n2, error)"},
     {"sequential_steps", sequential_steps, METH_VARARGS,
      "sequential_steps(along, across, weight, n_points, start_x, start_z, dt, speed_scale, iterations, reverse, out) -> None"},
+    {"refine_steps", refine_steps, METH_VARARGS,
+     "refine_steps(along, across, weight, n_points, step, dt, speed_scale, iterations, out_step, out_robust) -> None"},
     {"splice", splice, METH_VARARGS, "splice(buffer, keep_from, keep_to, texts, text_ends) -> bytes"},
     {"parse_frames", parse_frames_impl, METH_VARARGS,
      "parse_frames(buffer, start, end, newline, n_lines, n_channels, out) -> (status, line, column, found)"},

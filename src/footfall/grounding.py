@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-try:  # the flight and landing searches and the sequential pinning sweeps in C; without them the
+try:  # the flight and landing searches and the pinning steps (robust and sequential) in C; without them the
     # numpy/Python code below gives the same results, bit for bit
     from . import _speedups
-    if not hasattr(_speedups, "sequential_steps") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
+    if not hasattr(_speedups, "refine_steps") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
         _speedups = None
 except ImportError:  # pragma: no cover - exercised by FOOTFALL_NO_SPEEDUPS
     _speedups = None
@@ -606,8 +606,14 @@ def _pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_s
     step = -(weight[..., None] * delta).sum(axis=1) / weight.sum(axis=1, keepdims=True)
 
     along, across = delta[..., 0], delta[..., 1]
+    planar = (np.ascontiguousarray(along), np.ascontiguousarray(across), np.ascontiguousarray(weight))  # for the C twins
 
     def refine(step):
+        if _speedups is not None:  # the same doubles, without numpy's passes over (frames, points) arrays
+            out, robust = np.empty((len(step), 2)), np.empty(weight.shape)
+            _speedups.refine_steps(*planar, weight.shape[1], np.ascontiguousarray(step, dtype=np.float64), float(dt),
+                                   float(speed_scale), int(iterations), out, robust)
+            return out, robust
         for _ in range(iterations):  # world speed of each point, squared, in units of speed_scale
             x = along + step[:, 0:1]
             z = across + step[:, 1:2]
@@ -629,12 +635,11 @@ def _pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_s
     # mean, which a foot with three low points outvotes a foot with one (a fast foot landing
     # beside the planted heel). Where both directions agree, that step holds.
     if len(step) > 1:
-        planar = (np.ascontiguousarray(along), np.ascontiguousarray(across), np.ascontiguousarray(weight))
         forward = _sequential_steps(*planar, step[0], dt, speed_scale, iterations, reverse=False)
         backward = _sequential_steps(*planar, step[-1], dt, speed_scale, iterations, reverse=True)
         agree = np.hypot(*(forward - backward).T) < 0.5 * speed_scale * dt
         step, robust = refine(np.where(agree[:, None], forward, step))
-        del forward, backward, planar
+        del forward, backward
     window = int(round(COM_PRIOR_SECONDS / dt)) | 1
     if com_steps is not None and window >= 3 and len(step) > window:
         world_com = step + com_steps
