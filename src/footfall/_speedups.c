@@ -289,16 +289,31 @@ static PyObject *refine_search(PyObject *self, PyObject *args) {
             c++;
         }
     }
-    qsort(pairs, (size_t)c, sizeof(candidate), by_error);
-    for (Py_ssize_t j = 0; j < c; j++) {
-        Py_ssize_t k2 = pairs[j].k2, n2 = pairs[j].n2;
+    /* the first pair in (error, k2, n2) order whose parabola keeps above com: the least one is
+     * picked and checked a few times (it is nearly always feasible), then the rest are sorted
+     * and taken in order. by_error is a total order, so this finds what sorting all would */
+    candidate *rest = pairs;
+    Py_ssize_t remaining = c, picks = 0;
+    while (remaining > 0) {
+        Py_ssize_t j = 0;
+        if (picks < 8) {
+            for (Py_ssize_t m = 1; m < remaining; m++)
+                if (by_error(&rest[m], &rest[j]) < 0) j = m;
+        } else if (picks == 8) {
+            qsort(rest, (size_t)remaining, sizeof(candidate), by_error);
+        }
+        Py_ssize_t k2 = rest[j].k2, n2 = rest[j].n2;
         int ok = 1;
         for (Py_ssize_t step = 0; step <= n2 - k2; step++) {
             double t = (double)step * dt;
-            double path = com[k2] + pairs[j].v0 * t - half_g * t * t;
+            double path = com[k2] + rest[j].v0 * t - half_g * t * t;
             if (!(path - com[k2 + step] >= -tolerance)) { ok = 0; break; }
         }
-        if (ok) { best_k = k2; best_n = n2; best_error = pairs[j].error; break; }
+        if (ok) { best_k = k2; best_n = n2; best_error = rest[j].error; break; }
+        if (picks < 8) rest[j] = rest[remaining - 1];  /* unordered: fill the hole from the end */
+        else rest++;  /* sorted: the next in order */
+        remaining--;
+        picks++;
     }
     Py_END_ALLOW_THREADS
     result = Py_BuildValue("nnd", best_k, best_n, best_error);
