@@ -59,8 +59,8 @@ def test_a_low_rate_jump_is_one_flight_at_its_true_height(step):
     the landing squat like a second flight. At 24 fps the landing was found a frame early (the
     feet 13 cm over the floor), and the squat after it, falling faster than the early landing's
     stance allowed, read as a second 0.25 s flight with the feet 10 cm over the floor (drift
-    21 %): every touch-down between flights is now weighed as real or false. The jump must be
-    one flight over the true airborne frames, its apex within 3 cm of the truth (floor offset
+    21 %): a touch-down under 0.12 s less a frame is now weighed as real or false. The jump must
+    be one flight over the true airborne frames, its apex within 3 cm of the truth (floor offset
     taken out), the feet on the floor through the squat."""
     (a, b), = flights_of(manifest()[JUMP.name])
     a_low, b_low = (a + step - 1) // step, b // step

@@ -463,16 +463,16 @@ def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, d
     return math.hypot(world[0], world[1]) < 0.5 * math.hypot(body[0], body[1])
 
 
-def _refine_across(refine, flights: list, index: int, earliest: int, latest: int,
+def _refine_across(refine, flights: list, index: int, earliest: int, latest: int, beyond: int,
                    n_frames: int, may_be_false: bool = True, fall_after=None) -> tuple[int, int, float]:
     """refine_flight (as ``refine(k, n, earliest, latest)``) for flight ``index`` when the
-    next flight follows: the landing is searched near the touch-down between them and near the next
+    touch-down after it is brief: the landing is searched near that touch-down and near the next
     take-off, and the explanation with the least total velocity mismatch wins, counting the next
-    flight's own mismatch while it remains; ``fall_after(k2, n2, stop)``, when given, prices a
-    landing inside the next flight, whose remainder becomes stance."""
+    flight's own mismatch (its landing searched up to ``beyond``) while it remains;
+    ``fall_after(k2, n2, stop)``, when given, prices a landing inside the next flight, whose
+    remainder becomes stance."""
     k, n = flights[index]
     k_next, n_next = flights[index + 1]
-    beyond = flights[index + 2][1] - 1 if index + 2 < len(flights) else n_frames - 1  # as the loop will ask
     best, best_total = (k, n, np.inf), np.inf
     options = ((n, 0), (k_next, k_next)) if may_be_false else ((n, 0),)
     for centre, min_landing in options:  # touch-down real, or false: land past it
@@ -759,7 +759,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     pad_velocity = -np.diff(lever, axis=0) / dt  # the support's velocity relative to the COM
 
     def refine(k: int, n: int, earliest: int, latest: int, min_landing: int = 0) -> tuple[int, int, float]:
-        key = (k, n, earliest, latest, min_landing)  # a touch-down between flights asks for the next one twice
+        key = (k, n, earliest, latest, min_landing)  # a brief touch-down asks for the next flight twice
         if key not in solved:
             solved[key] = refine_flight(com_glued, k, n, dt, g, first, earliest, latest,
                                         floor_velocity=floor_velocity, landing_velocity=landing_velocity,
@@ -770,21 +770,28 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     def fall_after(k: int, n: int, stop: int) -> float:
         return _fall_after_landing(com_glued, k, n, stop, dt, g)
 
+    def flight_bounds(i: int) -> tuple[bool, int]:
+        """Whether flight i's touch-down is brief, and the latest landing searched for it."""
+        if i + 1 >= len(flights):
+            return False, n_frames - 1
+        brief = (flights[i + 1][0] - flights[i][1] - 1) * dt < MIN_STANCE_SECONDS
+        return brief, (flights[i + 1][1] if brief else flights[i + 1][0]) - 1
+
     index = 0
     while index < len(flights):
         k, n = flights[index]
         earliest = refined[-1][1] + 1 if refined else first
-        # every touch-down between two flights may be a false one, with the feet reaching down
-        # mid-flight (or, at 24-30 fps, a landing found a frame early whose squat then read as a
-        # second flight): the landing is weighed near it and near the next take-off, and the
-        # explanation with the least total velocity mismatch wins, unless a foot stood planted
-        # while the body moved (a running stance)
-        if index + 1 < len(flights):
+        # a touch-down too brief to be a support phase may be a false one, with the feet reaching
+        # down mid-flight: the landing may then move past it. Brief: under MIN_STANCE_SECONDS, less
+        # a frame (at 24 fps a landing found a frame early left 3 frames of stance, 0.125 s, and
+        # the squat after it read as a second flight)
+        brief, latest = flight_bounds(index)
+        if brief:  # land near this touch-down, or near the next take-off (the touch-down was false)
             planted = _planted_touch_down(pad_velocity, k, n, flights[index + 1][0], dt, first)
-            k2, n2, mismatch = _refine_across(refine, flights, index, earliest, flights[index + 1][1] - 1,
+            k2, n2, mismatch = _refine_across(refine, flights, index, earliest, latest, flight_bounds(index + 1)[1],
                                               n_frames, may_be_false=not planted, fall_after=fall_after)
         else:
-            k2, n2, mismatch = refine(k, n, earliest, n_frames - 1)
+            k2, n2, mismatch = refine(k, n, earliest, latest)
         refined.append((k2, n2) if np.isfinite(mismatch) else (k, n))
         index += 1
         landing = refined[-1][1]
