@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from footfall import bvh, grounding, textscan
-from footfall.pipeline import ground_motion
+from footfall.pipeline import Options, ground_motion
 
 from conftest import BUNDLED, SHARED_CLIPS, stripped
 
@@ -91,6 +91,19 @@ def test_grounding_identical_without_the_c_search(monkeypatch, path):
     assert ground_motion(clip).to_bytes() == with_c
 
 
+def test_grounding_identical_without_c_on_more_contact_points(monkeypatch):
+    """Feet, knees and hands (10 points): past 8 points numpy's own sums change their order,
+    which the C twins do not follow, so the numpy twin adds the points one by one too."""
+    clip = stripped(next(p for p in BUNDLED if "02_01_walk" in p.name))
+    monkeypatch.setattr(grounding, "_speedups", speedups)
+    with_c = ground_motion(clip, Options(contacts="all"))
+    assert with_c.grounding.contact.shape[1] >= 8
+    monkeypatch.setattr(grounding, "_speedups", None)
+    without = ground_motion(clip, Options(contacts="all"))
+    assert without.to_bytes() == with_c.to_bytes()
+    assert without.grounding.contact.tobytes() == with_c.grounding.contact.tobytes()
+
+
 def test_sequential_pinning_steps_match_the_python_twin(monkeypatch):
     """_sequential_steps in C and in Python, forwards and backwards: the same steps, to the
     bit, on a real walk's contact motion and on random motion with zero weights in it."""
@@ -124,8 +137,8 @@ def test_sequential_pinning_steps_match_the_python_twin(monkeypatch):
 
 def test_robust_pinning_steps_match_the_numpy_twin(monkeypatch):
     """_pinning_steps with its robust reweighting in C and in numpy: the same steps and weights,
-    to the bit, on a real walk (with and without the COM prior) and on random motion with zero
-    weights in it (numpy sums a few points one by one from the first; the C loop must too)."""
+    to the bit, on a real walk (with and without the COM prior) and on random motion of 5, 10 and
+    17 points with zero weights in it (both add the points one by one from the first)."""
     walk = next(p for p in BUNDLED if "02_01_walk" in p.name)
     captured = {}
     original = grounding._pinning_steps
@@ -138,11 +151,12 @@ def test_robust_pinning_steps_match_the_numpy_twin(monkeypatch):
     ground_motion(bvh.load(walk))
     monkeypatch.setattr(grounding, "_pinning_steps", original)
     rng = np.random.default_rng(5)
-    heights = np.abs(rng.normal(0, 0.03, (400, 5)))
-    heights[rng.random((400, 5)) < 0.3] = 5.0  # far above the floor: weight ~1e-12
     cases = [(captured["delta3"], captured["above_floor"], captured["dt"], captured["kwargs"]),
-             (captured["delta3"], captured["above_floor"], captured["dt"], {}),
-             (rng.normal(0, 0.01, (399, 5, 3)), heights, 1 / 30, {})]
+             (captured["delta3"], captured["above_floor"], captured["dt"], {})]
+    for n_points in (5, 10, 17):  # numpy's own sum changes its order at 8 points
+        heights = np.abs(rng.normal(0, 0.03, (400, n_points)))
+        heights[rng.random((400, n_points)) < 0.3] = 5.0  # far above the floor: weight ~1e-12
+        cases.append((rng.normal(0, 0.01, (399, n_points, 3)), heights, 1 / 30, {}))
     for delta3, above_floor, dt, kwargs in cases:
         monkeypatch.setattr(grounding, "_speedups", speedups)
         steps_c, robust_c = grounding._pinning_steps(delta3, above_floor, dt, **kwargs)

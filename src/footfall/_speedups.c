@@ -413,8 +413,8 @@ done:
  *   -> None
  *   grounding._pinning_steps' refine: every transition's robust pinning step, each started from
  *   ``step`` (transitions, 2), ``iterations`` times reweighted by the points' world speeds;
- *   out_robust (transitions, points) gets the last weights. The numpy twin's sums in its order
- *   (over a few points numpy adds them one by one from the first), so the same doubles. */
+ *   out_robust (transitions, points) gets the last weights. Sums over the points add them one by
+ *   one from the first, as the numpy twin's _sum_over_points, so the same doubles. */
 static PyObject *refine_steps(PyObject *self, PyObject *args) {
     Py_buffer along_buf, across_buf, weight_buf, step_buf, out_buf, robust_buf;
     Py_ssize_t n_points;
@@ -424,7 +424,7 @@ static PyObject *refine_steps(PyObject *self, PyObject *args) {
                           &dt, &speed_scale, &iterations, &out_buf, &robust_buf)) return NULL;
     PyObject *result = NULL;
     Py_ssize_t n = n_points > 0 ? along_buf.len / 8 / n_points : 0;
-    if (n_points < 1 || n_points > 64 || across_buf.len != along_buf.len || weight_buf.len != along_buf.len ||
+    if (n_points < 1 || across_buf.len != along_buf.len || weight_buf.len != along_buf.len ||
         step_buf.len / 8 < 2 * n || out_buf.len / 8 < 2 * n || robust_buf.len != along_buf.len) {
         PyErr_SetString(PyExc_ValueError, "refine_steps: bad shapes");
         goto done;
@@ -432,8 +432,9 @@ static PyObject *refine_steps(PyObject *self, PyObject *args) {
     const double *along = (const double *)along_buf.buf, *across = (const double *)across_buf.buf;
     const double *weight = (const double *)weight_buf.buf, *start = (const double *)step_buf.buf;
     double *out = (double *)out_buf.buf, *robust_out = (double *)robust_buf.buf;
+    double *robust = (double *)malloc((size_t)n_points * sizeof(double));
+    if (!robust) { PyErr_NoMemory(); goto done; }
     Py_BEGIN_ALLOW_THREADS
-    double robust[64];
     for (Py_ssize_t i = 0; i < n; i++) {
         const double *a = along + i * n_points, *c = across + i * n_points, *w = weight + i * n_points;
         double cur_x = start[2 * i], cur_z = start[2 * i + 1];
@@ -457,6 +458,7 @@ static PyObject *refine_steps(PyObject *self, PyObject *args) {
         memcpy(robust_out + i * n_points, robust, (size_t)n_points * sizeof(double));
     }
     Py_END_ALLOW_THREADS
+    free(robust);
     Py_INCREF(Py_None);
     result = Py_None;
 done:

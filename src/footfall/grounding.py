@@ -626,7 +626,7 @@ def _pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_s
             slide *= slide
             slide += 1.0
             robust = weight / slide
-            step = -(robust[..., None] * delta).sum(axis=1) / robust.sum(axis=1, keepdims=True)
+            step = -_sum_over_points(robust[..., None] * delta) / _sum_over_points(robust)[:, None]
         return step, robust
 
     step, robust = refine(step)
@@ -689,6 +689,15 @@ def _pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_s
             z = across[wild] + prior[wild, 1:2]
             robust[wild] = weight[wild] / (1.0 + (np.hypot(x, z) / dt / speed_scale) ** 2)
     return step, robust
+
+
+def _sum_over_points(values: np.ndarray) -> np.ndarray:
+    """The sum over axis 1 (the points), added one by one from the first: the C twins' order
+    (numpy's own reduction order changes at 8 points and between versions)."""
+    total = values[:, 0].copy()
+    for k in range(1, values.shape[1]):
+        total += values[:, k]
+    return total
 
 
 def _sequential_steps(along: np.ndarray, across: np.ndarray, weight: np.ndarray, start: np.ndarray, dt: float,
