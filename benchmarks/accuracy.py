@@ -77,6 +77,18 @@ def main() -> int:
     text += ("\n## The same clips at 30 fps\n\nEvery 4th frame of each clip (frame times x4, the "
              "manifest's flight frames scaled alike): the frame rate many other captures have.\n\n"
              + evaluate.markdown_tables(low_rows, low_summary, low_methods) + "\n")
+    text += ("\n## The same clips at 60 and 24 fps\n\nEvery 2nd and every 5th frame, as above; median drift % / "
+             "vertical RMSE m per class, footfall vs paper-pin.\n\n")
+    other_rates = {}
+    for step, rate in ((2, "60 fps"), (5, "24 fps")):
+        _, other_rates[rate] = evaluate_variant(files, info, step, low_methods)
+    labels = list(low_summary)
+    text += "| rate | " + " | ".join(f"{label} ({low_summary[label]['clips']})" for label in labels) + " |\n"
+    text += "|---|" + "---|" * len(labels) + "\n"
+    for rate, block in other_rates.items():
+        cells = [" vs ".join(f"{block[label][m]['drift_pct']:.1f} / {block[label][m]['v_rmse_m']:.3f}"
+                             for m in low_methods) for label in labels]
+        text += f"| {rate} | " + " | ".join(cells) + " |\n"
     text += ("\n## The same clips with pose-estimation jitter\n\nWhite noise added to every joint angle "
              "of every frame (seeded), then stripped and grounded; median drift % per class, footfall / "
              "paper-pin. footfall filters input that jitters beyond what motion explains (README "
@@ -99,6 +111,10 @@ def main() -> int:
     low = low_summary["all"]
     cells = [f"{low[m]['drift_pct']:.1f} / {low[m]['v_rmse_m']:.3f}" if m in low else "-" for m in METHODS]
     compact.append(f"| all at 30 fps ({low['clips']}) | " + " | ".join(cells) + " |")
+    for rate, block in other_rates.items():
+        cells = [f"{block['all'][m]['drift_pct']:.1f} / {block['all'][m]['v_rmse_m']:.3f}" if m in block["all"] else "-"
+                 for m in METHODS]
+        compact.append(f"| all at {rate} ({block['all']['clips']}) | " + " | ".join(cells) + " |")
     replace_region(Path("README.md"), "accuracy", "\n".join(compact) + f"\n\n(make eval, {stamp}, commit {commit})")
     Path("out").mkdir(exist_ok=True)
     Path("out/eval.json").write_text(json.dumps({"clips": rows, "summary": summary}, indent=1, default=float))
