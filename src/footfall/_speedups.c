@@ -354,6 +354,28 @@ static PyObject *first_landing(PyObject *self, PyObject *args) {
     return Py_BuildValue("nd", landed, lift);
 }
 
+/* One transition's robust pinning step, from (*cur_x, *cur_z), ``iterations`` times reweighted
+ * by the points' world speeds (a, c: the points' body-relative motion in x and z; w: their height
+ * weights); ``robust``, when given, gets the last weights. The sums start from 0 and add the
+ * points in order, as the Python and numpy twins do. */
+static void robust_step(const double *a, const double *c, const double *w, Py_ssize_t n_points, int iterations,
+                        double dt, double speed_scale, double *cur_x, double *cur_z, double *robust) {
+    for (int it = 0; it < iterations; it++) {
+        double sum_x = 0.0, sum_z = 0.0, total = 0.0;
+        for (Py_ssize_t j = 0; j < n_points; j++) {
+            double x = a[j] + *cur_x, z = c[j] + *cur_z;
+            double slide = sqrt(x * x + z * z) / dt / speed_scale;
+            double weight = w[j] / (1.0 + slide * slide);
+            if (robust) robust[j] = weight;
+            sum_x += weight * a[j];
+            sum_z += weight * c[j];
+            total += weight;
+        }
+        *cur_x = -sum_x / total;
+        *cur_z = -sum_z / total;
+    }
+}
+
 /* sequential_steps(along, across, weight, n_points, start_x, start_z, dt, speed_scale, iterations,
  *                  reverse, out) -> None
  *   grounding._sequential_steps: frame by frame (forwards, or backwards with reverse), the robust
@@ -381,20 +403,8 @@ static PyObject *sequential_steps(PyObject *self, PyObject *args) {
     double cur_x = start_x, cur_z = start_z;
     for (Py_ssize_t t = 0; t < n; t++) {
         Py_ssize_t i = reverse ? n - 1 - t : t;
-        const double *a = along + i * n_points, *c = across + i * n_points, *w = weight + i * n_points;
-        for (int it = 0; it < iterations; it++) {
-            double sum_x = 0.0, sum_z = 0.0, total = 0.0;
-            for (Py_ssize_t j = 0; j < n_points; j++) {
-                double x = a[j] + cur_x, z = c[j] + cur_z;
-                double slide = sqrt(x * x + z * z) / dt / speed_scale;
-                double robust = w[j] / (1.0 + slide * slide);
-                sum_x += robust * a[j];
-                sum_z += robust * c[j];
-                total += robust;
-            }
-            cur_x = -sum_x / total;
-            cur_z = -sum_z / total;
-        }
+        robust_step(along + i * n_points, across + i * n_points, weight + i * n_points, n_points, iterations, dt,
+                    speed_scale, &cur_x, &cur_z, NULL);
         out[2 * i] = cur_x;
         out[2 * i + 1] = cur_z;
     }
@@ -413,8 +423,8 @@ done:
  *   -> None
  *   grounding._pinning_steps' refine: every transition's robust pinning step, each started from
  *   ``step`` (transitions, 2), ``iterations`` times reweighted by the points' world speeds;
- *   out_robust (transitions, points) gets the last weights. Sums over the points add them one by
- *   one from the first, as the numpy twin's _sum_over_points, so the same doubles. */
+ *   out_robust (transitions, points) gets the last weights (robust_step, as in sequential_steps,
+ *   each transition started from its own ``step`` instead of its neighbour's). */
 static PyObject *refine_steps(PyObject *self, PyObject *args) {
     Py_buffer along_buf, across_buf, weight_buf, step_buf, out_buf, robust_buf;
     Py_ssize_t n_points;
@@ -431,34 +441,16 @@ static PyObject *refine_steps(PyObject *self, PyObject *args) {
     }
     const double *along = (const double *)along_buf.buf, *across = (const double *)across_buf.buf;
     const double *weight = (const double *)weight_buf.buf, *start = (const double *)step_buf.buf;
-    double *out = (double *)out_buf.buf, *robust_out = (double *)robust_buf.buf;
-    double *robust = (double *)malloc((size_t)n_points * sizeof(double));
-    if (!robust) { PyErr_NoMemory(); goto done; }
+    double *out = (double *)out_buf.buf, *robust = (double *)robust_buf.buf;
     Py_BEGIN_ALLOW_THREADS
     for (Py_ssize_t i = 0; i < n; i++) {
-        const double *a = along + i * n_points, *c = across + i * n_points, *w = weight + i * n_points;
         double cur_x = start[2 * i], cur_z = start[2 * i + 1];
-        for (int it = 0; it < iterations; it++) {
-            for (Py_ssize_t j = 0; j < n_points; j++) {
-                double x = a[j] + cur_x, z = c[j] + cur_z;
-                double slide = sqrt(x * x + z * z) / dt / speed_scale;
-                robust[j] = w[j] / (slide * slide + 1.0);
-            }
-            double sum_x = robust[0] * a[0], sum_z = robust[0] * c[0], total = robust[0];
-            for (Py_ssize_t j = 1; j < n_points; j++) {
-                sum_x += robust[j] * a[j];
-                sum_z += robust[j] * c[j];
-                total += robust[j];
-            }
-            cur_x = -sum_x / total;
-            cur_z = -sum_z / total;
-        }
+        robust_step(along + i * n_points, across + i * n_points, weight + i * n_points, n_points, iterations, dt,
+                    speed_scale, &cur_x, &cur_z, robust + i * n_points);
         out[2 * i] = cur_x;
         out[2 * i + 1] = cur_z;
-        memcpy(robust_out + i * n_points, robust, (size_t)n_points * sizeof(double));
     }
     Py_END_ALLOW_THREADS
-    free(robust);
     Py_INCREF(Py_None);
     result = Py_None;
 done:

@@ -692,10 +692,10 @@ def _pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_s
 
 
 def _sum_over_points(values: np.ndarray) -> np.ndarray:
-    """The sum over axis 1 (the points), added one by one from the first: the C twins' order
-    (numpy's own reduction order changes at 8 points and between versions)."""
-    total = values[:, 0].copy()
-    for k in range(1, values.shape[1]):
+    """The sum over axis 1 (the points), from 0 and in order: the C twins' order (numpy's own
+    reduction order changes at 8 points and between versions)."""
+    total = np.zeros(values.shape[:1] + values.shape[2:])
+    for k in range(values.shape[1]):
         total += values[:, k]
     return total
 
