@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from . import bvh
-from .body import choose_carrier, infer_body, positions_needed
+from .body import choose_carrier, feet_by_name, infer_body, leg_root, positions_needed
 from .bvh import POSITION_CHANNELS
 from .grounding import GRAVITY, GroundingResult
 from .kinematics import forward_kinematics
@@ -39,6 +39,8 @@ class Truth:
     frame_time: float
     floor: float  # the capture's floor level under the lowest points, metres
     flights: list[tuple[int, int]]
+    hips: np.ndarray  # (frames, 3) body-relative position of the joint where the legs meet, canonical
+    hips_name: str
 
 
 def classify(name: str) -> str:
@@ -87,7 +89,9 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
         up[first:] = lowest > floor + CONTACT_HEIGHT
         flights = [(a, b) for a, b in _runs(up) if b - a >= 3]
     carrier_position = pose.at(carrier) @ canonical.T
-    return Truth(translation, points, carrier_position, first, frame_time, floor, list(flights)), body
+    hips = leg_root(motion.skeleton, carrier, feet_by_name(motion.skeleton, carrier))
+    return Truth(translation, points, carrier_position, first, frame_time, floor, list(flights),
+                 pose.at(hips) @ canonical.T, motion.skeleton.joints[hips].name), body
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:

@@ -1,4 +1,4 @@
-"""A one-page picture of a grounding: the path from above, the carrier's height with contact
+"""A one-page picture of a grounding: the path from above, the hips' height with contact
 and flight phases, and a timeline per contact point. Metres and seconds, +Y up.
 
 Needs matplotlib (pip install 'footfall[plot]').
@@ -33,8 +33,11 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     grounding, body = result.grounding, result.body
     first = body.motion_start
     seconds = np.arange(motion.n_frames) * result.frame_time
-    carrier_rel = truth_from(motion, options)[0].carrier  # body-relative carrier, canonical metres
-    world = grounding.translation + carrier_rel
+    own = truth_from(motion, options)[0]  # body-relative carrier and hips, canonical metres
+    world = grounding.translation + own.carrier
+    # the height drawn is the hips' (where the legs meet): a ROOT on the floor above them carries
+    # the translation but not the body's rise and fall, which the hips' own channels hold
+    hips_height = grounding.translation[:, 1] + own.hips[:, 1]
     truth = None
     if truth_path:
         reference = bvh.load(truth_path)
@@ -42,6 +45,7 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
             raise ValueError(f"{truth_path} has {reference.n_frames} frames, {path} has {motion.n_frames}")
         t, _ = truth_from(reference, options)
         truth = t.translation + t.carrier
+        truth_hips_height = t.translation[:, 1] + t.hips[:, 1]
         truth[:, [0, 2]] += world[first, [0, 2]] - truth[first, [0, 2]]  # align the first motion frame
 
     figure = plt.figure(figsize=(12, 8.5), constrained_layout=True)
@@ -76,9 +80,9 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     info.text(0.0, 1.0, "\n".join(lines), va="top", fontsize=11, family="monospace")
 
     height = figure.add_subplot(grid[1, :])
-    height.plot(seconds, world[:, 1], color="#1565c0", lw=1.5, label="footfall carrier height")
+    height.plot(seconds, hips_height, color="#1565c0", lw=1.5, label=f"footfall: {own.hips_name} height")
     if truth is not None:
-        height.plot(seconds, truth[:, 1], color="#2e7d32", lw=1, ls="--", label="truth")
+        height.plot(seconds, truth_hips_height, color="#2e7d32", lw=1, ls="--", label="truth")
     planted = grounding.contact.max(axis=1) > 0.5
     for a, b in _runs(planted & ~grounding.airborne):
         height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], color="#ffe0b2", alpha=0.6, lw=0)
