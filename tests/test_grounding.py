@@ -9,7 +9,7 @@ import pytest
 
 from footfall import bvh
 from footfall.evaluate import score, truth_from
-from footfall.grounding import GRAVITY, JITTER, METHODS, _fall_after_landing, jitters
+from footfall.grounding import GRAVITY, JITTER, METHODS, _fall_after_landing, calibrate_feet, jitters
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
 from conftest import BUNDLED, DATA, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
@@ -600,3 +600,35 @@ def test_jitter_at_30_fps_does_not_shorten_the_path(path):
     result = ground_motion(_jittered(path, 1.0, step=4))
     assert result.grounding.smoothed_how == "jitter"
     assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 6.0
+
+
+def _two_feet_walking(heel_above_toes: np.ndarray, frames: int = 240, dt: float = 1 / 120):
+    """Body-relative points of two feet (ankle, toe, toe tip each) that take turns carrying a
+    still body: the carrying foot's toe tip at 0 and its ankle ``heel_above_toes[i]`` over it
+    in frame i of its stance; the other foot 10 cm higher. Points (frames, 6, 3), COM height."""
+    points = np.zeros((frames, 6, 3))
+    half = frames // 2
+    for foot, stance in ((0, slice(0, half)), (1, slice(half, frames))):
+        lift = np.full(frames, 0.10)
+        lift[stance] = 0.0
+        ankle, toe, tip = 3 * foot, 3 * foot + 1, 3 * foot + 2
+        points[:, ankle, 1] = lift + heel_above_toes
+        points[:, toe, 1] = lift + 0.02
+        points[:, tip, 1] = lift
+        points[:, [ankle, toe, tip], 0] = 0.2 * foot - 0.1  # the feet side by side
+        points[:, toe, 2], points[:, tip, 2] = 0.12, 0.17
+    return points, np.full(frames, 0.9), dt
+
+
+def test_a_heel_that_the_falls_cannot_tell_makes_the_sole_flat_in_stance():
+    """Ankles 9.5 cm over the toe pads in flat-foot stance (Bandai Namco's captures): no heel
+    pad up to the calibration's largest changes the supported body's falls, so the falls give no
+    evidence. The heel then meets the floor where the toes carry a flat foot: its pad is the
+    ankle's height over them. A heel that never settles (a forefoot runner's) keeps its rest pad."""
+    kinds = ("ankle", "toe", "toe tip") * 2
+    flat, com, dt = _two_feet_walking(np.full(240, 0.095))
+    radii = calibrate_feet(flat, com, kinds, dt, GRAVITY, 0, np.zeros(6))
+    assert radii[[0, 3]] == pytest.approx([0.095, 0.095], abs=1e-9)
+    assert not radii[[1, 2, 4, 5]].any()  # the toe pads keep their rest radii
+    rocking, com, dt = _two_feet_walking(0.09 + 0.06 * (np.arange(240) % 120) / 120)  # 9 -> 15 cm
+    assert not calibrate_feet(rocking, com, kinds, dt, GRAVITY, 0, np.zeros(6)).any()

@@ -551,14 +551,52 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
 
     best_radius = None  # None: keep the rest-pose radii (which may differ between the feet)
     best_cost = impossible((heights[:, ankles] - radii[ankles]).min(axis=1))
+    evidence = False
     for radius in ANKLE_RADII:
         cost = impossible(lowest_ankle - radius)
+        evidence |= abs(cost - best_cost) > 1e-12
         if cost < best_cost - 1e-12:
             best_radius, best_cost = radius, cost
+    if not evidence:
+        # no radius changes the falls: the toes alone carry the body possibly, whatever the heel
+        # (an ankle joint 9.5-10.5 cm over the floor, as in Bandai Namco's captures). The sole is
+        # then taken as flat in flat-foot stance, where the heel meets the floor with the toes,
+        # unless that adds falls beyond gravity
+        flat = _flat_sole_radius(points[frames], radii, kinds, ankles)
+        if flat is not None and impossible(lowest_ankle - flat) <= best_cost + 1e-12:
+            best_radius = flat
     radii = radii.copy()
     if best_radius is not None:
         radii[ankles] = best_radius
     return radii
+
+
+FLAT_SOLE_SPREAD = 0.015  # m: a foot in flat-foot stance holds its heel this near its flattest height
+
+
+def _flat_sole_radius(points: np.ndarray, radii: np.ndarray, kinds, ankles: list[int]) -> float | None:
+    """The heel pad that makes each foot's sole flat where its toes carry the body: over the
+    frames whose lowest pad is a toe's, the 5th percentile of its ankle's height above that pad's
+    bottom (the flattest frames; heel-off only raises it). None without a flat-foot plateau: when
+    the median lies more than FLAT_SOLE_SPREAD above it, the heel never settles (a forefoot
+    runner's: in the jittered CMU runs the flat-sole heel went 8.9 -> 13.6 % at 60 fps)."""
+    toes = [k for k, x in enumerate(kinds) if x in ("toe", "toe tip")]
+    if not toes:
+        return None
+    # each toe point belongs to the ankle nearest to it (body-relative, median over the frames)
+    distance = np.median(np.linalg.norm(points[:, toes, None, :] - points[:, None, ankles, :], axis=-1), axis=0)
+    ankle_of = {toe: ankles[int(np.argmin(row))] for toe, row in zip(toes, distance)}
+    pads = points[..., 1] - radii
+    lowest = pads.argmin(axis=1)
+    rows = np.flatnonzero(np.isin(lowest, toes))
+    if len(rows) < 10:
+        return None
+    carrying = lowest[rows]
+    heel_above = points[rows, [ankle_of[int(k)] for k in carrying], 1] - pads[rows, carrying]
+    flattest, typical = np.percentile(heel_above, [5, 50])
+    if typical - flattest > FLAT_SOLE_SPREAD:
+        return None
+    return max(0.0, float(flattest))
 
 
 def contact_displacements(points: np.ndarray, rotations: list | None, radii: np.ndarray) -> np.ndarray:
