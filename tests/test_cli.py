@@ -223,3 +223,16 @@ def test_the_report_says_what_meets_the_floor(tmp_path):
         points, _ = body_relative_points(clip, result.body, forward_kinematics(clip, result.carrier))
         heights = points[..., 1] + result.grounding.translation[:, None, 1]
         assert abs(heights[result.body.motion_start:].min() - lowest) < 1e-6
+
+
+def test_the_report_says_how_the_heel_pads_were_set(tmp_path):
+    """The heel pad under each ankle is calibrated per clip: the report gives its radius and how
+    it was found, and the JSON has every pad's radius. On the sample walk the supported body's
+    falls set it, at 5.5 cm."""
+    done = run("ground", SAMPLE, "-o", tmp_path / "walk.bvh", "--report", tmp_path / "r.jsonl")
+    assert done.returncode == 0, done.stderr
+    assert "heel pads   5.5 cm under the ankles: from the supported body's falls" in done.stderr.decode()
+    summary = json.loads((tmp_path / "r.jsonl").read_text().splitlines()[0])
+    assert summary["heel_pad_how"] == "from the supported body's falls"
+    assert summary["pad_radii_m"]["LeftFoot"] == summary["pad_radii_m"]["RightFoot"] == 0.055
+    assert summary["pad_radii_m"]["LeftToeBase"] == summary["pad_radii_m"]["LeftToeBase_End"] == 0.0

@@ -9,7 +9,8 @@ import pytest
 
 from footfall import bvh
 from footfall.evaluate import score, truth_from
-from footfall.grounding import GRAVITY, JITTER, METHODS, _fall_after_landing, calibrate_feet, jitters
+from footfall.grounding import (GRAVITY, HEEL_FLAT_SOLE, HEEL_REST_POSE, JITTER, METHODS, _fall_after_landing,
+                                calibrate_feet, jitters)
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
 from conftest import BUNDLED, DATA, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
@@ -627,8 +628,12 @@ def test_a_heel_that_the_falls_cannot_tell_makes_the_sole_flat_in_stance():
     ankle's height over them. A heel that never settles (a forefoot runner's) keeps its rest pad."""
     kinds = ("ankle", "toe", "toe tip") * 2
     flat, com, dt = _two_feet_walking(np.full(240, 0.095))
-    radii = calibrate_feet(flat, com, kinds, dt, GRAVITY, 0, np.zeros(6))
+    how: list = []
+    radii = calibrate_feet(flat, com, kinds, dt, GRAVITY, 0, np.zeros(6), how=how)
     assert radii[[0, 3]] == pytest.approx([0.095, 0.095], abs=1e-9)
     assert not radii[[1, 2, 4, 5]].any()  # the toe pads keep their rest radii
+    assert how == [HEEL_FLAT_SOLE]
     rocking, com, dt = _two_feet_walking(0.09 + 0.06 * (np.arange(240) % 120) / 120)  # 9 -> 15 cm
-    assert not calibrate_feet(rocking, com, kinds, dt, GRAVITY, 0, np.zeros(6)).any()
+    how = []
+    assert not calibrate_feet(rocking, com, kinds, dt, GRAVITY, 0, np.zeros(6), how=how).any()
+    assert how == [HEEL_REST_POSE]

@@ -98,6 +98,7 @@ class GroundingResult:
     method: str
     warnings: list[str] = field(default_factory=list)
     radii: np.ndarray | None = None  # (points,) contact pad radii used, metres
+    heel_how: str | None = None  # how the heel pads under the ankles were set (HEEL_FROM_FALLS, ...)
     clearance: np.ndarray | None = None  # (frames,) height of the lowest contact pad above the floor, metres
     input_jitter: float | None = None  # m: the input's frame-to-frame noise, when it was filtered out
     smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
@@ -516,8 +517,13 @@ PLANTAR_TISSUE = 0.015  # m of soft tissue under the foot's joints: they roll on
 _CALIBRATION_FRAMES = 24000
 
 
+HEEL_FROM_FALLS = "from the supported body's falls"
+HEEL_FLAT_SOLE = "the sole laid flat in stance (no heel pad changed the supported body's falls)"
+HEEL_REST_POSE = "the rest pose's (no heel pad changed the supported body's falls, and the heel never settles)"
+
+
 def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, gravity: float, first: int,
-                   start: np.ndarray, stance: np.ndarray | None = None) -> np.ndarray:
+                   start: np.ndarray, stance: np.ndarray | None = None, how: list | None = None) -> np.ndarray:
     """The foot's contact geometry: the radius of the pad below each contact joint.
 
     Joint centres sit above the floor by different amounts (heel pad under the ankle, ball
@@ -527,7 +533,8 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
     the smallest total of (smoothed) downward acceleration of the supported centre of mass
     beyond g, counted over the ``stance`` frames (flights break the rule whatever the feet).
     A grid search, shared by both feet, from ``start`` (the rest-pose radii); the toe joints
-    keep their rest-pose radii (freeing them too overfits: measured in README "Accuracy")."""
+    keep their rest-pose radii (freeing them too overfits: measured in README "Accuracy").
+    ``how``, when given, gets one of HEEL_FROM_FALLS, HEEL_FLAT_SOLE, HEEL_REST_POSE appended."""
     radii = np.asarray(start, float).copy()
     ankles = [k for k, x in enumerate(kinds or ()) if x == "ankle"]
     if not ankles:
@@ -568,6 +575,8 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
     radii = radii.copy()
     if best_radius is not None:
         radii[ankles] = best_radius
+    if how is not None:
+        how.append(HEEL_FROM_FALLS if evidence else HEEL_FLAT_SOLE if best_radius is not None else HEEL_REST_POSE)
     return radii
 
 
@@ -786,8 +795,9 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     rest_radii = radii
     stance = None
     margin = _impact_frames(dt)
+    heel_how: list = []
     for _ in range(2):  # calibrate the feet on stance frames, find the flights, again
-        radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance)
+        radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance, heel_how)
         # the bottom of each contact pad: joint centres sit inside the foot, so the floor meets the
         # tissue below them (CMU's captures hold their lowest joint centre 2-5 cm over their floor)
         heights = points[..., 1] - radii - PLANTAR_TISSUE
@@ -973,6 +983,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         ranges[-1] = (flights[-1][0] + 1, n_frames)
     result = GroundingResult(translation, contact, airborne, ranges, "footfall")
     result.radii = radii
+    result.heel_how = heel_how[-1] if heel_how else None
     result.clearance = above_floor.min(axis=1)
     result.input_jitter = noise
     result.smoothed_how = smoothed

@@ -107,6 +107,9 @@ class Result:
             "input_travel_m": round(self.input_travel_m, 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
             "floor_how": self.floor_how,
+            "pad_radii_m": ({p.name: round(float(r), 4) for p, r in zip(self.body.contact_points, self.grounding.radii)}
+                            if self.grounding.radii is not None else None),
+            "heel_pad_how": self.grounding.heel_how,
             "warnings": list(self.warnings),
             "seconds": round(self.seconds, 4),
         }
