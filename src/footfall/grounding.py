@@ -565,7 +565,7 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
         if cost < best_cost - 1e-12:
             best_radius, best_cost = radius, cost
     if not evidence:
-        # no radius changes the falls: the toes alone carry the body possibly, whatever the heel
+        # no radius changes the falls: the toes alone can carry the body within gravity, whatever the heel
         # (an ankle joint 9.5-10.5 cm over the floor, as in Bandai Namco's captures). The sole is
         # then taken as flat in flat-foot stance, where the heel meets the floor with the toes,
         # unless that adds falls beyond gravity
