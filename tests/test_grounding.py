@@ -629,11 +629,12 @@ def test_a_heel_that_the_falls_cannot_tell_makes_the_sole_flat_in_stance():
     kinds = ("ankle", "toe", "toe tip") * 2
     flat, com, dt = _two_feet_walking(np.full(240, 0.095))
     how: list = []
-    radii = calibrate_feet(flat, com, kinds, dt, GRAVITY, 0, np.zeros(6), how=how)
+    feet = (0, 0, 0, 1, 1, 1)
+    radii = calibrate_feet(flat, com, kinds, dt, GRAVITY, 0, np.zeros(6), how=how, feet=feet)
     assert radii[[0, 3]] == pytest.approx([0.095, 0.095], abs=1e-9)
     assert not radii[[1, 2, 4, 5]].any()  # the toe pads keep their rest radii
     assert how == [HEEL_FLAT_SOLE]
     rocking, com, dt = _two_feet_walking(0.09 + 0.06 * (np.arange(240) % 120) / 120)  # 9 -> 15 cm
     how = []
-    assert not calibrate_feet(rocking, com, kinds, dt, GRAVITY, 0, np.zeros(6), how=how).any()
+    assert not calibrate_feet(rocking, com, kinds, dt, GRAVITY, 0, np.zeros(6), how=how, feet=feet).any()
     assert how == [HEEL_REST_POSE]

@@ -131,10 +131,8 @@ def _describe(summary: dict, output: str) -> str:
         f"  method      {summary['method']}",
         f"  floor       {summary['floor_how']}",
     ]
-    heels = [r for p, r in zip(summary["contact_points"], (summary.get("pad_radii_m") or {}).values())
-             if p.endswith("(ankle)")]
-    if summary.get("heel_pad_how") and heels:
-        lines.append(f"  heel pads   {100 * max(heels):.1f} cm under the ankles: {summary['heel_pad_how']}")
+    if summary.get("heel_pad_how") and summary.get("heel_pad_m") is not None:
+        lines.append(f"  heel pads   {100 * summary['heel_pad_m']:.1f} cm under the ankles: {summary['heel_pad_how']}")
     lines += [
         f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"

@@ -85,6 +85,7 @@ class GroundingInput:
     gravity: float = GRAVITY
     point_rotations: list | None = None  # per point, (frames, 3, 3) world rotation of its joint
     point_kinds: tuple[str, ...] | None = None  # "ankle", "toe", "toe tip", ...
+    point_feet: tuple[int, ...] | None = None  # per point, its foot (-1: none, a knee or a hand)
     radii: np.ndarray | None = None  # (points,) metres: the pad below each joint centre that touches the floor
     smooth: bool | None = None  # low-pass the input first: None when it jitters (see jitters), or always / never
 
@@ -523,7 +524,8 @@ HEEL_REST_POSE = "the rest pose's (no heel pad changed the supported body's fall
 
 
 def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, gravity: float, first: int,
-                   start: np.ndarray, stance: np.ndarray | None = None, how: list | None = None) -> np.ndarray:
+                   start: np.ndarray, stance: np.ndarray | None = None, how: list | None = None,
+                   feet=None) -> np.ndarray:
     """The foot's contact geometry: the radius of the pad below each contact joint.
 
     Joint centres sit above the floor by different amounts (heel pad under the ankle, ball
@@ -534,7 +536,8 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
     beyond g, counted over the ``stance`` frames (flights break the rule whatever the feet).
     A grid search, shared by both feet, from ``start`` (the rest-pose radii); the toe joints
     keep their rest-pose radii (freeing them too overfits: measured in README "Accuracy").
-    ``how``, when given, gets one of HEEL_FROM_FALLS, HEEL_FLAT_SOLE, HEEL_REST_POSE appended."""
+    ``how``, when given, gets one of HEEL_FROM_FALLS, HEEL_FLAT_SOLE, HEEL_REST_POSE appended;
+    ``feet``: per point, its foot (the flat-sole heel needs it)."""
     radii = np.asarray(start, float).copy()
     ankles = [k for k, x in enumerate(kinds or ()) if x == "ankle"]
     if not ankles:
@@ -564,12 +567,12 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
         evidence |= abs(cost - best_cost) > 1e-12
         if cost < best_cost - 1e-12:
             best_radius, best_cost = radius, cost
-    if not evidence:
+    if not evidence and feet is not None:
         # no radius changes the falls: the toes alone can carry the body within gravity, whatever the heel
         # (an ankle joint 9.5-10.5 cm over the floor, as in Bandai Namco's captures). The sole is
         # then taken as flat in flat-foot stance, where the heel meets the floor with the toes,
         # unless that adds falls beyond gravity
-        flat = _flat_sole_radius(points[frames], radii, kinds, ankles)
+        flat = _flat_sole_radius(points[frames], radii, kinds, feet)
         if flat is not None and impossible(lowest_ankle - flat) <= best_cost + 1e-12:
             best_radius = flat
     radii = radii.copy()
@@ -583,18 +586,18 @@ def calibrate_feet(points: np.ndarray, com_y: np.ndarray, kinds, dt: float, grav
 FLAT_SOLE_SPREAD = 0.015  # m: a foot in flat-foot stance holds its heel this near its flattest height
 
 
-def _flat_sole_radius(points: np.ndarray, radii: np.ndarray, kinds, ankles: list[int]) -> float | None:
+def _flat_sole_radius(points: np.ndarray, radii: np.ndarray, kinds, feet) -> float | None:
     """The heel pad that makes each foot's sole flat where its toes carry the body: over the
     frames whose lowest pad is a toe's, the 5th percentile of its ankle's height above that pad's
     bottom (the flattest frames; heel-off only raises it). None without a flat-foot plateau: when
     the median lies more than FLAT_SOLE_SPREAD above it, the heel never settles (a forefoot
     runner's: in the jittered CMU runs the flat-sole heel went 8.9 -> 13.6 % at 60 fps)."""
-    toes = [k for k, x in enumerate(kinds) if x in ("toe", "toe tip")]
+    ankle_of_foot = {feet[k]: k for k, x in enumerate(kinds) if x == "ankle" and feet[k] >= 0}
+    ankle_of = {k: ankle_of_foot[feet[k]] for k, x in enumerate(kinds)
+                if x in ("toe", "toe tip") and feet[k] in ankle_of_foot}
+    toes = list(ankle_of)
     if not toes:
         return None
-    # each toe point belongs to the ankle nearest to it (body-relative, median over the frames)
-    distance = np.median(np.linalg.norm(points[:, toes, None, :] - points[:, None, ankles, :], axis=-1), axis=0)
-    ankle_of = {toe: ankles[int(np.argmin(row))] for toe, row in zip(toes, distance)}
     pads = points[..., 1] - radii
     lowest = pads.argmin(axis=1)
     rows = np.flatnonzero(np.isin(lowest, toes))
@@ -797,7 +800,8 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     margin = _impact_frames(dt)
     heel_how: list = []
     for _ in range(2):  # calibrate the feet on stance frames, find the flights, again
-        radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance, heel_how)
+        radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance, heel_how,
+                               data.point_feet)
         # the bottom of each contact pad: joint centres sit inside the foot, so the floor meets the
         # tissue below them (CMU's captures hold their lowest joint centre 2-5 cm over their floor)
         heights = points[..., 1] - radii - PLANTAR_TISSUE

@@ -75,6 +75,8 @@ class Result:
         first = self.body.motion_start
         steps = np.linalg.norm(np.diff(world[int(first):, [0, 2]], axis=0), axis=1)
         contacts = _contact_phases(self.grounding, self.body)
+        pads = (None if self.grounding.radii is None else
+                {p.name: round(float(r), 4) for p, r in zip(self.body.contact_points, self.grounding.radii)})
         return {
             "file": self.source.path,
             "frames": self.source.n_frames,
@@ -107,8 +109,9 @@ class Result:
             "input_travel_m": round(self.input_travel_m, 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
             "floor_how": self.floor_how,
-            "pad_radii_m": ({p.name: round(float(r), 4) for p, r in zip(self.body.contact_points, self.grounding.radii)}
-                            if self.grounding.radii is not None else None),
+            "pad_radii_m": pads,
+            "heel_pad_m": max((pads[p.name] for p in self.body.contact_points if p.kind == "ankle"), default=None)
+                          if pads else None,
             "heel_pad_how": self.grounding.heel_how,
             "warnings": list(self.warnings),
             "seconds": round(self.seconds, 4),
@@ -233,6 +236,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
                           gravity=GRAVITY,
                           point_rotations=point_rotations, point_kinds=tuple(p.kind for p in body.contact_points),
+                          point_feet=tuple(p.foot for p in body.contact_points),
                           radii=np.array([p.radius * float(body.units.value) + options.sole
                                           for p in body.contact_points]),
                           smooth=options.smooth)
