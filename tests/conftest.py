@@ -15,7 +15,9 @@ from footfall.pipeline import strip_bytes
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "data"
 SHARED = ROOT.parent / "shared" / "data"
-BUNDLED = sorted(p for p in DATA.glob("cmu_*.bvh"))
+# the bundled clips on a flat floor, T-pose first; ODD: the others (the monkey-bar excerpt)
+ODD = sorted(p for p in DATA.glob("cmu_*.bvh") if "excerpt" in p.name)
+BUNDLED = sorted(p for p in DATA.glob("cmu_*.bvh") if p not in ODD)
 SHARED_CLIPS = sorted(SHARED.glob("*.bvh")) if SHARED.is_dir() else []
 
 needs_shared = pytest.mark.skipif(not SHARED_CLIPS, reason="../shared/data is not beside this checkout")

@@ -9,7 +9,7 @@ import pytest
 from footfall import bvh
 from footfall.pipeline import ground_motion
 
-from conftest import BUNDLED, SHARED_CLIPS, frame_tokens, needs_shared
+from conftest import BUNDLED, ODD, SHARED_CLIPS, frame_tokens, needs_shared
 
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 DAZ = next(p for p in BUNDLED if "daz" in p.name)
@@ -23,7 +23,7 @@ def _roundtrip(path):
     return motion
 
 
-@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", BUNDLED + ODD, ids=lambda p: p.name)
 def test_bundled_clip_round_trips_byte_identical(path):
     motion = _roundtrip(path)
     assert motion.n_frames > 100 and motion.values.shape[1] == motion.skeleton.n_channels

@@ -9,16 +9,18 @@ import pytest
 
 from footfall import bvh
 from footfall.evaluate import score, truth_from
+from footfall import grounding
 from footfall.grounding import (GRAVITY, HEEL_FLAT_SOLE, HEEL_REST_POSE, JITTER, METHODS, _fall_after_landing,
-                                calibrate_feet, jitters)
+                                calibrate_feet, hang_from_grips, jitters)
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
-from conftest import BUNDLED, DATA, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
+from conftest import BUNDLED, DATA, ODD, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
 
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 JUMP = next(p for p in BUNDLED if "02_04_jump" in p.name)
 RUN = next(p for p in BUNDLED if "09_06_run" in p.name)
 DAZ_RUN = next(p for p in BUNDLED if "09_01_run__daz" in p.name)
+MONKEY_BARS = next(p for p in ODD if "monkey_bars" in p.name)
 
 
 def _true_path_m(path) -> float:
@@ -638,3 +640,87 @@ def test_a_heel_that_the_falls_cannot_tell_makes_the_sole_flat_in_stance():
     how = []
     assert not calibrate_feet(rocking, com, kinds, dt, GRAVITY, 0, np.zeros(6), how=how, feet=feet).any()
     assert how == [HEEL_REST_POSE]
+
+
+def test_a_body_hanging_from_monkey_bars_holds_its_hands_still(monkeypatch):
+    """CMU 01_14, frames 520-899: standing on a platform 1.4 m up, holding a bar overhead, then
+    hand over hand along monkey bars with the legs swinging (the excerpt's frames 81-285). Pinned
+    on the feet, the body follows a swinging leg as if it stood: 1.4 m off over the bars. Held by
+    its hands, it travels with the truth there, within 10 cm, and ends far nearer it."""
+    motion = bvh.load(MONKEY_BARS)
+    truth, _ = truth_from(motion, Options())
+    result = ground_motion(stripped(MONKEY_BARS))
+    grips = result.grounding.grips
+    assert any(a <= 90 and b >= 280 for a, b in grips), grips  # the bars, found
+    assert result.summary()["grips"] == [list(g) for g in grips]
+
+    def travel(translation, a=81, b=285):
+        return translation[b, [0, 2]] - translation[a, [0, 2]]
+
+    true_travel = travel(truth.translation)
+    held = travel(result.grounding.translation)
+    monkeypatch.setattr(grounding, "hang_from_grips", lambda *args: [])
+    feet_only = ground_motion(stripped(MONKEY_BARS)).grounding.translation
+    assert np.linalg.norm(held - true_travel) < 0.1
+    assert np.linalg.norm(travel(feet_only) - true_travel) > 1.0
+    drift = {name: score(truth, t, 0.0)["drift_pct"] for name, t in (("held", result.grounding.translation),
+                                                                      ("feet", feet_only))}
+    assert drift["held"] < 20 < 40 < drift["feet"], drift  # 14 % against 45 %
+
+
+def _raised_arms(motion: bvh.Motion) -> bvh.Motion:
+    """The motion with both arms raised straight overhead and held there (CMU skeleton: the arms
+    lie along +-X at zero angles; Z turns them up)."""
+    values = motion.values.copy()
+    for name, angle in (("LeftArm", 90.0), ("RightArm", -90.0)):
+        joint = motion.skeleton.joints[motion.skeleton.index(name)]
+        values[:, [joint.channel_column(c) for c in ("Zrotation", "Yrotation", "Xrotation")]] = (angle, 0.0, 0.0)
+    for name in ("LeftForeArm", "RightForeArm", "LeftHand", "RightHand", "LeftShoulder", "RightShoulder"):
+        joint = motion.skeleton.joints[motion.skeleton.index(name)]
+        values[:, [joint.channel_column(c) for c in joint.channels if c.endswith("rotation")]] = 0.0
+    return motion.with_values(values)
+
+
+def test_hands_held_overhead_on_planted_feet_hold_nothing():
+    """Walking with both hands held overhead: the hands are over the head and keep their distance,
+    as on a bar, but the feet carry the body within friction, so the feet's path stays."""
+    walk = _raised_arms(stripped(WALK))
+    body_result = ground_motion(walk)
+    from footfall.grounding import grip_candidates
+    from footfall.pipeline import _grip_parts
+    from footfall.body import infer_body
+    from footfall.kinematics import forward_kinematics
+    body = infer_body(walk)
+    pose = forward_kinematics(walk, body.carrier.value, keep_positions=list(range(len(walk.skeleton.joints))))
+    hands, head = _grip_parts(walk, body, pose)
+    assert grip_candidates(hands, head, walk.frame_time, body.motion_start)  # it looks like a grip
+    assert body_result.grounding.grips == []
+    truth, _ = truth_from(bvh.load(WALK), Options())
+    assert score(truth, body_result.grounding.translation, 0.0)["drift_pct"] < 10
+
+
+def test_a_grip_replaces_a_path_only_beyond_friction():
+    """Synthetic: hands still in the world over the head; the feet's path swings +-0.4 m at 1 Hz
+    (2 * pi^2 * 0.4 m/s^2 RMS = 7.9, beyond 0.5 g): the grip's still hands take over, and the
+    frames after it keep their steps, shifted. At +-0.1 m (2.0 m/s^2) the feet's path stays."""
+    dt, frames = 1 / 120, 360
+    t = np.arange(frames) * dt
+    com_h = np.zeros((frames, 2))
+    body_world = np.column_stack([0.5 * t, np.zeros(frames)])  # what the hands say: 0.5 m/s
+    hands = np.zeros((frames, 2, 3))
+    hands[:, 0, [0, 2]] = np.array([0.3, 0.0]) - body_world  # still in the world
+    hands[:, 1, [0, 2]] = np.array([-0.3, 0.0]) - body_world
+    hands[:, :, 1] = 0.7
+    head = np.full(frames, 0.6)
+    hands[300:, :, 1] = 0.3  # the hands come down: the grip ends at frame 300
+    for amplitude, taken in ((0.4, True), (0.1, False)):
+        swing = body_world + np.column_stack([amplitude * np.sin(2 * np.pi * t), np.zeros(frames)])
+        horizontal = swing.copy()
+        grips = hang_from_grips(horizontal, com_h, hands, head, dt, 0)
+        if taken:
+            assert grips and grips[0][0] == 0 and grips[0][1] >= 290
+            a, b = grips[0]
+            assert np.allclose(horizontal[a:b + 1], body_world[a:b + 1], atol=1e-9)
+            assert np.allclose(np.diff(horizontal[b:], axis=0), np.diff(swing[b:], axis=0))  # shifted, kept
+        else:
+            assert grips == [] and np.array_equal(horizontal, swing)

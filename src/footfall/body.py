@@ -450,6 +450,25 @@ def hand_end_sites(skeleton: Skeleton) -> list[int]:
             if j.is_end_site and _HAND_NAME.search(skeleton.joints[j.parent].name)]
 
 
+_HEAD_NAME = re.compile(r"head", re.IGNORECASE)
+
+
+def grip_joints(skeleton: Skeleton, carrier: int) -> tuple[list[int], list[int], int] | None:
+    """(left hand End Sites, right hand End Sites, the head's top) below the carrier, for
+    telling a body that hangs from its hands; None when a side or the head is not found by name.
+    The head's top is the End Site (or leaf joint) of a joint named like a head, or that joint."""
+    hands = [i for i in hand_end_sites(skeleton) if skeleton.is_descendant(i, carrier)]
+    left = [i for i in hands if _side(skeleton.joints[skeleton.joints[i].parent].name) == "l"]
+    right = [i for i in hands if _side(skeleton.joints[skeleton.joints[i].parent].name) == "r"]
+    parents = {j.parent for j in skeleton.joints}
+    heads = [i for i, j in enumerate(skeleton.joints) if _HEAD_NAME.search(j.name) and skeleton.is_descendant(i, carrier)]
+    tops = [i for i in heads if i not in parents] + [i for i, j in enumerate(skeleton.joints)
+                                                      if i not in parents and j.parent in heads]
+    if not left or not right or not heads:
+        return None
+    return left, right, (tops or heads)[0]
+
+
 # ----------------------------------------------------------------------------- axes and units
 
 

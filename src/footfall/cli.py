@@ -137,6 +137,14 @@ def _describe(summary: dict, output: str) -> str:
         f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
            f"{', ...' if len(summary['flights']) > 6 else ''})" if summary["flights"] else ""),
+    ]
+    if summary.get("grips"):
+        grips = summary["grips"]
+        lines.append(f"  hanging     from the hands in {len(grips)} phases (frames "
+                     f"{', '.join(f'{a}-{b}' for a, b in grips[:6])}{', ...' if len(grips) > 6 else ''}): "
+                     "both hands overhead holding their distance, where the feet would swing the body "
+                     "harder than friction allows")
+    lines += [
         f"  travelled   {summary['distance_m']:.2f} m along the path, {summary['net_displacement_m']:.2f} m net",
     ]
     if summary.get("input_travel_m", 0.0) > 0.01:

@@ -88,6 +88,8 @@ class GroundingInput:
     point_feet: tuple[int, ...] | None = None  # per point, its foot (-1: none, a knee or a hand)
     radii: np.ndarray | None = None  # (points,) metres: the pad below each joint centre that touches the floor
     smooth: bool | None = None  # low-pass the input first: None when it jitters (see jitters), or always / never
+    hands: np.ndarray | None = None  # (frames, 2, 3) left and right hand (their End Sites' mean), body-relative
+    head_height: np.ndarray | None = None  # (frames,) the head's top, body-relative height
 
 
 @dataclass
@@ -104,6 +106,7 @@ class GroundingResult:
     input_jitter: float | None = None  # m: the input's frame-to-frame noise, when it was filtered out
     smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
     likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
+    grips: list[tuple[int, int]] = field(default_factory=list)  # [first, last] frames hanging from the hands
 
 
 def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
@@ -981,6 +984,12 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         segments.append((settled + 1, n_frames, carry.copy()))
     for start, end, owed in segments:
         horizontal[start:end] += owed
+    grips: list = []
+    if data.hands is not None and data.head_height is not None:
+        hands, head = data.hands, data.head_height
+        if smoothed:
+            hands, head = low_pass(hands, dt, first), low_pass(head, dt, first)
+        grips = hang_from_grips(horizontal, com_h, hands, head, dt, first)
     translation = np.column_stack([horizontal[:, 0], y, horizontal[:, 1]])
     ranges = [(k + 1, n) for k, n in flights]
     if cut_in_air:  # airborne through the last frame
@@ -991,10 +1000,65 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     result.clearance = above_floor.min(axis=1)
     result.input_jitter = noise
     result.smoothed_how = smoothed
+    result.grips = grips
     result.likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, flights, dt, g, first), dt)
     if warning:
         result.warnings.append(warning)
     return result
+
+
+GRIP_RIGIDITY = 0.5  # m/s: two hands holding one bar keep their distance (a walk swings them apart at 1-2 m/s)
+GRIP_SECONDS = 0.1  # over this long (the hands' relative speed), and a grip lasts at least this long
+
+
+def grip_candidates(hands: np.ndarray, head_height: np.ndarray, dt: float, first: int) -> list[tuple[int, int]]:
+    """[a, b] frame ranges in which the body may hang from its hands: both hands above the head's
+    top, keeping their distance (GRIP_RIGIDITY over GRIP_SECONDS), for at least GRIP_SECONDS."""
+    left, right = hands[:, 0], hands[:, 1]
+    overhead = np.minimum(left[:, 1], right[:, 1]) > head_height
+    window = max(1, int(round(GRIP_SECONDS / dt)))
+    # the change of their distance over the window (per-frame speeds would add up the jitter)
+    span = left - right
+    relative = np.zeros(len(span) - 1)  # transition i -> i+1: over the window centred on it
+    if len(span) > window:
+        change = np.linalg.norm(span[window:] - span[:-window], axis=1) / (window * dt)
+        start = (window - 1) // 2
+        relative[start:start + len(change)] = change
+        relative[:start], relative[start + len(change):] = change[0], change[-1]
+    held = overhead[1:] & overhead[:-1] & (relative < GRIP_RIGIDITY)
+    held[:first] = False
+    edges = np.diff(np.concatenate(([0], held.astype(np.int8), [0])))
+    return [(int(a), int(b)) for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1))
+            if b - a >= window]
+
+
+def hang_from_grips(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray, head_height: np.ndarray,
+                    dt: float, first: int) -> list[tuple[int, int]]:
+    """Where the body hangs from its hands (a bar, monkey bars), the hands hold still, not the
+    feet. In each grip candidate (grip_candidates) the horizontal path that keeps the hands' mean
+    still replaces the feet's when the feet's would push the centre of mass harder than friction
+    allows (RMS horizontal acceleration over FRICTION * g: it follows a swinging leg as if it
+    stood) and the grip's accelerates it less. ``horizontal`` (frames, 2) is changed in place,
+    later frames shifted to stay continuous. Returns the grips taken, as [first, last] frames."""
+    taken = []
+    middle = hands[:, :, [0, 2]].mean(axis=1)
+    for a, b in grip_candidates(hands, head_height, dt, first):  # transitions a..b-1: frames a..b
+        if b - a < 5:  # too short for an acceleration
+            continue
+        held = horizontal[a] - (middle[a:b + 1] - middle[a])
+        feet_effort = _mean_square_acceleration(horizontal[a:b + 1] + com_h[a:b + 1], dt)
+        grip_effort = _mean_square_acceleration(held + com_h[a:b + 1], dt)
+        if feet_effort > (FRICTION * GRAVITY) ** 2 and grip_effort < feet_effort:
+            shift = held[-1] - horizontal[b]
+            horizontal[a:b + 1] = held
+            horizontal[b + 1:] += shift
+            taken.append((a, b))
+    return taken
+
+
+def _mean_square_acceleration(path: np.ndarray, dt: float) -> float:
+    """Mean over frames of a (frames, 2) horizontal path's squared acceleration (after _smoothed)."""
+    return float(sum(np.mean(_smoothed_acceleration(path[:, axis], dt, 0) ** 2) for axis in range(path.shape[1])))
 
 
 # A floor only pushes: while supported the centre of mass cannot fall faster than gravity. Motion

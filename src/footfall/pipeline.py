@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import bvh
-from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, hand_end_sites, infer_body, knee_of,
-                   positions_needed, segment_masses)
+from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
+                   knee_of, positions_needed, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
@@ -105,6 +105,7 @@ class Result:
             "smoothed_how": self.grounding.smoothed_how,
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
+            "grips": [[int(a), int(b)] for a, b in self.grounding.grips],
             "distance_m": round(float(steps.sum()), 4),
             "input_travel_m": round(self.input_travel_m, 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
@@ -225,6 +226,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
         pose.kept.update(forward_kinematics(motion, carrier.value, joints=unkept, keep_positions=unkept).kept)
     points, point_rotations = body_relative_points(motion, body, pose, rotations)
     others = _other_parts_heights(motion, body, pose) if contacts != "all" else None
+    hands, head_height = _grip_parts(motion, body, pose) if options.method == "footfall" else (None, None)
     com = pose.com @ body.canonical.T
     rotations = None
     pose.kept.clear()  # every position needed is in `points` now
@@ -239,7 +241,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
                           point_feet=tuple(p.foot for p in body.contact_points),
                           radii=np.array([p.radius * float(body.units.value) + options.sole
                                           for p in body.contact_points]),
-                          smooth=options.smooth)
+                          smooth=options.smooth, hands=hands, head_height=head_height)
     grounding = solve(data, options.method)
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
@@ -262,6 +264,21 @@ def _floor_how(options: Options) -> str:
                 " of sole (--sole) under the lowest foot joint")
     return (f"{where}, met by {100 * PLANTAR_TISSUE:g} cm of plantar tissue under the lowest foot joint"
             f" (--ground {options.ground - PLANTAR_TISSUE:g} puts the joint itself on it)")
+
+
+def _grip_parts(motion: Motion, body: BodyModel, pose) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """(frames, 2, 3) the left and right hands' End Sites' mean and (frames,) the head's top
+    height, canonical, carrier translation left out: what tells a body hanging from its hands.
+    (None, None) when the skeleton names no two hands or no head."""
+    found = grip_joints(motion.skeleton, body.carrier.value)
+    if found is None:
+        return None, None
+    left, right, top = found
+    missing = sorted({top, *left, *right} - set(pose.kept))
+    if missing:
+        pose.kept.update(forward_kinematics(motion, body.carrier.value, joints=missing, keep_positions=missing).kept)
+    hands = np.stack([pose.at_many(left).mean(axis=1), pose.at_many(right).mean(axis=1)], axis=1) @ body.canonical.T
+    return hands, pose.at(top) @ body.canonical[1]
 
 
 BELOW_FLOOR = 0.03  # m: a knee or hand joint centre this far under the floor is in it, pad or not
