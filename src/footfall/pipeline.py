@@ -277,8 +277,15 @@ def _grip_parts(motion: Motion, body: BodyModel, pose) -> tuple[np.ndarray | Non
     missing = sorted({top, *left, *right} - set(pose.kept))
     if missing:
         pose.kept.update(forward_kinematics(motion, body.carrier.value, joints=missing, keep_positions=missing).kept)
-    hands = np.stack([pose.at_many(left).mean(axis=1), pose.at_many(right).mean(axis=1)], axis=1) @ body.canonical.T
-    return hands, pose.at(top) @ body.canonical[1]
+    order, signs = _signed_permutation(body.canonical / float(body.units.value))
+    scaled = signs * float(body.units.value)  # x @ canonical.T == x[..., order] * scaled, exactly
+    hands = np.empty((motion.n_frames, 2, 3))
+    for side, ends in enumerate((left, right)):
+        total = pose.at(ends[0]).copy()
+        for end in ends[1:]:
+            total += pose.at(end)
+        hands[:, side] = total[:, order] * (scaled / len(ends))
+    return hands, pose.at(top)[:, order[1]] * scaled[1]
 
 
 BELOW_FLOOR = 0.03  # m: a knee or hand joint centre this far under the floor is in it, pad or not
