@@ -360,7 +360,11 @@ def test_every_shared_clip_grounds(path):
     result = ground_motion(stripped(path))
     assert np.all(np.isfinite(result.translation))
     assert result.body.unit_name in ("cmu", "cm")
-    assert not [w for w in result.warnings if "below the floor" in w]  # none of them kneels or crawls
+    told = [w for w in result.warnings if "below the floor" in w]  # none of them kneels or crawls ...
+    if "01_14" in path.name:  # ... but 01_14 hangs with its feet on a platform above its hips
+        assert len(told) == 1 and told[0].startswith("the hips go"), told
+    else:
+        assert not told, told
 
 
 def test_hands_through_the_floor_are_told():
@@ -652,6 +656,10 @@ def test_a_body_hanging_from_monkey_bars_holds_its_hands_still(monkeypatch):
     result = ground_motion(stripped(MONKEY_BARS))
     grips = result.grounding.grips
     assert any(a <= 90 and b >= 280 for a, b in grips), grips  # the bars, found
+    # its first 0.8 s it hangs with its feet on the platform, above its hips: on a floor under
+    # the feet the hips go through it, and the report says so
+    told = [w for w in result.warnings if "below the floor" in w]
+    assert len(told) == 1 and told[0].startswith("the hips go") and "(0-" in told[0], told
     assert result.summary()["grips"] == [list(g) for g in grips]
 
     def travel(translation, a=81, b=285):

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import bvh
 from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
-                   knee_of, positions_needed, segment_masses)
+                   knee_of, leg_root, positions_needed, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
@@ -225,7 +225,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     if unkept:  # feet found by geometry, not by name: their joints were not kept by the first pass
         pose.kept.update(forward_kinematics(motion, carrier.value, joints=unkept, keep_positions=unkept).kept)
     points, point_rotations = body_relative_points(motion, body, pose, rotations)
-    others = _other_parts_heights(motion, body, pose) if contacts != "all" else None
+    others = _other_parts_heights(motion, body, pose, limbs=contacts != "all")
     hands, head_height = _grip_parts(motion, body, pose) if options.method == "footfall" else (None, None)
     com = pose.com @ body.canonical.T
     rotations = None
@@ -292,16 +292,21 @@ BELOW_FLOOR = 0.03  # m: a knee or hand joint centre this far under the floor is
 BELOW_FLOOR_SECONDS = 0.1  # ... for this long (a glitch is shorter)
 
 
-def _other_parts_heights(motion: Motion, body: BodyModel, pose) -> dict[str, np.ndarray] | None:
-    """Canonical heights (frames,), metres, carrier translation left out, of the lowest knee and the
-    lowest hand End Site: the parts that kneel or crawl, when they are not contact points."""
+def _other_parts_heights(motion: Motion, body: BodyModel, pose, limbs: bool = True) -> dict[str, np.ndarray] | None:
+    """Canonical heights (frames,), metres, carrier translation left out, of the parts no foot
+    contact holds above the floor: with ``limbs``, the lowest knee and the lowest hand End Site
+    (the parts that kneel or crawl, when they are not contact points); always the hips (where
+    the legs meet) and the head's top (a body lying, or hanging with its feet above its hips)."""
     skeleton = motion.skeleton
-    knees = [knee_of(skeleton, chain) for chain in body.feet]
-    hands = hand_end_sites(skeleton)
     used = {p.joint for p in body.contact_points}
+    parts = []
+    if limbs:
+        parts += [("knees", [knee_of(skeleton, chain) for chain in body.feet]), ("hands", hand_end_sites(skeleton))]
+    found = grip_joints(skeleton, body.carrier.value)
+    parts += [("hips", [leg_root(skeleton, body.carrier.value, body.feet)]), ("head", [found[2]] if found else [])]
     up = body.canonical[1]  # the canonical height of a file-axes position
     out = {}
-    for name, joints in (("knees", knees), ("hands", hands)):
+    for name, joints in parts:
         joints = [j for j in joints if j >= 0 and j in pose.kept and j not in used]
         if joints:
             out[name] = (pose.at_many(joints) @ up).min(axis=1)
@@ -310,16 +315,21 @@ def _other_parts_heights(motion: Motion, body: BodyModel, pose) -> dict[str, np.
 
 def _parts_below_floor(heights: dict[str, np.ndarray], carrier_height: np.ndarray, frame_time: float,
                        first: int) -> list[str]:
-    """A warning per part (knees, hands) that goes BELOW_FLOOR under the floor for at least
-    BELOW_FLOOR_SECONDS: kneeling, sitting or crawling, which feet-only contacts cannot carry."""
+    """A warning per part (knees, hands, hips, head) that goes BELOW_FLOOR under the floor for at
+    least BELOW_FLOOR_SECONDS: kneeling, sitting, crawling or lying, which feet-only contacts
+    cannot carry."""
     out = []
     for name, height in heights.items():
         world = height[first:] + carrier_height[first:]
         below = np.flatnonzero(world < -BELOW_FLOOR)
         if len(below) * frame_time >= BELOW_FLOOR_SECONDS:
-            out.append(f"the {name} go {100 * -world.min():.0f} cm below the floor in {len(below)} frames "
-                       f"({first + below[0]}-{first + below[-1]}): kneeling or crawling? --contacts all lets "
-                       "knees and hands carry the body")
+            where = (f"the {name} go {100 * -world.min():.0f} cm below the floor in {len(below)} frames "
+                     f"({first + below[0]}-{first + below[-1]})")
+            if name in ("knees", "hands"):
+                out.append(f"{where}: kneeling or crawling? --contacts all lets knees and hands carry the body")
+            else:
+                out.append(f"{where}: the body is not on its feet there (lying, or hanging with its feet above "
+                           "its hips?), which the floor under the feet cannot carry")
     return out
 
 

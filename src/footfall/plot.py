@@ -57,6 +57,10 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     for a, b in grounding.flights:
         top.plot(world[a:b, 0], world[a:b, 2], color="#c62828", lw=3, solid_capstyle="round")
     top.plot([], [], color="#c62828", lw=3, label="flight")
+    for a, b in grounding.grips:
+        top.plot(world[a:b + 1, 0], world[a:b + 1, 2], color="#6a1b9a", lw=3, solid_capstyle="round")
+    if grounding.grips:
+        top.plot([], [], color="#6a1b9a", lw=3, label="hanging from the hands")
     top.plot(world[first, 0], world[first, 2], "o", color="#263238", label="start")
     top.set_aspect("equal", adjustable="datalim")
     top.set_xlabel("x (m)")
@@ -70,7 +74,8 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     summary = result.summary()
     lines = [f"frames: {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s)",
              f"units: {summary['units']}", f"up: +{summary['up'].upper()}", f"carrier: {summary['carrier']}",
-             f"flights: {len(summary['flights'])}",
+             f"flights: {len(summary['flights'])}"
+             + (f"; hanging from the hands: {len(summary['grips'])} phases" if summary["grips"] else ""),
              f"travelled: {summary['distance_m']:.2f} m ({summary['net_displacement_m']:.2f} m net)"]
     if truth is not None:
         error = np.linalg.norm(world[-1, [0, 2]] - truth[-1, [0, 2]])
@@ -88,8 +93,13 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
         height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], color="#ffe0b2", alpha=0.6, lw=0)
     for a, b in grounding.flights:
         height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], color="#ef9a9a", alpha=0.7, lw=0)
+    for a, b in grounding.grips:
+        height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], ymin=0.9, ymax=1.0, color="#6a1b9a",
+                       alpha=0.8, lw=0)
     height.axvspan(0, 0, color="#ffe0b2", label="a foot planted")
     height.axvspan(0, 0, color="#ef9a9a", label="flight")
+    if grounding.grips:
+        height.axvspan(0, 0, color="#6a1b9a", label="hanging from the hands")
     height.set_xlim(seconds[0], seconds[-1])
     height.set_ylabel("height (m)")
     height.legend(loc="upper right", fontsize=9, ncol=4)
