@@ -55,3 +55,24 @@ def test_the_viewer_draws_no_stick_from_the_hips_to_a_root_above_them():
     assert [p for i, p in enumerate(parents) if i != hips] == [j.parent for i, j in enumerate(stripped.skeleton.joints) if i != hips]
     plain = ground_motion(walk)
     assert viewer_data(walk, plain.motion, plain)["parents"] == [j.parent for j in walk.skeleton.joints]
+
+
+def test_the_viewer_marks_where_the_body_hangs_from_its_hands():
+    """The monkey-bar excerpt's grips reach the viewer as a per-frame mask (its timeline's purple
+    band); a walk has none."""
+    from footfall import bvh
+    from footfall.pipeline import ground_motion
+    from footfall.view import viewer_data
+
+    bars = bvh.load(DATA / "cmu_01_14_monkey_bars_excerpt.bvh")
+    result = ground_motion(bars)
+    data = viewer_data(bars, result.motion, result)
+    hanging = np.array(data["hanging"], bool)
+    frames = np.array(data["frames"])
+    expected = np.zeros(len(frames), bool)
+    for a, b in result.grounding.grips:
+        expected |= (frames >= a) & (frames <= b)
+    assert hanging.any() and np.array_equal(hanging, expected)
+    walk = bvh.load(DATA / "cmu_02_01_walk.bvh")
+    plain = ground_motion(walk)
+    assert not any(viewer_data(walk, plain.motion, plain)["hanging"])

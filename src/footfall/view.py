@@ -55,8 +55,17 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
         "planted": planted.astype(int).tolist(),
         "airborne": result.grounding.airborne[frames].astype(int).tolist(),
         "flights": [[int(a), int(b)] for a, b in result.grounding.flights],
+        "hanging": _in_phases(frames, result.grounding.grips),
         "carrier": int(result.carrier),
     }
+
+
+def _in_phases(frames: np.ndarray, phases) -> list[int]:
+    """1 for each shown frame inside one of the [first, last] phases, else 0."""
+    inside = np.zeros(len(frames), bool)
+    for a, b in phases:
+        inside |= (frames >= a) & (frames <= b)
+    return inside.astype(int).tolist()
 
 
 def render_html(data: dict) -> str:
@@ -94,7 +103,7 @@ _TEMPLATE = r"""<!doctype html>
 <body>
 <header><b>footfall</b> &mdash; __TITLE__ <span class="legend"><span style="background:#607d8b"></span>input
 <span style="background:#1565c0"></span>grounded <span style="background:#ef6c00"></span>planted contact
-<span style="background:#ffcdd2"></span>flight</span></header>
+<span style="background:#ffcdd2"></span>flight <span style="background:#ce93d8"></span>hanging from the hands</span></header>
 <div id="views">
  <div class="view" id="viewA"><canvas id="canvasA"></canvas><div class="label">input</div><div class="air" id="airA">airborne</div></div>
  <div class="view" id="viewB"><canvas id="canvasB"></canvas><div class="label" id="labelB">grounded</div><div class="air" id="airB">airborne</div></div>
@@ -203,6 +212,8 @@ function drawTimeline() {
   ctx.fillStyle = "#e0e0e0"; ctx.fillRect(0, 0, w, h);
   ctx.fillStyle = "#ef9a9a";
   for (let i = 0; i < N; i++) if (D.airborne[i]) ctx.fillRect(i / N * w, 0, Math.max(1, w / N), h);
+  ctx.fillStyle = "#ce93d8";
+  for (let i = 0; i < N; i++) if (D.hanging[i]) ctx.fillRect(i / N * w, 0, Math.max(1, w / N), h / 2);
   ctx.fillStyle = "#263238"; ctx.fillRect(state.frame / Math.max(1, N - 1) * (w - 2), 0, 2, h);
 }
 
