@@ -240,13 +240,17 @@ def test_the_report_says_how_the_heel_pads_were_set(tmp_path):
 
 def test_the_report_says_where_the_body_hangs_from_its_hands(tmp_path):
     """The monkey-bar excerpt: the report names the phases in which the hands held the body, and
-    the JSON lists them; the sample walk has none."""
+    the JSON lists them; --no-hang keeps the feet's path; the sample walk has none."""
     bars = DATA / "cmu_01_14_monkey_bars_excerpt.bvh"
     done = run("ground", bars, "-o", tmp_path / "bars.bvh", "--report", tmp_path / "r.jsonl")
     assert done.returncode == 0, done.stderr
     line = next(l for l in done.stderr.decode().splitlines() if l.lstrip().startswith("hanging"))
     summary = json.loads((tmp_path / "r.jsonl").read_text().splitlines()[0])
     assert summary["grips"] and f"{summary['grips'][0][0]}-{summary['grips'][0][1]}" in line
+    done = run("ground", bars, "-o", tmp_path / "feet.bvh", "--no-hang", "--report", tmp_path / "n.jsonl")
+    assert done.returncode == 0 and "  hanging " not in done.stderr.decode()
+    assert json.loads((tmp_path / "n.jsonl").read_text().splitlines()[0])["grips"] == []
+    assert (tmp_path / "feet.bvh").read_bytes() != (tmp_path / "bars.bvh").read_bytes()
     done = run("ground", SAMPLE, "-o", tmp_path / "walk.bvh", "--report", tmp_path / "w.jsonl")
     assert "hanging" not in done.stderr.decode()
     assert json.loads((tmp_path / "w.jsonl").read_text().splitlines()[0])["grips"] == []

@@ -86,7 +86,7 @@ def _read(path: str, debug: bool = False) -> bvh.Motion:
 
 
 def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole: float = 0.0,
-             smooth: bool | None = None) -> Options:
+             smooth: bool | None = None, hang: bool = True) -> Options:
     if method not in METHODS:
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
     if up is not None and up not in ("y", "z", "x"):
@@ -104,7 +104,7 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
     if not 0.0 <= sole < 0.2:
         raise _fail(f"--sole is metres of sole under the feet, 0 to 0.2, not {sole}", 2)
     return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
-                   ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth)
+                   ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang)
 
 
 def _describe(summary: dict, output: str) -> str:
@@ -240,6 +240,7 @@ def ground(
     tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame)."),
     sole: float = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: 1.5 cm of plantar tissue under the lowest foot joint touches the floor (--ground -0.015 puts the joint itself there)."),
     smooth: Optional[bool] = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so)."),
+    hang: bool = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are over the head and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line). --no-hang keeps the feet's path."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
     jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
@@ -249,7 +250,7 @@ def ground(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Ground BVH files: fill in the carrier joint's translation so the body travels over the floor."""
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth)
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang)
     if output is None and not in_place:
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))

@@ -31,6 +31,7 @@ class Options:
     tpose: bool | None = None  # frame 0 is a reference pose; default inferred
     sole: float = 0.0  # metres of sole below the rest pose's lowest foot point
     smooth: bool | None = None  # smooth at 6 Hz first; default: when the input jitters (pose estimation)
+    hang: bool = True  # the hands may hold a body hanging from them (footfall's method only)
 
 
 @dataclass
@@ -226,7 +227,8 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
         pose.kept.update(forward_kinematics(motion, carrier.value, joints=unkept, keep_positions=unkept).kept)
     points, point_rotations = body_relative_points(motion, body, pose, rotations)
     others = _other_parts_heights(motion, body, pose, limbs=contacts != "all")
-    hands, head_height = _grip_parts(motion, body, pose) if options.method == "footfall" else (None, None)
+    hands, head_height = (_grip_parts(motion, body, pose) if options.method == "footfall" and options.hang
+                          else (None, None))
     com = pose.com @ body.canonical.T
     rotations = None
     pose.kept.clear()  # every position needed is in `points` now
