@@ -732,3 +732,12 @@ def test_a_grip_replaces_a_path_only_beyond_friction():
             assert np.allclose(np.diff(horizontal[b:], axis=0), np.diff(swing[b:], axis=0))  # shifted, kept
         else:
             assert grips == [] and np.array_equal(horizontal, swing)
+
+
+def test_hands_without_end_sites_still_hold_a_hanging_body():
+    """An exporter that drops the End Sites leaves the fingers as the hands' leaf joints: they
+    still tell the grip (before, only End Sites counted as hands, and the bars were not found)."""
+    bare = bvh.parse_bvh(re.sub(rb"\s*End Site\s*\{[^{}]*\}", b"", strip_bytes(bvh.load(MONKEY_BARS))))
+    assert not any(j.is_end_site for j in bare.skeleton.joints)
+    grips = ground_motion(bare).grounding.grips
+    assert any(a <= 90 and b >= 280 for a, b in grips), grips

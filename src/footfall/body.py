@@ -445,9 +445,12 @@ def knee_of(skeleton: Skeleton, chain) -> int:
 
 
 def hand_end_sites(skeleton: Skeleton) -> list[int]:
-    """The End Sites below joints named like a hand (hand, finger, thumb, wrist...)."""
+    """The End Sites below joints named like a hand (hand, finger, thumb, wrist...); in a file
+    whose exporter dropped the End Sites, the leaf joints named like one or below one."""
+    parents = {j.parent for j in skeleton.joints}
     return [i for i, j in enumerate(skeleton.joints)
-            if j.is_end_site and _HAND_NAME.search(skeleton.joints[j.parent].name)]
+            if j.parent >= 0 and i not in parents and _HAND_NAME.search(skeleton.joints[j.parent].name)
+            or (not j.is_end_site and i not in parents and _HAND_NAME.search(j.name))]
 
 
 _HEAD_NAME = re.compile(r"head", re.IGNORECASE)
