@@ -1,4 +1,5 @@
-"""The root trajectory: pin what touches the floor, fly ballistically when nothing does.
+"""The root trajectory: pin what touches the floor, fly ballistically when nothing does,
+and hold still the hands a body hangs from.
 
 Stage 3 of footfall. Pure array maths, no files: canonical frame (metres, seconds,
 +Y up, X/Z horizontal); frames are 0-based rows. Inputs are body-relative positions
