@@ -696,11 +696,11 @@ def test_hands_held_overhead_on_planted_feet_hold_nothing():
     body_result = ground_motion(walk)
     from footfall.grounding import grip_candidates
     from footfall.pipeline import _grip_parts
-    from footfall.body import infer_body
+    from footfall.body import grip_joints, infer_body
     from footfall.kinematics import forward_kinematics
     body = infer_body(walk)
     pose = forward_kinematics(walk, body.carrier.value, keep_positions=list(range(len(walk.skeleton.joints))))
-    hands, head = _grip_parts(walk, body, pose)
+    hands, head = _grip_parts(walk, body, pose, grip_joints(walk.skeleton, body.carrier.value))
     assert grip_candidates(hands, head, walk.frame_time, body.motion_start)  # it looks like a grip
     assert body_result.grounding.grips == []
     truth, _ = truth_from(bvh.load(WALK), Options())

@@ -376,6 +376,24 @@ static void robust_step(const double *a, const double *c, const double *w, Py_ss
     }
 }
 
+/* Every transition's robust pinning step (robust_step) into out (transitions, 2), in sweep order
+ * (backwards with reverse). Each starts from its own row of ``starts`` (transitions, 2), or, with
+ * starts NULL, from the step before it in the sweep (the first from (x0, z0)); ``robust``, when
+ * given, gets each transition's last weights (transitions, points). */
+static void pinning_sweep(const double *along, const double *across, const double *weight, Py_ssize_t n,
+                          Py_ssize_t n_points, const double *starts, double x0, double z0, int reverse,
+                          int iterations, double dt, double speed_scale, double *out, double *robust) {
+    double cur_x = x0, cur_z = z0;
+    for (Py_ssize_t t = 0; t < n; t++) {
+        Py_ssize_t i = reverse ? n - 1 - t : t;
+        if (starts) { cur_x = starts[2 * i]; cur_z = starts[2 * i + 1]; }
+        robust_step(along + i * n_points, across + i * n_points, weight + i * n_points, n_points, iterations, dt,
+                    speed_scale, &cur_x, &cur_z, robust ? robust + i * n_points : NULL);
+        out[2 * i] = cur_x;
+        out[2 * i + 1] = cur_z;
+    }
+}
+
 /* sequential_steps(along, across, weight, n_points, start_x, start_z, dt, speed_scale, iterations,
  *                  reverse, out) -> None
  *   grounding._sequential_steps: frame by frame (forwards, or backwards with reverse), the robust
@@ -400,14 +418,8 @@ static PyObject *sequential_steps(PyObject *self, PyObject *args) {
     const double *weight = (const double *)weight_buf.buf;
     double *out = (double *)out_buf.buf;
     Py_BEGIN_ALLOW_THREADS
-    double cur_x = start_x, cur_z = start_z;
-    for (Py_ssize_t t = 0; t < n; t++) {
-        Py_ssize_t i = reverse ? n - 1 - t : t;
-        robust_step(along + i * n_points, across + i * n_points, weight + i * n_points, n_points, iterations, dt,
-                    speed_scale, &cur_x, &cur_z, NULL);
-        out[2 * i] = cur_x;
-        out[2 * i + 1] = cur_z;
-    }
+    pinning_sweep(along, across, weight, n, n_points, NULL, start_x, start_z, reverse, iterations, dt, speed_scale,
+                  out, NULL);
     Py_END_ALLOW_THREADS
     Py_INCREF(Py_None);
     result = Py_None;
@@ -443,13 +455,7 @@ static PyObject *refine_steps(PyObject *self, PyObject *args) {
     const double *weight = (const double *)weight_buf.buf, *start = (const double *)step_buf.buf;
     double *out = (double *)out_buf.buf, *robust = (double *)robust_buf.buf;
     Py_BEGIN_ALLOW_THREADS
-    for (Py_ssize_t i = 0; i < n; i++) {
-        double cur_x = start[2 * i], cur_z = start[2 * i + 1];
-        robust_step(along + i * n_points, across + i * n_points, weight + i * n_points, n_points, iterations, dt,
-                    speed_scale, &cur_x, &cur_z, robust + i * n_points);
-        out[2 * i] = cur_x;
-        out[2 * i + 1] = cur_z;
-    }
+    pinning_sweep(along, across, weight, n, n_points, start, 0.0, 0.0, 0, iterations, dt, speed_scale, out, robust);
     Py_END_ALLOW_THREADS
     Py_INCREF(Py_None);
     result = Py_None;

@@ -990,7 +990,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
         hands, head = data.hands, data.head_height
         if smoothed:
             hands, head = low_pass(hands, dt, first), low_pass(head, dt, first)
-        grips = hang_from_grips(horizontal, com_h, hands, head, dt, first)
+        grips = hang_from_grips(horizontal, com_h, hands, head, dt, first, g)
     translation = np.column_stack([horizontal[:, 0], y, horizontal[:, 1]])
     ranges = [(k + 1, n) for k, n in flights]
     if cut_in_air:  # airborne through the last frame
@@ -1034,7 +1034,7 @@ def grip_candidates(hands: np.ndarray, head_height: np.ndarray, dt: float, first
 
 
 def hang_from_grips(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray, head_height: np.ndarray,
-                    dt: float, first: int) -> list[tuple[int, int]]:
+                    dt: float, first: int, gravity: float = GRAVITY) -> list[tuple[int, int]]:
     """Where the body hangs from its hands (a bar, monkey bars), the hands hold still, not the
     feet. In each grip candidate (grip_candidates) the horizontal path that keeps the hands' mean
     still replaces the feet's when the feet's would push the centre of mass harder than friction
@@ -1049,7 +1049,7 @@ def hang_from_grips(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray
         held = horizontal[a] - (middle[a:b + 1] - middle[a])
         feet_effort = _mean_square_acceleration(horizontal[a:b + 1] + com_h[a:b + 1], dt)
         grip_effort = _mean_square_acceleration(held + com_h[a:b + 1], dt)
-        if feet_effort > (FRICTION * GRAVITY) ** 2 and grip_effort < feet_effort:
+        if feet_effort > (FRICTION * gravity) ** 2 and grip_effort < feet_effort:
             shift = held[-1] - horizontal[b]
             horizontal[a:b + 1] = held
             horizontal[b + 1:] += shift

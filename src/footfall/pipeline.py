@@ -165,20 +165,26 @@ def _signed_permutation(axes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return order, signs
 
 
+def _canonical_axes(body: BodyModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(order, signs, scaled) with position @ body.canonical.T == position[..., order] * scaled,
+    exactly: the canonical frame is a signed permutation (order, signs) of the file's axes, times
+    its unit (scaled = signs * metres per unit)."""
+    order, signs = _signed_permutation(body.canonical / float(body.units.value))
+    return order, signs, signs * float(body.units.value)
+
+
 def body_relative_points(motion: Motion, body: BodyModel, pose,
                          rotations: dict[int, np.ndarray] | None = None):
     """Contact points in the canonical frame (metres, +Y up), carrier translation left out:
     (frames, points, 3) centres and, when ``rotations`` has their joints, (frames, points, 3, 3)
     world rotations of the joints they ride on (for the rolling contact), as a list per point."""
-    canonical = body.canonical
     offset_joints = sorted({p.joint for p in body.contact_points if np.any(p.local_offset)}
                            - set(rotations or ()))
     if offset_joints:  # a point off its joint (a foot's missing toes) rides on the joint's rotation
         rotations = dict(rotations or {})
         rotations.update(forward_kinematics(motion, body.carrier.value, joints=offset_joints,
                                             keep_rotations=tuple(offset_joints)).rotations)
-    order, signs = _signed_permutation(canonical / float(body.units.value))
-    scaled = signs * float(body.units.value)
+    order, signs, scaled = _canonical_axes(body)
     centres = np.empty((motion.n_frames, len(body.contact_points), 3))
     frames = None
     if rotations is not None and all(p.joint in rotations for p in body.contact_points):
@@ -187,7 +193,7 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
         position = pose.at(point.joint)
         if np.any(point.local_offset):
             position = position + rotations[point.joint] @ point.local_offset
-        centres[:, k] = position[:, order] * scaled  # = position @ canonical.T, exactly
+        centres[:, k] = position[:, order] * scaled  # = position @ body.canonical.T, exactly
         if frames is not None:  # = axes @ R @ axes.T for the signed permutation `axes`, exactly
             rotation = rotations[point.joint]
             if np.array_equal(order, np.arange(3)) and np.all(signs == 1):
@@ -226,8 +232,9 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     if unkept:  # feet found by geometry, not by name: their joints were not kept by the first pass
         pose.kept.update(forward_kinematics(motion, carrier.value, joints=unkept, keep_positions=unkept).kept)
     points, point_rotations = body_relative_points(motion, body, pose, rotations)
-    others = _other_parts_heights(motion, body, pose, limbs=contacts != "all")
-    hands, head_height = (_grip_parts(motion, body, pose) if options.method == "footfall" and options.hang
+    grip = grip_joints(motion.skeleton, body.carrier.value)  # the hands and the head's top, by name
+    others = _other_parts_heights(motion, body, pose, grip, limbs=contacts != "all")
+    hands, head_height = (_grip_parts(motion, body, pose, grip) if options.method == "footfall" and options.hang
                           else (None, None))
     com = pose.com @ body.canonical.T
     rotations = None
@@ -268,19 +275,17 @@ def _floor_how(options: Options) -> str:
             f" (--ground {options.ground - PLANTAR_TISSUE:g} puts the joint itself on it)")
 
 
-def _grip_parts(motion: Motion, body: BodyModel, pose) -> tuple[np.ndarray | None, np.ndarray | None]:
+def _grip_parts(motion: Motion, body: BodyModel, pose, grip) -> tuple[np.ndarray | None, np.ndarray | None]:
     """(frames, 2, 3) the left and right hands' End Sites' mean and (frames,) the head's top
     height, canonical, carrier translation left out: what tells a body hanging from its hands.
-    (None, None) when the skeleton names no two hands or no head."""
-    found = grip_joints(motion.skeleton, body.carrier.value)
-    if found is None:
+    ``grip``: grip_joints' answer; (None, None) when it is None (no two hands or no head named)."""
+    if grip is None:
         return None, None
-    left, right, top = found
+    left, right, top = grip
     missing = sorted({top, *left, *right} - set(pose.kept))
     if missing:
         pose.kept.update(forward_kinematics(motion, body.carrier.value, joints=missing, keep_positions=missing).kept)
-    order, signs = _signed_permutation(body.canonical / float(body.units.value))
-    scaled = signs * float(body.units.value)  # x @ canonical.T == x[..., order] * scaled, exactly
+    order, _, scaled = _canonical_axes(body)
     hands = np.empty((motion.n_frames, 2, 3))
     for side, ends in enumerate((left, right)):
         total = pose.at(ends[0]).copy()
@@ -294,18 +299,18 @@ BELOW_FLOOR = 0.03  # m: a knee or hand joint centre this far under the floor is
 BELOW_FLOOR_SECONDS = 0.1  # ... for this long (a glitch is shorter)
 
 
-def _other_parts_heights(motion: Motion, body: BodyModel, pose, limbs: bool = True) -> dict[str, np.ndarray] | None:
+def _other_parts_heights(motion: Motion, body: BodyModel, pose, grip, limbs: bool = True) -> dict[str, np.ndarray] | None:
     """Canonical heights (frames,), metres, carrier translation left out, of the parts no foot
     contact holds above the floor: with ``limbs``, the lowest knee and the lowest hand End Site
     (the parts that kneel or crawl, when they are not contact points); always the hips (where
-    the legs meet) and the head's top (a body lying, or hanging with its feet above its hips)."""
+    the legs meet) and the head's top (a body lying, or hanging with its feet above its hips),
+    the head from ``grip`` (grip_joints' answer)."""
     skeleton = motion.skeleton
     used = {p.joint for p in body.contact_points}
     parts = []
     if limbs:
         parts += [("knees", [knee_of(skeleton, chain) for chain in body.feet]), ("hands", hand_end_sites(skeleton))]
-    found = grip_joints(skeleton, body.carrier.value)
-    parts += [("hips", [leg_root(skeleton, body.carrier.value, body.feet)]), ("head", [found[2]] if found else [])]
+    parts += [("hips", [leg_root(skeleton, body.carrier.value, body.feet)]), ("head", [grip[2]] if grip else [])]
     up = body.canonical[1]  # the canonical height of a file-axes position
     out = {}
     for name, joints in parts:
