@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 
 from footfall import bvh
-from footfall.evaluate import classify, oracle_translation, score, truth_from
+from footfall.evaluate import CONTACT_HEIGHT, classify, fit_floor, oracle_translation, score, truth_from
 from footfall.pipeline import Options
 
-from conftest import BUNDLED, flights_of, manifest
+from conftest import BUNDLED, ODD, flights_of, manifest
 
 JUMP = next(p for p in BUNDLED if "02_04_jump" in p.name)
+WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 
 
 @pytest.fixture(scope="module")
@@ -102,3 +103,49 @@ def test_empty_and_out_of_range_flights_are_ignored(truth):
 def test_classes_from_names():
     assert [classify(n) for n in ("x_walk.bvh", "run_jog", "jump_shot", "dance", "bend_over")] == \
         ["walk", "run", "jump", "dance", "other"]
+
+
+def _lowest_points(truth):
+    world = (truth.points + truth.translation[:, None, :])[truth.first:]
+    return world, world[np.arange(len(world)), world[..., 1].argmin(axis=1)]
+
+
+def test_a_tilted_capture_floor_holds_the_contacts_along_the_whole_walk():
+    """CMU 02_01's feet stand ~5 cm higher at the end of its 2.6 m walk than at its start (the
+    studio's floor, or its vertical, tilted ~1 degree). A level floor through the lowest points
+    saw the toes on the floor in 157 frames of the walk's first half and in 1 of its second: the
+    contact metrics (skating, the floor offset) then counted half the walk. The fitted floor
+    rises 1.8 % along the walk, and the toes are on it in both halves."""
+    truth, body = truth_from(bvh.load(WALK), Options())
+    assert 0.01 < truth.floor_slope[1] < 0.025 and abs(truth.floor_slope[0]) < 0.005
+    world, _ = _lowest_points(truth)
+    toes = [k for k, point in enumerate(body.contact_points) if point.kind in ("toe", "toe tip")]
+    on_floor = (world[:, toes, 1] - truth.floor_under(world[:, toes]) < CONTACT_HEIGHT).any(axis=1)
+    level = np.percentile(world[..., 1].min(axis=1), 5)
+    on_level = (world[:, toes, 1] < level + CONTACT_HEIGHT).any(axis=1)
+    second = world[:, 0, 2] > np.median(world[:, 0, 2])  # the walk runs along +z
+    assert on_level[~second].sum() > 100 and on_level[second].sum() < 10  # what a level floor saw
+    assert on_floor[second].sum() > 0.8 * on_floor[~second].sum() > 100
+
+
+def test_a_known_floor_tilt_is_recovered_and_a_steep_one_refused():
+    """The walk's lowest points, levelled by its own fitted floor, then tilted by a known slope
+    along the walk: 2.5 % comes back within 0.2 %. A 6 % slope is no floor a capture reads (a
+    ramp, a climb's bars, a platform) and leaves the floor level."""
+    truth, _ = truth_from(bvh.load(WALK), Options())
+    _, lowest = _lowest_points(truth)
+    levelled = lowest.copy()
+    levelled[:, 1] -= lowest[:, 0] * truth.floor_slope[0] + lowest[:, 2] * truth.floor_slope[1]
+    for slope, expected in ((0.025, 0.025), (-0.025, -0.025), (0.06, 0.0)):
+        tilted = levelled.copy()
+        tilted[:, 1] += slope * tilted[:, 2]
+        level, (along_x, along_z) = fit_floor(tilted, truth.frame_time)
+        assert along_z == pytest.approx(expected, abs=0.002), slope
+    assert fit_floor(levelled, truth.frame_time)[1][1] == pytest.approx(0.0, abs=0.002)
+
+
+def test_a_body_hanging_from_bars_leaves_the_floor_level():
+    """The monkey-bar excerpt's lowest points are its swinging feet, up to 0.6 m over the floor:
+    no plane through them is a floor, and the floor stays level under its standing frames."""
+    truth, _ = truth_from(bvh.load(ODD[0]), Options())
+    assert truth.floor_slope == (0.0, 0.0)

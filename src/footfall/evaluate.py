@@ -28,6 +28,9 @@ CONTACT_SPEED = 0.5  # m/s ... and this slow is in true contact
 PENETRATION_DEPTH = 0.02  # m below the floor
 PLANTED_SPEED = 0.1  # m/s over PLANTED_SECONDS: a point this still in the truth is planted
 PLANTED_SECONDS = 0.1  # speeds over ~0.1 s: capture jitter (~1 mm a frame) is not sliding
+FLOOR_TILT_MAX = 0.03  # rise per metre: a capture's floor can read this tilted (CMU's walks: ~2 %, 5 cm over 3 m)
+FLOOR_WINDOW_SECONDS = 0.25  # the floor is fitted to the lowest point of each such window (half a step)
+FLOOR_SLOPE_PRIOR = 0.1  # m: the slope pulled towards level, as if each window also stood this far to either side
 
 
 @dataclass(frozen=True)
@@ -37,10 +40,15 @@ class Truth:
     carrier: np.ndarray  # (frames, 3) body-relative carrier position, canonical
     first: int
     frame_time: float
-    floor: float  # the capture's floor level under the lowest points, metres
+    floor: float  # the capture's floor level under the lowest points, metres (at the horizontal origin)
     flights: list[tuple[int, int]]
     hips: np.ndarray  # (frames, 3) body-relative position of the joint where the legs meet, canonical
     hips_name: str
+    floor_slope: tuple[float, float] = (0.0, 0.0)  # the floor's rise per metre of x and of z (FLOOR_TILT_MAX)
+
+    def floor_under(self, world: np.ndarray) -> np.ndarray:
+        """The capture's floor height under world positions (..., 3)."""
+        return self.floor + world[..., 0] * self.floor_slope[0] + world[..., 2] * self.floor_slope[1]
 
 
 def classify(name: str) -> str:
@@ -82,8 +90,10 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
     points = body_relative_points(motion, body, pose)[0]
     first = body.motion_start
     frame_time = 1.0 / options.fps if options.fps else motion.frame_time
-    lowest = (points[..., 1] + translation[:, None, 1]).min(axis=1)[first:]
-    floor = float(np.percentile(lowest, 5))
+    world = (points + translation[:, None, :])[first:]
+    lowest_point = world[np.arange(len(world)), world[..., 1].argmin(axis=1)]
+    floor, slope = fit_floor(lowest_point, frame_time)
+    lowest = lowest_point[:, 1] - lowest_point[:, 0] * slope[0] - lowest_point[:, 2] * slope[1]
     if flights is None:  # detect: the lowest foot point well above the floor for >= 3 frames
         up = np.zeros(motion.n_frames, bool)
         up[first:] = lowest > floor + CONTACT_HEIGHT
@@ -91,7 +101,35 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
     carrier_position = pose.at(carrier) @ canonical.T
     hips = leg_root(motion.skeleton, carrier, feet_by_name(motion.skeleton, carrier))
     return Truth(translation, points, carrier_position, first, frame_time, floor, list(flights),
-                 pose.at(hips) @ canonical.T, motion.skeleton.joints[hips].name), body
+                 pose.at(hips) @ canonical.T, motion.skeleton.joints[hips].name, slope), body
+
+
+def fit_floor(lowest_point: np.ndarray, frame_time: float) -> tuple[float, tuple[float, float]]:
+    """The capture's floor under (frames, 3) world positions of the lowest point: a plane through
+    the lowest point of each FLOOR_WINDOW_SECONDS (robust least squares, the slope pulled towards
+    level as by a FLOOR_SLOPE_PRIOR spread), kept when it rises less than FLOOR_TILT_MAX (a climb's
+    or a platform's minima tilt it more), else level; level too for takes under six windows. The
+    level is the 5th percentile of the lowest point's height above the plane.
+    Returns (level at x = z = 0, slopes)."""
+    slope = (0.0, 0.0)
+    window = max(1, int(round(FLOOR_WINDOW_SECONDS / frame_time)))
+    starts = np.arange(0, len(lowest_point) - window + 1, window)
+    if len(starts) >= 6:
+        minima = lowest_point[[s + int(np.argmin(lowest_point[s:s + window, 1])) for s in starts]]
+        centre = minima[:, [0, 2]].mean(axis=0)
+        design = np.column_stack([minima[:, 0] - centre[0], minima[:, 2] - centre[1], np.ones(len(minima))])
+        prior = np.sqrt(2.0 * len(minima)) * FLOOR_SLOPE_PRIOR
+        keep = np.ones(len(minima), bool)
+        for _ in range(4):  # refit without the minima far off the plane (a climb's, a step's)
+            rows = np.vstack([design[keep], [[prior, 0, 0], [0, prior, 0]]])
+            coef = np.linalg.lstsq(rows, np.concatenate([minima[keep, 1], [0.0, 0.0]]), rcond=None)[0]
+            residual = minima[:, 1] - design @ coef
+            spread = 1.4826 * np.median(np.abs(residual[keep] - np.median(residual[keep])))
+            keep = np.abs(residual - np.median(residual[keep])) <= 3.0 * spread + 0.005
+        if np.hypot(coef[0], coef[1]) <= FLOOR_TILT_MAX:
+            slope = (float(coef[0]), float(coef[1]))
+    above = lowest_point[:, 1] - lowest_point[:, 0] * slope[0] - lowest_point[:, 2] * slope[1]
+    return float(np.percentile(above, 5)), slope
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -137,8 +175,8 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
     # joint centres inside the foot, calibration), which no grounding can know; the floor offset
     # is the median height difference over the truth's contact frames, and the "aligned" metrics
     # remove it, leaving what the grounding itself gets wrong
-    lowest_gt = (truth.points[f:, :, 1] + gt[:, None, 1]).min(axis=1)
-    standing = lowest_gt < truth.floor + CONTACT_HEIGHT
+    world_truth = truth.points[f:] + gt[:, None, :]
+    standing = (world_truth[..., 1] - truth.floor_under(world_truth)).min(axis=1) < CONTACT_HEIGHT
     offset = float(np.median(vertical_error[standing])) if standing.any() else 0.0
     out["floor_offset_m"] = offset
     out["v_rmse_aligned_m"] = float(np.sqrt(np.mean((vertical_error - offset) ** 2)))
@@ -170,7 +208,8 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
     for key, lag, still in (("skate", 1, CONTACT_SPEED), ("skate_planted", planted_lag, PLANTED_SPEED)):
         speed_gt = _horizontal_speeds(world_gt, lag, truth.frame_time)
         speed_rec = _horizontal_speeds(world_rec, lag, truth.frame_time)
-        low = np.maximum(world_gt[lag:, :, 1], world_gt[:-lag, :, 1]) < truth.floor + CONTACT_HEIGHT
+        above = world_gt[..., 1] - truth.floor_under(world_gt)
+        low = np.maximum(above[lag:], above[:-lag]) < CONTACT_HEIGHT
         chosen = low & (speed_gt < still)
         out[f"{key}_mps"] = float(speed_rec[chosen].mean()) if chosen.any() else None
         out[f"{key}_truth_mps"] = float(speed_gt[chosen].mean()) if chosen.any() else None
