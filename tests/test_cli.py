@@ -238,6 +238,20 @@ def test_the_report_says_how_the_heel_pads_were_set(tmp_path):
     assert summary["pad_radii_m"]["LeftToeBase"] == summary["pad_radii_m"]["LeftToeBase_End"] == 0.0
 
 
+def test_hold_toes_is_asked_for_and_reported(tmp_path):
+    """--hold-toes: the report's toes line and the JSON count the frames whose toes were held;
+    without it there is no such line, the count is 0 and the output differs (horizontally)."""
+    done = run("ground", SAMPLE, "-o", tmp_path / "held.bvh", "--hold-toes", "--report", tmp_path / "h.jsonl")
+    assert done.returncode == 0, done.stderr
+    held = json.loads((tmp_path / "h.jsonl").read_text().splitlines()[0])["toes_held_frames"]
+    line = next(l for l in done.stderr.decode().splitlines() if l.lstrip().startswith("toes held"))
+    assert held > 0 and f"still in {held} frames" in line
+    done = run("ground", SAMPLE, "-o", tmp_path / "plain.bvh", "--report", tmp_path / "p.jsonl")
+    assert "toes held" not in done.stderr.decode()
+    assert json.loads((tmp_path / "p.jsonl").read_text().splitlines()[0])["toes_held_frames"] == 0
+    assert (tmp_path / "held.bvh").read_bytes() != (tmp_path / "plain.bvh").read_bytes()
+
+
 def test_the_report_says_where_the_body_hangs_from_its_hands(tmp_path):
     """The monkey-bar excerpt: the report names the phases in which the hands held the body, and
     the JSON lists them; --no-hang keeps the feet's path; the sample walk has none."""

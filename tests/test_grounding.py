@@ -741,3 +741,42 @@ def test_hands_without_end_sites_still_hold_a_hanging_body():
     assert not any(j.is_end_site for j in bare.skeleton.joints)
     grips = ground_motion(bare).grounding.grips
     assert any(a <= 90 and b >= 280 for a, b in grips), grips
+
+
+def test_held_toes_hold_the_one_planted_toe_and_leave_the_rest():
+    """hold_planted_toes on three transitions of two toes: a toe on the floor and slow is held
+    exactly (the step is the one that keeps it still), even when the other toe swings; a toe
+    above TOE_HOLD_HEIGHT in either frame, or moving faster than TOE_HOLD_SPEED under the step,
+    holds nothing; two planted toes that disagree split the slide (the sum is the least possible)."""
+    dt, toes = 1 / 120, np.array([True, True])
+    step = np.array([[0.004, 0.0], [0.004, 0.0], [0.004, 0.0]])
+    delta = np.array([[[-0.0035, 0.0002], [0.03, 0.0]],  # toe 0 planted, nearly still under the step; toe 1 swings
+                      [[-0.0035, 0.0002], [0.03, 0.0]],  # the same motion, toe 0 high in its second frame
+                      [[-0.0035, 0.0], [-0.0045, 0.0]]])  # both planted, 1 mm apart
+    low, high = 0.01, grounding.TOE_HOLD_HEIGHT + 0.01
+    above = np.array([[low, low], [low, low], [high, low], [low, low]])
+    held_step, held = grounding.hold_planted_toes(step, delta, above, toes, dt)
+    assert held.tolist() == [True, False, True]
+    np.testing.assert_allclose(held_step[0], [0.0035, -0.0002], atol=1e-9)  # toe 0 exactly still
+    np.testing.assert_array_equal(held_step[1], step[1])
+    slides = np.hypot(*(delta[2] + held_step[2]).T)
+    assert slides.sum() == pytest.approx(0.001, abs=1e-6)  # the gap between them, nothing more
+    swinging = np.full_like(delta, 0.003)  # (7, 3) mm a frame with the step: 0.9 m/s at 120 fps, a foot in swing
+    assert not grounding.hold_planted_toes(step, swinging, np.full_like(above, low), toes, dt)[1].any()
+
+
+def test_held_toes_slide_less_on_the_bundled_walk():
+    """--hold-toes on CMU 02_01: the truth-planted points' skating roughly halves (0.013 ->
+    0.007 m/s, 0.053 -> 0.035 frame to frame). It costs path accuracy: the capture's own toes
+    slide, and the heel's roll no longer carries the body (drift 4.1 -> 4.9 %). Heights do not
+    change."""
+    motion = bvh.load(WALK)
+    truth, _ = truth_from(motion, Options())
+    plain = ground_motion(stripped(WALK)).grounding
+    held = ground_motion(stripped(WALK), Options(hold_toes=True)).grounding
+    before, after = score(truth, plain.translation, 0.0), score(truth, held.translation, 0.0)
+    assert after["skate_planted_mps"] < 0.6 * before["skate_planted_mps"]
+    assert after["skate_mps"] < 0.75 * before["skate_mps"]
+    assert before["drift_pct"] < after["drift_pct"] < before["drift_pct"] + 1.5
+    np.testing.assert_array_equal(held.translation[:, 1], plain.translation[:, 1])
+    assert held.toes_held > 0.9 * (len(held.translation) - 2) and plain.toes_held == 0

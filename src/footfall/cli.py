@@ -86,7 +86,7 @@ def _read(path: str, debug: bool = False) -> bvh.Motion:
 
 
 def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole: float = 0.0,
-             smooth: bool | None = None, hang: bool = True) -> Options:
+             smooth: bool | None = None, hang: bool = True, hold_toes: bool = False) -> Options:
     if method not in METHODS:
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
     if up is not None and up not in ("y", "z", "x"):
@@ -104,7 +104,8 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
     if not 0.0 <= sole < 0.2:
         raise _fail(f"--sole is metres of sole under the feet, 0 to 0.2, not {sole}", 2)
     return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
-                   ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang)
+                   ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang,
+                   hold_toes=hold_toes)
 
 
 def _describe(summary: dict, output: str) -> str:
@@ -144,6 +145,9 @@ def _describe(summary: dict, output: str) -> str:
                      f"{', '.join(f'{a}-{b}' for a, b in grips[:6])}{', ...' if len(grips) > 6 else ''}): "
                      "both hands overhead holding their distance, where the feet would swing the body "
                      "harder than friction allows")
+    if summary.get("toes_held_frames"):
+        lines.append(f"  toes held   still in {summary['toes_held_frames']} frames (--hold-toes): where they stand "
+                     "planted at the floor, the body moves so they do not slide")
     lines += [
         f"  travelled   {summary['distance_m']:.2f} m along the path, {summary['net_displacement_m']:.2f} m net",
     ]
@@ -241,6 +245,7 @@ def ground(
     sole: float = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: 1.5 cm of plantar tissue under the lowest foot joint touches the floor (--ground -0.015 puts the joint itself there)."),
     smooth: Optional[bool] = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so)."),
     hang: bool = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are over the head and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line). --no-hang keeps the feet's path."),
+    hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 4.0 -> 4.2 %% (walks 3.0 -> 3.7): their capture's own toes slide, which the default follows."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
     jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
@@ -250,7 +255,7 @@ def ground(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Ground BVH files: fill in the carrier joint's translation so the body travels over the floor."""
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang)
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes)
     if output is None and not in_place:
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))
@@ -376,6 +381,7 @@ def view(
     output: Path = typer.Option(..., "-o", "--output", help="HTML file to write (self-contained, works offline)."),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
     up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 4.0 -> 4.2 %% (walks 3.0 -> 3.7): their capture's own toes slide, which the default follows."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
@@ -460,6 +466,7 @@ def strip(
     drop_channels: bool = typer.Option(False, "--drop-channels", help="Remove the ROOT's position channels (a 3-channel ROOT)."),
     joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation."),
     up: Optional[str] = typer.Option(None, "--up", help="Up axis for --keep-height: y or z."),
+    hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 4.0 -> 4.2 %% (walks 3.0 -> 3.7): their capture's own toes slide, which the default follows."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
@@ -494,6 +501,7 @@ def eval_command(
     fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the headers are wrong."),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
     up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Score footfall with planted toes held still (see footfall ground --help)."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Strip real captures, ground them with each method, and score against the truth."""
@@ -509,7 +517,7 @@ def eval_command(
     if not files:
         raise _fail("no .bvh files found", 1)
     info_rows = evaluate.manifest_for(files, str(classes) if classes else None)
-    options = _options("footfall", None, up, units, fps, 0.0, None, None)
+    options = _options("footfall", None, up, units, fps, 0.0, None, None, hold_toes=hold_toes)
     rows, failures = [], 0
     for path in files:
         try:

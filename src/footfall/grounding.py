@@ -91,6 +91,7 @@ class GroundingInput:
     smooth: bool | None = None  # low-pass the input first: None when it jitters (see jitters), or always / never
     hands: np.ndarray | None = None  # (frames, 2, 3) left and right hand (their End Sites' mean), body-relative
     head_height: np.ndarray | None = None  # (frames,) the head's top, body-relative height
+    hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (hold_planted_toes)
 
 
 @dataclass
@@ -108,6 +109,7 @@ class GroundingResult:
     smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
     likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
     grips: list[tuple[int, int]] = field(default_factory=list)  # [first, last] frames hanging from the hands
+    toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)
 
 
 def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
@@ -745,6 +747,38 @@ def _pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_s
     return step, robust
 
 
+TOE_HOLD_HEIGHT = 0.05  # m: a toe pad this near the floor may be planted (in flat-foot stance the calibrated
+# heel pad carries the body, and the toe pads stand up to ~4 cm over the floor in that geometry) ...
+TOE_HOLD_SPEED = 0.5  # m/s: ... when the pinned solution moves it this slowly (a swinging toe moves 2-5 m/s)
+
+
+def hold_planted_toes(step: np.ndarray, delta: np.ndarray, above_floor: np.ndarray, toes: np.ndarray, dt: float,
+                      iterations: int = 40) -> tuple[np.ndarray, np.ndarray]:
+    """(F-1, 2) pinning steps with the planted toes held still, and the (F-1,) mask of the
+    transitions changed. ``delta``: (F-1, K, 2) body-relative horizontal motion of the joint
+    centres; ``above_floor``: (F, K) their pads' height over the floor; ``toes``: (K,) which
+    points are toe joints or toe tips. A toe is planted in a transition when its pad is within
+    TOE_HOLD_HEIGHT of the floor in both frames and ``step`` moves it under TOE_HOLD_SPEED; the
+    step is then the one that slides the planted toes least in sum, their geometric median
+    (Weiszfeld's iteration from ``step``): one toe is held exactly, two on one line anywhere
+    between. The joint centres are held, not their pads' bottoms: what the eye sees slide."""
+    low = np.maximum(above_floor[1:], above_floor[:-1]) < TOE_HOLD_HEIGHT
+    speed = np.hypot(delta[..., 0] + step[:, None, 0], delta[..., 1] + step[:, None, 1]) / dt
+    planted = low & (speed < TOE_HOLD_SPEED) & toes[None, :]
+    held = planted.any(axis=1)
+    if not held.any():
+        return step, held
+    targets, weight = -delta[held], planted[held].astype(float)  # the step that holds each toe still
+    current = step[held].copy()
+    for _ in range(iterations):
+        distance = np.hypot(*(targets - current[:, None, :]).transpose(2, 0, 1))
+        inverse = weight / np.maximum(distance, 1e-9)
+        current = (targets * inverse[..., None]).sum(axis=1) / inverse.sum(axis=1)[:, None]
+    out = step.copy()
+    out[held] = current
+    return out, held
+
+
 def _sum_over_points(values: np.ndarray) -> np.ndarray:
     """The sum over axis 1 (the points), from 0 and in order: the C twins' order (numpy's own
     reduction order changes at 8 points and between versions)."""
@@ -922,6 +956,12 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     else:
         step, weights = _pinning_steps(displacements, above_floor, dt, com_steps=np.diff(com[:, [0, 2]], axis=0),
                                        gravity=g)
+    stance_step = step  # the flights keep the stance velocity of the pinning (held toes change where, not how fast)
+    held = np.zeros(len(step), bool)
+    if data.hold_toes and data.point_kinds:
+        toes = np.array([kind in ("toe", "toe tip") for kind in data.point_kinds])
+        step, held = hold_planted_toes(step, np.diff(points[..., [0, 2]], axis=0), above_floor, toes, dt)
+        held[:first] = False
     contact = np.zeros(heights.shape)
     contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
     step[:first] = 0.0
@@ -931,7 +971,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     # the flight keeps the world COM velocity of the stance on either side: the median over
     # COM_PRIOR_SECONDS of it (the pinned motion right at take-off and landing is the least
     # reliable: the toe slides as it bends; measured against 30-100 ms slopes in README "Accuracy")
-    com_velocity = (step + np.diff(com_h, axis=0)) / dt  # transition i -> i+1, index i
+    com_velocity = (stance_step + np.diff(com_h, axis=0)) / dt  # transition i -> i+1, index i
     prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
     takeoffs = np.array([k for k, _ in flights], dtype=np.intp)
     landings = np.array([n for _, n in flights], dtype=np.intp)
@@ -1002,6 +1042,7 @@ def _footfall(data: GroundingInput) -> GroundingResult:
     result.input_jitter = noise
     result.smoothed_how = smoothed
     result.grips = grips
+    result.toes_held = int(held[first:].sum())
     result.likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, flights, dt, g, first), dt)
     if warning:
         result.warnings.append(warning)

@@ -32,6 +32,7 @@ class Options:
     sole: float = 0.0  # metres of sole below the rest pose's lowest foot point
     smooth: bool | None = None  # smooth at 6 Hz first; default: when the input jitters (pose estimation)
     hang: bool = True  # the hands may hold a body hanging from them (footfall's method only)
+    hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (footfall's method only)
 
 
 @dataclass
@@ -107,6 +108,7 @@ class Result:
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
             "grips": [[int(a), int(b)] for a, b in self.grounding.grips],
+            "toes_held_frames": self.grounding.toes_held,
             "distance_m": round(float(steps.sum()), 4),
             "input_travel_m": round(self.input_travel_m, 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
@@ -250,7 +252,8 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
                           point_feet=tuple(p.foot for p in body.contact_points),
                           radii=np.array([p.radius * float(body.units.value) + options.sole
                                           for p in body.contact_points]),
-                          smooth=options.smooth, hands=hands, head_height=head_height)
+                          smooth=options.smooth, hands=hands, head_height=head_height,
+                          hold_toes=options.hold_toes)
     grounding = solve(data, options.method)
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
