@@ -18,7 +18,7 @@ __version__ = "0.1.0"
 
 def ground(motion: Motion, **options) -> Result:
     """Ground a loaded motion. Options: see ``footfall.Options`` (method, joint, up, units,
-    fps, ground, contacts, tpose, sole, smooth, hang)."""
+    fps, ground, contacts, tpose, sole, smooth, hang, hold_toes)."""
     return ground_motion(motion, Options(**options))
 
 
