@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from footfall import bvh
 from footfall.bvh import Joint, Skeleton
-from footfall.pipeline import ground_motion
+from footfall.pipeline import Options, ground_motion
 
 from conftest import BUNDLED
 
@@ -132,14 +132,14 @@ EDITS = st.lists(st.tuples(st.integers(0, _MOTION.n_frames - 1), st.integers(0, 
 
 
 @SETTINGS
-@given(edits=EDITS, flatten=st.booleans())
-def test_wild_values_in_a_real_clip_still_ground(edits, flatten):
+@given(edits=EDITS, flatten=st.booleans(), hold_toes=st.booleans())
+def test_wild_values_in_a_real_clip_still_ground(edits, flatten, hold_toes):
     values = _MOTION.values.copy()
     for frame, column, value in edits:
         values[frame, column] = value
     if flatten:  # a frozen capture: every frame the same
         values[:] = values[1]
-    result = ground_motion(_MOTION.with_values(values))
+    result = ground_motion(_MOTION.with_values(values), Options(hold_toes=hold_toes))
     assert np.all(np.isfinite(result.translation))
     assert result.grounding.clearance.min() > -1e-6
     again = bvh.parse_bvh(bvh.render(_MOTION.with_values(values), result.carrier, result.translation))
