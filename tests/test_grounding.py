@@ -780,3 +780,23 @@ def test_held_toes_slide_less_on_the_bundled_walk():
     assert before["drift_pct"] < after["drift_pct"] < before["drift_pct"] + 1.5
     np.testing.assert_array_equal(held.translation[:, 1], plain.translation[:, 1])
     assert held.toes_held > 0.9 * (len(held.translation) - 2) and plain.toes_held == 0
+
+
+def test_the_ball_of_the_foot_rolls_with_the_foot(monkeypatch):
+    """A toe joint's pad is the ball of the foot (the metatarsals' head): it rolls with the foot as
+    the heel rises at push-off, while the toes lie flat, and carries the toe joint forward. On
+    the bundled run (CMU 09_06), rolling it with the toe bone instead left the path 5.0 % short
+    (h RMSE 0.128 m, drift 5.2 %); with the foot 4.6 % short (0.116 m, 4.7 %)."""
+    from footfall import body as body_module, pipeline
+
+    truth, _ = truth_from(bvh.load(RUN), Options())
+    motion = stripped(RUN)
+    result = ground_motion(motion)
+    toe = next(p for p in result.body.contact_points if p.kind == "toe")
+    assert body_module.rolling_joint(motion.skeleton, toe) == motion.skeleton.joints[toe.joint].parent
+    monkeypatch.setattr(pipeline, "rolling_joint", lambda skeleton, point: point.joint)
+    on_the_toes = ground_motion(motion)
+    with_foot, with_toes = (score(truth, r.grounding.translation, 0.0) for r in (result, on_the_toes))
+    assert with_foot["h_rmse_m"] < 0.95 * with_toes["h_rmse_m"]
+    assert with_foot["drift_pct"] < with_toes["drift_pct"] - 0.3
+    assert abs(with_foot["rec_path_m"] - with_foot["path_m"]) < abs(with_toes["rec_path_m"] - with_toes["path_m"])

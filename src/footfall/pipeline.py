@@ -13,7 +13,7 @@ import numpy as np
 
 from . import bvh
 from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
-                   knee_of, leg_root, positions_needed, segment_masses)
+                   knee_of, leg_root, positions_needed, rolling_joint, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
@@ -179,7 +179,8 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
                          rotations: dict[int, np.ndarray] | None = None):
     """Contact points in the canonical frame (metres, +Y up), carrier translation left out:
     (frames, points, 3) centres and, when ``rotations`` has their joints, (frames, points, 3, 3)
-    world rotations of the joints they ride on (for the rolling contact), as a list per point."""
+    world rotations of the bones their pads lie under (body.rolling_joint: the rolling contact),
+    as a list per point."""
     offset_joints = sorted({p.joint for p in body.contact_points if np.any(p.local_offset)}
                            - set(rotations or ()))
     if offset_joints:  # a point off its joint (a foot's missing toes) rides on the joint's rotation
@@ -189,7 +190,8 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
     order, signs, scaled = _canonical_axes(body)
     centres = np.empty((motion.n_frames, len(body.contact_points), 3))
     frames = None
-    if rotations is not None and all(p.joint in rotations for p in body.contact_points):
+    rolling = [rolling_joint(motion.skeleton, p) for p in body.contact_points]
+    if rotations is not None and all(j in rotations for j in rolling):
         frames = [None] * len(body.contact_points)
     for k, point in enumerate(body.contact_points):
         position = pose.at(point.joint)
@@ -197,7 +199,7 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
             position = position + rotations[point.joint] @ point.local_offset
         centres[:, k] = position[:, order] * scaled  # = position @ body.canonical.T, exactly
         if frames is not None:  # = axes @ R @ axes.T for the signed permutation `axes`, exactly
-            rotation = rotations[point.joint]
+            rotation = rotations[rolling[k]]
             if np.array_equal(order, np.arange(3)) and np.all(signs == 1):
                 frames[k] = rotation
             else:
@@ -226,7 +228,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     rotations = None
     if options.method == "footfall":  # the rolling contact needs each contact joint's rotation
         rotations = pose.rotations
-        missing = sorted({p.joint for p in body.contact_points} - set(rotations))
+        missing = sorted({rolling_joint(motion.skeleton, p) for p in body.contact_points} - set(rotations))
         if missing:
             rotations.update(forward_kinematics(motion, carrier.value, joints=missing,
                                                 keep_rotations=tuple(missing)).rotations)
