@@ -252,6 +252,19 @@ def test_hold_toes_is_asked_for_and_reported(tmp_path):
     assert (tmp_path / "held.bvh").read_bytes() != (tmp_path / "plain.bvh").read_bytes()
 
 
+def test_eval_scores_held_toes_when_asked(tmp_path):
+    """footfall eval --hold-toes grounds footfall's row with the toes held: on the bundled walk its
+    planted skating is lower than without (the trade is measured in README "Skating against drift")."""
+    walk = DATA / "cmu_02_01_walk.bvh"
+    scores = []
+    for extra in ([], ["--hold-toes"]):
+        done = run("eval", walk, "-m", "footfall", "--json", tmp_path / "s.json", *extra)
+        assert done.returncode == 0, done.stderr
+        clip, = json.loads((tmp_path / "s.json").read_text())["clips"]
+        scores.append(clip["methods"]["footfall"]["skate_planted_mps"])
+    assert scores[1] < 0.7 * scores[0]
+
+
 def test_the_report_says_where_the_body_hangs_from_its_hands(tmp_path):
     """The monkey-bar excerpt: the report names the phases in which the hands held the body, and
     the JSON lists them; --no-hang keeps the feet's path; the sample walk has none."""

@@ -766,9 +766,9 @@ def test_held_toes_hold_the_one_planted_toe_and_leave_the_rest():
 
 
 def test_held_toes_slide_less_on_the_bundled_walk():
-    """--hold-toes on CMU 02_01: the truth-planted points' skating roughly halves (0.013 ->
-    0.007 m/s, 0.053 -> 0.035 frame to frame). It costs path accuracy: the capture's own toes
-    slide, and the heel's roll no longer carries the body (drift 4.1 -> 4.9 %). Heights do not
+    """--hold-toes on CMU 02_01: the truth-planted points' skating halves (0.014 -> 0.007 m/s,
+    0.050 -> 0.035 frame to frame). It costs path accuracy: the capture's own toes slide, and the
+    heel's and the ball's roll no longer carry the body (drift 3.8 -> 4.9 %). Heights do not
     change."""
     motion = bvh.load(WALK)
     truth, _ = truth_from(motion, Options())

@@ -381,7 +381,6 @@ def view(
     output: Path = typer.Option(..., "-o", "--output", help="HTML file to write (self-contained, works offline)."),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
     up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
-    hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 4.0 -> 4.2 %% (walks 3.0 -> 3.7): their capture's own toes slide, which the default follows."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
@@ -466,7 +465,6 @@ def strip(
     drop_channels: bool = typer.Option(False, "--drop-channels", help="Remove the ROOT's position channels (a 3-channel ROOT)."),
     joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation."),
     up: Optional[str] = typer.Option(None, "--up", help="Up axis for --keep-height: y or z."),
-    hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 4.0 -> 4.2 %% (walks 3.0 -> 3.7): their capture's own toes slide, which the default follows."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
