@@ -250,6 +250,9 @@ def test_hold_toes_is_asked_for_and_reported(tmp_path):
     assert "toes held" not in done.stderr.decode()
     assert json.loads((tmp_path / "p.jsonl").read_text().splitlines()[0])["toes_held_frames"] == 0
     assert (tmp_path / "held.bvh").read_bytes() != (tmp_path / "plain.bvh").read_bytes()
+    done = run("ground", SAMPLE, "-o", tmp_path / "pp.bvh", "--hold-toes", "--method", "paper-pin")
+    assert done.returncode == 2 and "--hold-toes is footfall's own" in done.stderr.decode()
+    assert not (tmp_path / "pp.bvh").exists()
 
 
 def test_eval_scores_held_toes_when_asked(tmp_path):

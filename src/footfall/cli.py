@@ -103,6 +103,8 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
         raise _fail("--fps must be positive", 2)
     if not 0.0 <= sole < 0.2:
         raise _fail(f"--sole is metres of sole under the feet, 0 to 0.2, not {sole}", 2)
+    if hold_toes and method != "footfall":
+        raise _fail(f"--hold-toes is footfall's own (the paper's methods pin one point as written), not {method}'s", 2)
     return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
                    ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang,
                    hold_toes=hold_toes)
