@@ -284,3 +284,15 @@ def test_the_report_says_where_the_body_hangs_from_its_hands(tmp_path):
     done = run("ground", SAMPLE, "-o", tmp_path / "walk.bvh", "--report", tmp_path / "w.jsonl")
     assert "hanging" not in done.stderr.decode()
     assert json.loads((tmp_path / "w.jsonl").read_text().splitlines()[0])["grips"] == []
+
+
+def test_the_readme_shows_the_report_make_demo_prints(tmp_path):
+    """The README's example report is the sample walk's, line for line but the timing: a change
+    that moves the grounding shows up there (it had gone stale: 11 contact phases, 3.24 m)."""
+    readme = (DATA.parent / "README.md").read_text()
+    block = readme.split("data/sample_walk_in_place.bvh -> out/sample_walk_grounded.bvh\n", 1)[1].split("```", 1)[0]
+    done = run("ground", SAMPLE, "-o", tmp_path / "walk.bvh")
+    assert done.returncode == 0, done.stderr
+    printed = done.stderr.decode().splitlines()[1:]
+    keep = lambda lines: [l for l in lines if l.strip() and not l.lstrip().startswith("time ")]
+    assert keep(printed) == keep(block.splitlines())
