@@ -263,8 +263,10 @@ def test_eval_scores_held_toes_when_asked(tmp_path):
     for extra in ([], ["--hold-toes"]):
         done = run("eval", walk, "-m", "footfall", "--json", tmp_path / "s.json", *extra)
         assert done.returncode == 0, done.stderr
-        clip, = json.loads((tmp_path / "s.json").read_text())["clips"]
+        saved = json.loads((tmp_path / "s.json").read_text())
+        clip, = saved["clips"]
         scores.append(clip["methods"]["footfall"]["skate_planted_mps"])
+        assert saved["hold_toes"] == bool(extra) and ("with --hold-toes" in done.stdout.decode()) == bool(extra)
     assert scores[1] < 0.7 * scores[0]
 
 

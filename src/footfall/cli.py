@@ -531,9 +531,12 @@ def eval_command(
         raise typer.Exit(1)
     summary = evaluate.summarise(rows, list(method))
     tables = evaluate.markdown_tables(rows, summary, list(method))
+    if hold_toes and "footfall" in method:
+        tables = "footfall's rows: with --hold-toes (planted toes held still).\n\n" + tables
     typer.echo(tables)
     if json_path:
-        bvh.write_atomic(json.dumps({"clips": rows, "summary": summary}, indent=1, default=float).encode(), json_path)
+        bvh.write_atomic(json.dumps({"clips": rows, "summary": summary, "hold_toes": hold_toes}, indent=1,
+                                    default=float).encode(), json_path)
     if markdown:
         bvh.write_atomic((tables + "\n").encode(), markdown)
     if failures:
