@@ -497,7 +497,8 @@ def test_forward_jumps_land_when_the_feet_touch_down():
     path = SHARED / "cmu_01_01_forward_jumps_turn_around.bvh"
     truth, _ = truth_from(bvh.load(path), Options(), flights=flights_of(manifest(SHARED)[path.name]))
     grounding = ground_motion(stripped(path)).grounding
-    lowest = (truth.points[..., 1] + truth.translation[:, None, 1]).min(axis=1) - truth.floor
+    world = truth.points + truth.translation[:, None, :]
+    lowest = (world[..., 1] - truth.floor_under(world)).min(axis=1)
     late = []
     for a, b in truth.flights:
         touch_down = b + int(np.argmax(lowest[b:] < 0.01))
