@@ -394,32 +394,36 @@ static void pinning_sweep(const double *along, const double *across, const doubl
     }
 }
 
-/* sequential_steps(along, across, weight, n_points, start_x, start_z, dt, speed_scale, iterations,
- *                  reverse, out) -> None
- *   grounding._sequential_steps: frame by frame (forwards, or backwards with reverse), the robust
- *   pinning step started from the previous frame's; along/across/weight are (transitions, points)
- *   C-contiguous doubles, out is (transitions, 2). Same operations in the same order as the
- *   Python twin (built with -ffp-contract=off), so the same doubles. */
-static PyObject *sequential_steps(PyObject *self, PyObject *args) {
-    Py_buffer along_buf, across_buf, weight_buf, out_buf;
+/* pinning_steps(along, across, weight, n_points, starts, start_x, start_z, reverse, dt, speed_scale,
+ *               iterations, out, robust) -> None
+ *   grounding._pinning_steps' robust steps (pinning_sweep): along/across/weight are (transitions,
+ *   points) C-contiguous doubles, out is (transitions, 2). ``starts`` (transitions, 2) starts each
+ *   transition from its own row (the refine); empty, from the step before it in the sweep,
+ *   forwards or backwards with reverse, the first from (start_x, start_z) (_sequential_steps).
+ *   ``robust`` (transitions, points), unless empty, gets the last weights. Same operations in the
+ *   same order as the Python twins (built with -ffp-contract=off), so the same doubles. */
+static PyObject *pinning_steps(PyObject *self, PyObject *args) {
+    Py_buffer along_buf, across_buf, weight_buf, starts_buf, out_buf, robust_buf;
     Py_ssize_t n_points;
     double start_x, start_z, dt, speed_scale;
-    int iterations, reverse;
-    if (!PyArg_ParseTuple(args, "y*y*y*nddddiiw*", &along_buf, &across_buf, &weight_buf, &n_points, &start_x,
-                          &start_z, &dt, &speed_scale, &iterations, &reverse, &out_buf)) return NULL;
+    int reverse, iterations;
+    if (!PyArg_ParseTuple(args, "y*y*y*ny*ddiddiw*w*", &along_buf, &across_buf, &weight_buf, &n_points, &starts_buf,
+                          &start_x, &start_z, &reverse, &dt, &speed_scale, &iterations, &out_buf, &robust_buf))
+        return NULL;
     PyObject *result = NULL;
     Py_ssize_t n = n_points > 0 ? along_buf.len / 8 / n_points : 0;
-    if (n_points < 1 || across_buf.len != along_buf.len || weight_buf.len != along_buf.len ||
-        out_buf.len / 8 < 2 * n) {
-        PyErr_SetString(PyExc_ValueError, "sequential_steps: bad shapes");
+    if (n_points < 1 || across_buf.len != along_buf.len || weight_buf.len != along_buf.len || out_buf.len / 8 < 2 * n ||
+        (starts_buf.len != 0 && starts_buf.len / 8 < 2 * n) || (robust_buf.len != 0 && robust_buf.len != along_buf.len)) {
+        PyErr_SetString(PyExc_ValueError, "pinning_steps: bad shapes");
         goto done;
     }
     const double *along = (const double *)along_buf.buf, *across = (const double *)across_buf.buf;
     const double *weight = (const double *)weight_buf.buf;
-    double *out = (double *)out_buf.buf;
+    const double *starts = starts_buf.len ? (const double *)starts_buf.buf : NULL;
+    double *out = (double *)out_buf.buf, *robust = robust_buf.len ? (double *)robust_buf.buf : NULL;
     Py_BEGIN_ALLOW_THREADS
-    pinning_sweep(along, across, weight, n, n_points, NULL, start_x, start_z, reverse, iterations, dt, speed_scale,
-                  out, NULL);
+    pinning_sweep(along, across, weight, n, n_points, starts, start_x, start_z, reverse, iterations, dt, speed_scale,
+                  out, robust);
     Py_END_ALLOW_THREADS
     Py_INCREF(Py_None);
     result = Py_None;
@@ -427,43 +431,7 @@ done:
     PyBuffer_Release(&along_buf);
     PyBuffer_Release(&across_buf);
     PyBuffer_Release(&weight_buf);
-    PyBuffer_Release(&out_buf);
-    return result;
-}
-
-/* refine_steps(along, across, weight, n_points, step, dt, speed_scale, iterations, out_step, out_robust)
- *   -> None
- *   grounding._pinning_steps' refine: every transition's robust pinning step, each started from
- *   ``step`` (transitions, 2), ``iterations`` times reweighted by the points' world speeds;
- *   out_robust (transitions, points) gets the last weights (robust_step, as in sequential_steps,
- *   each transition started from its own ``step`` instead of its neighbour's). */
-static PyObject *refine_steps(PyObject *self, PyObject *args) {
-    Py_buffer along_buf, across_buf, weight_buf, step_buf, out_buf, robust_buf;
-    Py_ssize_t n_points;
-    double dt, speed_scale;
-    int iterations;
-    if (!PyArg_ParseTuple(args, "y*y*y*ny*ddiw*w*", &along_buf, &across_buf, &weight_buf, &n_points, &step_buf,
-                          &dt, &speed_scale, &iterations, &out_buf, &robust_buf)) return NULL;
-    PyObject *result = NULL;
-    Py_ssize_t n = n_points > 0 ? along_buf.len / 8 / n_points : 0;
-    if (n_points < 1 || across_buf.len != along_buf.len || weight_buf.len != along_buf.len ||
-        step_buf.len / 8 < 2 * n || out_buf.len / 8 < 2 * n || robust_buf.len != along_buf.len) {
-        PyErr_SetString(PyExc_ValueError, "refine_steps: bad shapes");
-        goto done;
-    }
-    const double *along = (const double *)along_buf.buf, *across = (const double *)across_buf.buf;
-    const double *weight = (const double *)weight_buf.buf, *start = (const double *)step_buf.buf;
-    double *out = (double *)out_buf.buf, *robust = (double *)robust_buf.buf;
-    Py_BEGIN_ALLOW_THREADS
-    pinning_sweep(along, across, weight, n, n_points, start, 0.0, 0.0, 0, iterations, dt, speed_scale, out, robust);
-    Py_END_ALLOW_THREADS
-    Py_INCREF(Py_None);
-    result = Py_None;
-done:
-    PyBuffer_Release(&along_buf);
-    PyBuffer_Release(&across_buf);
-    PyBuffer_Release(&weight_buf);
-    PyBuffer_Release(&step_buf);
+    PyBuffer_Release(&starts_buf);
     PyBuffer_Release(&out_buf);
     PyBuffer_Release(&robust_buf);
     return result;
@@ -474,10 +442,9 @@ static PyMethodDef methods[] = {
     {"refine_search", refine_search, METH_VARARGS,
      "refine_search(com, takeoffs_from, takeoffs_to, lowest, reach, v_floor, landing_velocity, late, dt, gravity, "
      "tolerance, landing_weight) -> (k2, n2, error)"},
-    {"sequential_steps", sequential_steps, METH_VARARGS,
-     "sequential_steps(along, across, weight, n_points, start_x, start_z, dt, speed_scale, iterations, reverse, out) -> None"},
-    {"refine_steps", refine_steps, METH_VARARGS,
-     "refine_steps(along, across, weight, n_points, step, dt, speed_scale, iterations, out_step, out_robust) -> None"},
+    {"pinning_steps", pinning_steps, METH_VARARGS,
+     "pinning_steps(along, across, weight, n_points, starts, start_x, start_z, reverse, dt, speed_scale, iterations, "
+     "out, robust) -> None"},
     {"splice", splice, METH_VARARGS, "splice(buffer, keep_from, keep_to, texts, text_ends) -> bytes"},
     {"parse_frames", parse_frames_impl, METH_VARARGS,
      "parse_frames(buffer, start, end, newline, n_lines, n_channels, out) -> (status, line, column, found)"},

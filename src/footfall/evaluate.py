@@ -18,7 +18,7 @@ import numpy as np
 from . import bvh
 from .body import choose_carrier, feet_by_name, infer_body, leg_root, positions_needed
 from .bvh import POSITION_CHANNELS
-from .grounding import GRAVITY, GroundingResult
+from .grounding import GRAVITY, GroundingResult, mask_runs
 from .kinematics import forward_kinematics
 from .pipeline import Options, body_relative_points, ground_motion, strip_bytes
 
@@ -48,7 +48,7 @@ class Truth:
 
     def floor_under(self, world: np.ndarray) -> np.ndarray:
         """The capture's floor height under world positions (..., 3)."""
-        return self.floor + world[..., 0] * self.floor_slope[0] + world[..., 2] * self.floor_slope[1]
+        return self.floor + _rise(world, self.floor_slope)
 
 
 def classify(name: str) -> str:
@@ -93,11 +93,11 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
     world = (points + translation[:, None, :])[first:]
     lowest_point = world[np.arange(len(world)), world[..., 1].argmin(axis=1)]
     floor, slope = fit_floor(lowest_point, frame_time)
-    lowest = lowest_point[:, 1] - lowest_point[:, 0] * slope[0] - lowest_point[:, 2] * slope[1]
+    lowest = lowest_point[:, 1] - _rise(lowest_point, slope)
     if flights is None:  # detect: the lowest foot point well above the floor for >= 3 frames
         up = np.zeros(motion.n_frames, bool)
         up[first:] = lowest > floor + CONTACT_HEIGHT
-        flights = [(a, b) for a, b in _runs(up) if b - a >= 3]
+        flights = [(a, b) for a, b in mask_runs(up) if b - a >= 3]
     carrier_position = pose.at(carrier) @ canonical.T
     hips = leg_root(motion.skeleton, carrier, feet_by_name(motion.skeleton, carrier))
     return Truth(translation, points, carrier_position, first, frame_time, floor, list(flights),
@@ -128,13 +128,13 @@ def fit_floor(lowest_point: np.ndarray, frame_time: float) -> tuple[float, tuple
             keep = np.abs(residual - np.median(residual[keep])) <= 3.0 * spread + 0.005
         if np.hypot(coef[0], coef[1]) <= FLOOR_TILT_MAX:
             slope = (float(coef[0]), float(coef[1]))
-    above = lowest_point[:, 1] - lowest_point[:, 0] * slope[0] - lowest_point[:, 2] * slope[1]
-    return float(np.percentile(above, 5)), slope
+    return float(np.percentile(lowest_point[:, 1] - _rise(lowest_point, slope), 5)), slope
 
 
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
-    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
+def _rise(world: np.ndarray, slope: tuple[float, float]) -> np.ndarray:
+    """How far a floor of ``slope`` (rise per metre of x and of z) stands above its level at the
+    horizontal origin, under world positions (..., 3)."""
+    return world[..., 0] * slope[0] + world[..., 2] * slope[1]
 
 
 def oracle_translation(truth: Truth) -> np.ndarray:

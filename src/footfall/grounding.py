@@ -20,7 +20,7 @@ import numpy as np
 try:  # the flight and landing searches and the pinning steps (robust and sequential) in C; without them the
     # numpy/Python code below gives the same results, bit for bit
     from . import _speedups
-    if not hasattr(_speedups, "refine_steps") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
+    if not hasattr(_speedups, "pinning_steps") or os.environ.get("FOOTFALL_NO_SPEEDUPS"):
         _speedups = None
 except ImportError:  # pragma: no cover - exercised by FOOTFALL_NO_SPEEDUPS
     _speedups = None
@@ -129,8 +129,9 @@ def ground(data: GroundingInput, method: str = "footfall") -> GroundingResult:
     return result
 
 
-def _flights_from_mask(airborne: np.ndarray) -> list[tuple[int, int]]:
-    edges = np.diff(np.concatenate(([0], airborne.astype(np.int8), [0])))
+def mask_runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """[start, stop) of each run of True in a (frames,) mask."""
+    edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
     return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
 
 
@@ -199,7 +200,7 @@ def _paper_inertia(data: GroundingInput) -> GroundingResult:
             y, x, c = y_predicted, x + h_k, c + 1  # eqs. 4-6
             airborne[i + 1] = True
         translation[i + 1] = (x[0], y, x[1])
-    return GroundingResult(translation, contact, airborne, _flights_from_mask(airborne), "paper-inertia")
+    return GroundingResult(translation, contact, airborne, mask_runs(airborne), "paper-inertia")
 
 
 # ----------------------------------------------------------------------------- footfall
@@ -667,8 +668,8 @@ def _pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_s
     def refine(step):
         if _speedups is not None:  # the same doubles, without numpy's passes over (frames, points) arrays
             out, robust = np.empty((len(step), 2)), np.empty(weight.shape)
-            _speedups.refine_steps(*planar, weight.shape[1], np.ascontiguousarray(step, dtype=np.float64), float(dt),
-                                   float(speed_scale), int(iterations), out, robust)
+            _speedups.pinning_steps(*planar, weight.shape[1], np.ascontiguousarray(step, dtype=np.float64), 0.0, 0.0, 0,
+                                    float(dt), float(speed_scale), int(iterations), out, robust)
             return out, robust
         for _ in range(iterations):  # world speed of each point, squared, in units of speed_scale
             x = along + step[:, 0:1]
@@ -788,6 +789,9 @@ def _sum_over_points(values: np.ndarray) -> np.ndarray:
     return total
 
 
+_NONE = np.empty(0)  # an empty buffer: the C pinning_steps' "not given"
+
+
 def _sequential_steps(along: np.ndarray, across: np.ndarray, weight: np.ndarray, start: np.ndarray, dt: float,
                       speed_scale: float, iterations: int, reverse: bool) -> np.ndarray:
     """(F-1, 2) the robust pinning step of each transition (along, across: (F-1, K) C-contiguous
@@ -796,8 +800,8 @@ def _sequential_steps(along: np.ndarray, across: np.ndarray, weight: np.ndarray,
     for the first."""
     out = np.empty((len(along), 2))
     if _speedups is not None:
-        _speedups.sequential_steps(along, across, weight, along.shape[1], float(start[0]), float(start[1]),
-                                   float(dt), float(speed_scale), int(iterations), int(reverse), out)
+        _speedups.pinning_steps(along, across, weight, along.shape[1], _NONE, float(start[0]), float(start[1]),
+                                int(reverse), float(dt), float(speed_scale), int(iterations), out, _NONE)
         return out
     cur_x, cur_z = float(start[0]), float(start[1])
     frames = range(len(along) - 1, -1, -1) if reverse else range(len(along))
@@ -1069,9 +1073,7 @@ def grip_candidates(hands: np.ndarray, head_height: np.ndarray, dt: float, first
         relative[:start], relative[start + len(change):] = change[0], change[-1]
     held = overhead[1:] & overhead[:-1] & (relative < GRIP_RIGIDITY)
     held[:first] = False
-    edges = np.diff(np.concatenate(([0], held.astype(np.int8), [0])))
-    return [(int(a), int(b)) for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1))
-            if b - a >= window]
+    return [(a, b) for a, b in mask_runs(held) if b - a >= window]
 
 
 def hang_from_grips(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray, head_height: np.ndarray,

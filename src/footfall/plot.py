@@ -12,12 +12,8 @@ import numpy as np
 
 from . import bvh
 from .evaluate import truth_from
+from .grounding import mask_runs
 from .pipeline import Options, ground_motion
-
-
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
-    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
 
 
 def plot_files(path: str, truth_path: str | None, png: str | Path, options: Options = Options()) -> Path:
@@ -89,7 +85,7 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     if truth is not None:
         height.plot(seconds, truth_hips_height, color="#2e7d32", lw=1, ls="--", label="truth")
     planted = grounding.contact.max(axis=1) > 0.5
-    for a, b in _runs(planted & ~grounding.airborne):
+    for a, b in mask_runs(planted & ~grounding.airborne):
         height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], color="#ffe0b2", alpha=0.6, lw=0)
     for a, b in grounding.flights:
         height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], color="#ef9a9a", alpha=0.7, lw=0)
