@@ -183,6 +183,15 @@ def test_eval_scores_a_bundled_clip(tmp_path):
     assert 0 <= clip["methods"]["footfall"]["drift_pct"] < 100
 
 
+def test_eval_takes_methods_comma_separated(tmp_path):
+    scores = tmp_path / "scores.json"
+    done = run("eval", WALK, "--json", scores, "-m", "footfall,oracle", "-m", "oracle")
+    assert done.returncode == 0, done.stderr
+    assert list(json.loads(scores.read_text())["clips"][0]["methods"]) == ["footfall", "oracle"]
+    bad = run("eval", WALK, "-m", "footfall,magic")
+    assert bad.returncode == 2 and b"'magic'" in bad.stderr
+
+
 def test_batch_with_one_broken_file(tmp_path):
     inputs = tmp_path / "in"
     (inputs / "nested").mkdir(parents=True)

@@ -494,7 +494,7 @@ def strip(
 def eval_command(
     inputs: List[str] = typer.Argument(..., help="Ground-truth BVH files (with real translation) or folders."),
     method: List[str] = typer.Option(["footfall", "paper-pin", "paper-inertia", "oracle"], "--method", "-m",
-                                     help="Methods to score (repeat): footfall, paper-pin, paper-inertia, oracle."),
+                                     help="Methods to score (repeat, or comma-separated): footfall, paper-pin, paper-inertia, oracle."),
     json_path: Optional[Path] = typer.Option(None, "--json", help="Write every number to this JSON file."),
     markdown: Optional[Path] = typer.Option(None, "--markdown", help="Write the tables to this Markdown file."),
     classes: Optional[Path] = typer.Option(None, "--classes", help="CSV of file,class (walk/run/jump/dance/other)."),
@@ -507,6 +507,8 @@ def eval_command(
     """Strip real captures, ground them with each method, and score against the truth."""
     from . import evaluate
 
+    # "-m footfall,oracle" as "-m footfall -m oracle", each once, in the order given
+    method = list(dict.fromkeys(name.strip() for given in method for name in given.split(",") if name.strip()))
     for name in method:
         if name not in METHODS + ("oracle",):
             raise _fail(f"unknown --method {name!r}; use: {', '.join(METHODS + ('oracle',))}", 2)
