@@ -306,6 +306,60 @@ def test_another_studios_toeless_foot_finds_its_toes_in_the_motion(tmp_path):
     assert row["methods"]["footfall"]["v_rmse_m"] < 0.05
 
 
+def _null_toe_ends(path, freeze_toes: bool = False) -> bvh.Motion:
+    """The clip with its toes' End Sites at the toe joints (OFFSET 0 0 0, as Ubisoft LaFAN1's
+    skeleton has them), and with ``freeze_toes`` the toe joints held at their median angles
+    (LaFAN1's toes keep one angle through the motion)."""
+    text = path.read_text()
+    for side in ("Left", "Right"):
+        at = text.index("End Site", text.index(f"JOINT {side}ToeBase"))
+        start = text.index("OFFSET", at)
+        end = text.index("\n", start)
+        text = text[:start] + "OFFSET 0.00000 0.00000 0.00000" + text[end:]
+    motion = bvh.parse_bvh(text.encode())
+    if freeze_toes:
+        values = motion.values.copy()
+        for side in ("Left", "Right"):
+            spec = motion.skeleton.joints[motion.skeleton.index(f"{side}ToeBase")]
+            columns = [spec.first_channel + k for k in range(len(spec.channels))]
+            values[:, columns] = np.median(values[:, columns], axis=0)
+        motion = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time))
+    return motion
+
+
+def test_a_toe_end_site_at_the_toe_joint_is_no_toe_tip():
+    """A toe End Site of zero length marks no point: the toe joint is the ball, and when it
+    bends its tip is added ahead of it, as for a toe-less foot. The run, so cut, grounds like the
+    full skeleton (with the End Site as the toes' tip, at the ball, it drifted 33.8 % against
+    4.7 %: push-offs pinned the ball rolling forward, as in a toe-less foot); the null End Site
+    is neither a point nor a heel pad."""
+    from footfall.evaluate import score, truth_from
+    truth = truth_from(bvh.load(RUN), Options())[0]
+    full = score(truth, ground_motion(bvh.parse_bvh(strip_bytes(bvh.load(RUN)))).grounding.translation, 0.0)
+    cut = ground_motion(bvh.parse_bvh(strip_bytes(_null_toe_ends(RUN))))
+    assert [(p.name, p.kind) for p in cut.body.contact_points if p.foot == 0] == [
+        ("LeftFoot", "ankle"), ("LeftToeBase", "toe"), ("LeftToeBase (toes)", "toe tip")]
+    cut_score = score(truth, cut.grounding.translation, 0.0)
+    assert cut_score["drift_pct"] < full["drift_pct"] + 1.0
+    assert cut_score["h_rmse_m"] < 1.5 * full["h_rmse_m"]
+
+
+def test_a_toe_that_never_bends_gets_no_tip():
+    """LaFAN1's skeleton: toe End Sites at the toe joints, and toes that keep one angle. The
+    capture then pivots its rigid foot about the ball (a tip added ahead of it dipped 6 cm below
+    the flat foot's level at each push-off of a LaFAN1 walk, and 7 flights appeared in it): the
+    feet are ankle and ball, no tip, and the walk so frozen still grounds."""
+    from footfall.evaluate import score, truth_from
+    frozen = _null_toe_ends(WALK, freeze_toes=True)
+    body = infer_body(frozen)
+    assert [p.name for p in body.contact_points if p.foot == 0] == ["LeftFoot", "LeftToeBase"]  # the ball ends the foot
+    assert not any(p.kind == "heel" for p in body.contact_points)
+    truth = truth_from(frozen, Options())[0]
+    grounded = ground_motion(bvh.parse_bvh(strip_bytes(frozen)))
+    assert grounded.grounding.flights == []
+    assert score(truth, grounded.grounding.translation, 0.0)["drift_pct"] < 8.0
+
+
 def test_a_heel_end_site_is_a_heel_pad_of_its_foot(tmp_path):
     """A heel End Site beside the toes (some studios' skeletons): the foot is still one chain, the
     longest from its ankle, and the heel End Site one more pad of it ("heel"), not a second,

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .bvh import POSITION_CHANNELS, BvhError, Motion, Skeleton
+from .bvh import POSITION_CHANNELS, ROTATION_CHANNELS, BvhError, Motion, Skeleton
 from .kinematics import forward_kinematics
 
 UNITS_TO_M = {"mm": 0.001, "cm": 0.01, "in": 0.0254, "cmu": 0.0254 / 0.45, "m": 1.0}
@@ -257,7 +257,35 @@ def feet_by_name(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, ...], ...
             foot = tuple(reversed(chain[: chain.index(ankle) + 1]))
             if ankle not in feet or _reach(skeleton, foot) > _reach(skeleton, feet[ankle]):
                 feet[ankle] = foot
-    return tuple(feet.values())
+    return tuple(_without_null_tip(skeleton, chain) for chain in feet.values())
+
+
+TOE_BENDS_DEG = 1.0  # a toe joint whose angles span less than this never bends in the motion
+
+
+def _bends(motion: Motion, joint: int) -> bool:
+    """Whether a joint's rotation channels move by TOE_BENDS_DEG or more over the motion."""
+    spec = motion.skeleton.joints[joint]
+    columns = [c for c in (spec.channel_column(name) for name in ROTATION_CHANNELS) if c is not None]
+    if not columns or not motion.n_frames:
+        return False
+    values = motion.values[:, columns]
+    return bool((values.max(axis=0) - values.min(axis=0) >= TOE_BENDS_DEG).any())
+
+
+def _null_end(skeleton: Skeleton, joint: int) -> bool:
+    """An End Site at its parent joint (OFFSET 0 0 0): it marks no point of its own."""
+    spec = skeleton.joints[joint]
+    return spec.is_end_site and not np.any(spec.offset)
+
+
+def _without_null_tip(skeleton: Skeleton, chain: tuple[int, ...]) -> tuple[int, ...]:
+    """A foot chain without a final End Site of zero length. Ubisoft LaFAN1's skeleton ends its
+    feet so: LeftFoot -> LeftToe (the ball, 17 cm on) -> End Site at LeftToe itself. Its toes'
+    tip is then missing, not at the ball (see _missing_toes)."""
+    if len(chain) > 2 and _null_end(skeleton, chain[-1]):
+        return chain[:-1]
+    return chain
 
 
 def _reach(skeleton: Skeleton, chain) -> float:
@@ -268,7 +296,7 @@ def _reach(skeleton: Skeleton, chain) -> float:
 def heel_ends(skeleton: Skeleton, chain) -> list[int]:
     """The chain ends below a foot's ankle that are not on the foot's own chain (a heel End Site)."""
     ankle = chain[0]
-    return [end for end in _end_sites_below(skeleton, ankle) if end not in chain]
+    return [end for end in _end_sites_below(skeleton, ankle) if end not in chain and not _null_end(skeleton, end)]
 
 
 def find_feet(skeleton: Skeleton, carrier: int, pose, rest: np.ndarray | None = None) -> tuple[tuple[int, ...], ...]:
@@ -298,7 +326,7 @@ def find_feet(skeleton: Skeleton, carrier: int, pose, rest: np.ndarray | None = 
         if rest is not None:
             limit = np.linalg.norm(rest[end] - rest[carrier]) / 3.0
             foot = [j for j in foot if np.linalg.norm(rest[j] - rest[end]) <= limit] or [end]
-        out.append(tuple(reversed(foot)))
+        out.append(_without_null_tip(skeleton, tuple(reversed(foot))))
     return tuple(out)
 
 
@@ -341,13 +369,18 @@ def _flat_foot_forward(motion: Motion, carrier: int, pose, feet, index: int, up_
 
 
 def _missing_toes(skeleton: Skeleton, chain, rest_positions: np.ndarray, up_vector: np.ndarray,
-                  forward_in_foot: np.ndarray | None = None):
+                  forward_in_foot: np.ndarray | None = None, toe_bends: bool | None = None):
     """For a foot without a toe joint whose end is the ball of the foot (nearer the ankle than
     a toe tip would be), the offset of the toes' tip from the ball in the foot's frame (file
     units): the ball-to-tip direction of the rest pose, flat on the floor, TOE_LENGTH of the
     ankle-to-ball length. None for a foot with toes, or whose end reaches the toe tip. A rigid
     foot's ball rises and slides forward as the heel lifts, while the real support, the toes,
-    stays put: push-off pivots about their tip."""
+    stays put: push-off pivots about their tip.
+    ``toe_bends`` is None unless the end is a toe joint whose End Site is null (LaFAN1's
+    skeleton): then the end is the ball, and its toes' tip is added when the joint bends in the
+    motion (True: the tip turns with it), not when its angles never move (False: the capture
+    pivots the foot about the ball; LaFAN1's toes keep one angle, and a tip added there dips
+    6 cm below the flat foot's level at each push-off)."""
     if len(chain) != 2:
         return None
     ankle, end = chain
@@ -357,7 +390,11 @@ def _missing_toes(skeleton: Skeleton, chain, rest_positions: np.ndarray, up_vect
     reach = rest_positions[end] - rest_positions[ankle]
     shank = float(np.linalg.norm(rest_positions[ankle] - rest_positions[knee]))
     length = float(np.linalg.norm(reach))
-    if not shank > 0 or length >= BALL_REACH * shank:
+    if toe_bends is False:  # a toe joint that never bends: the capture's foot pivots about its ball
+        return None
+    # a toe joint that bends, ending in a null End Site, is the ball however far it reaches; the
+    # reach tells only a toe-less foot's end
+    if not shank > 0 or not length > 0 or (length >= BALL_REACH * shank and toe_bends is None):
         return None
     if forward_in_foot is not None:  # from the motion (a rest pose that does not stand)
         return TOE_LENGTH * length * forward_in_foot
@@ -388,7 +425,7 @@ def rest_stands(rest_positions: np.ndarray, hips: int, feet, up_vector: np.ndarr
 
 def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vector: np.ndarray,
                    mode: str = "feet", rest_is_standing: bool = True,
-                   toe_forward: dict | None = None) -> tuple[ContactPoint, ...]:
+                   toe_forward: dict | None = None, toe_bends: dict | None = None) -> tuple[ContactPoint, ...]:
     """Candidate contact points. ``mode``: 'feet' (toe tip, toes, ankle),
     'ends' (every End Site, as the paper), or 'all' (feet plus knees and hands).
 
@@ -417,7 +454,8 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
             rest_heights, heel_heights, lowest = np.zeros(len(chain)), np.zeros(len(heels)), 0.0
         toes = None
         if rest_is_standing or (toe_forward or {}).get(f) is not None:
-            toes = _missing_toes(skeleton, chain, rest_positions, up_vector, (toe_forward or {}).get(f))
+            toes = _missing_toes(skeleton, chain, rest_positions, up_vector, (toe_forward or {}).get(f),
+                                 (toe_bends or {}).get(f))
         for j, height in zip(chain, rest_heights):
             kind = "toe tip" if j == end and toes is None else ("ankle" if j == ankle else "toe")
             radius = float(height - lowest)  # the rest pose stands flat on its lowest foot point
@@ -696,7 +734,10 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     if not standing:  # the flat foot's forward, for a toe-less foot's toes, from the motion
         toe_forward = {f: _flat_foot_forward(motion, carrier.value, pose, feet, f, up_file)
                        for f, chain in enumerate(feet) if len(chain) == 2}
-    points = contact_points(skeleton, feet, rest, up_in_rest, "ends" if not feet else contacts, standing, toe_forward)
+    toe_bends = {f: _bends(motion, chain[-1]) for f, chain in enumerate(feet)
+                 if any(_null_end(skeleton, j) for j in skeleton.children(chain[-1]))}
+    points = contact_points(skeleton, feet, rest, up_in_rest, "ends" if not feet else contacts, standing, toe_forward,
+                            toe_bends)
     points = tuple(p for p in points if skeleton.is_descendant(p.joint, carrier.value) and p.joint != carrier.value)
     if not points:
         raise BvhError(f"nothing below '{skeleton.joints[carrier.value].name}' can touch the floor: "

@@ -125,7 +125,7 @@ def _describe(summary: dict, output: str) -> str:
         lines.append(f"  rest pose   {summary['rest_pose_how']}")
     if summary.get("toes_added"):
         lines.append(f"  toes        added ahead of the ball on {', '.join(summary['toes_added'])} "
-                     "(the feet have no toe joint: push-off pivots about the toes' tip)")
+                     "(the feet end at the ball, with no toe tip: push-off pivots about the toes' tip)")
     if summary.get("smoothed_how"):
         how = ("given (--smooth)" if summary.get("smoothed_how") == "given" else
                f"the input jitters {summary['input_jitter_mm']:g} mm frame to frame (pose estimation?)")
