@@ -307,3 +307,12 @@ def test_the_readme_shows_the_report_make_demo_prints(tmp_path):
     printed = done.stderr.decode().splitlines()[1:]
     keep = lambda lines: [l for l in lines if l.strip() and not l.lstrip().startswith("time ")]
     assert keep(printed) == keep(block.splitlines())
+
+
+@pytest.mark.parametrize("command", ["ground", "info", "plot", "view", "strip", "eval"])
+def test_every_command_help_teaches_with_an_example_and_renders_clean(command):
+    done = run(command, "--help")
+    assert done.returncode == 0, done.stderr
+    text = done.stdout.decode()
+    assert "Example" in text and f"footfall {command} " in text  # a command line to copy
+    assert "%%" not in text  # click prints help text as written: no printf escapes
