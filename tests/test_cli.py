@@ -192,6 +192,23 @@ def test_eval_takes_methods_comma_separated(tmp_path):
     assert bad.returncode == 2 and b"'magic'" in bad.stderr
 
 
+def test_eval_skips_an_in_place_clip_and_scores_the_rest(tmp_path):
+    # data/ itself mixes one: the bundled sample walks in place (no true path to score against)
+    folder = tmp_path / "mixed"
+    folder.mkdir()
+    shutil.copy(SAMPLE, folder / "in_place.bvh")
+    shutil.copy(WALK, folder / "walk.bvh")
+    scores = tmp_path / "scores.json"
+    done = run("eval", folder, "--json", scores, "-m", "footfall")
+    assert done.returncode == 0, done.stderr
+    assert b"skipped" in done.stderr and b"in_place.bvh" in done.stderr and b"travels 0.0 cm" in done.stderr
+    data = json.loads(scores.read_text())
+    assert [clip["file"] for clip in data["clips"]] == ["walk.bvh"]
+    assert 0 < data["summary"]["all"]["footfall"]["drift_pct"] < 10  # a number, not NaN
+    alone = run("eval", folder / "in_place.bvh")
+    assert alone.returncode == 1 and b"nothing to score" in alone.stderr
+
+
 def test_batch_with_one_broken_file(tmp_path):
     inputs = tmp_path / "in"
     (inputs / "nested").mkdir(parents=True)

@@ -520,16 +520,21 @@ def eval_command(
         raise _fail("no .bvh files found", 1)
     info_rows = evaluate.manifest_for(files, str(classes) if classes else None)
     options = _options("footfall", None, up, units, fps, 0.0, None, None, hold_toes=hold_toes)
-    rows, failures = [], 0
+    rows, failures, skipped = [], 0, 0
     for path in files:
         try:
             rows.append(evaluate.evaluate_file(path, list(method), options, info_rows.get(path.name)))
+        except evaluate.Unscorable as error:  # told, not a failure: a folder may mix in-place clips in
+            skipped += 1
+            _err(f"footfall: skipped {path}: {error}")
         except Exception as error:  # noqa: BLE001
             if debug:
                 raise
             failures += 1
             _err(f"footfall: {_one_line(error, str(path))}")
     if not rows:
+        if skipped and not failures:
+            _err("footfall: nothing to score: no file has a translation that travels")
         raise typer.Exit(1)
     summary = evaluate.summarise(rows, list(method))
     tables = evaluate.markdown_tables(rows, summary, list(method))

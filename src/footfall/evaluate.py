@@ -31,6 +31,11 @@ PLANTED_SECONDS = 0.1  # speeds over ~0.1 s: capture jitter (~1 mm a frame) is n
 FLOOR_TILT_MAX = 0.03  # rise per metre: a capture's floor can read this tilted (CMU's walks: ~2 %, 5 cm over 3 m)
 FLOOR_WINDOW_SECONDS = 0.25  # the floor is fitted to the lowest point of each such window (half a step)
 FLOOR_SLOPE_PRIOR = 0.1  # m: the slope pulled towards level, as if each window also stood this far to either side
+TRAVEL_MIN = 0.01  # m: a truth whose carrier travels less than this has no path to score against
+
+
+class Unscorable(ValueError):
+    """A file eval cannot score: its translation does not travel (an in-place clip)."""
 
 
 @dataclass(frozen=True)
@@ -225,6 +230,12 @@ def _horizontal_speeds(world: np.ndarray, lag: int, frame_time: float) -> np.nda
 def evaluate_file(path: Path, methods: list[str], options: Options, info: dict | None = None) -> dict:
     motion = bvh.load(path)
     truth, body = truth_from(motion, options, flights=(info or {}).get("flights") or None)
+    travel = float(np.linalg.norm(np.diff(truth.translation[truth.first:, [0, 2]], axis=0), axis=1).sum())
+    if travel < TRAVEL_MIN:
+        carrier = motion.skeleton.joints[body.carrier.value].name
+        raise Unscorable(f"the carrier {carrier} travels {100 * travel:.1f} cm: an in-place clip has no true "
+                         "path to score against (eval wants captures with their real translation; "
+                         "ground this one with footfall ground)")
     # the stripped file is grounded through the joint the truth came from: once a moving ROOT
     # above the hips is zeroed, inference would pick the hips below it (a static ROOT's child)
     options = replace(options, joint=motion.skeleton.joints[body.carrier.value].name)
@@ -295,7 +306,8 @@ def summarise(rows: list[dict], methods: list[str]) -> dict:
         for method in methods:
             metrics = {}
             for key, _, _ in SUMMARY_METRICS:
-                values = [r["methods"][method][key] for r in members if r["methods"][method].get(key) is not None]
+                values = [r["methods"][method][key] for r in members
+                          if r["methods"][method].get(key) is not None and np.isfinite(r["methods"][method][key])]
                 metrics[key] = float(np.median(values)) if values else None
             out[label][method] = metrics
     return out
