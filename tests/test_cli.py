@@ -234,6 +234,21 @@ def test_config_file_sets_defaults_and_flags_win(tmp_path):
     assert flag.returncode == 0 and b"cmu" in flag.stderr
 
 
+def test_config_file_takes_the_flags_names_and_refuses_a_typo(tmp_path):
+    config = tmp_path / "footfall.toml"
+    config.write_text("[ground]\nground = 0.05\nhold-toes = true\n")  # --ground's parameter is ground_height
+    done = run("ground", SAMPLE, "-o", tmp_path / "o.bvh", cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert b"floor       at 0.05 m" in done.stderr and b"toes held" in done.stderr
+    config.write_text("smoth = true\n")  # a typo that used to pass unseen
+    typo = run("ground", SAMPLE, "-o", tmp_path / "p.bvh", cwd=tmp_path)
+    assert typo.returncode == 2 and not (tmp_path / "p.bvh").exists()
+    assert b"unknown option 'smoth'" in typo.stderr and b"did you mean 'smooth'" in typo.stderr
+    config.write_text("[plot]\nunits = 'cm'\n")
+    table = run("ground", SAMPLE, "-o", tmp_path / "p.bvh", cwd=tmp_path)
+    assert table.returncode == 2 and b"no table [plot]" in table.stderr
+
+
 def test_the_report_says_what_meets_the_floor(tmp_path):
     """The floor meets 1.5 cm of plantar tissue under the lowest foot joint, and the report says
     how to put the joint itself there; following that advice does (the lowest joint centre over

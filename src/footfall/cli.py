@@ -45,8 +45,14 @@ def _fail(message: str, code: int = 1) -> "typer.Exit":
     return typer.Exit(code)
 
 
-def _config_defaults() -> dict:
-    """Options from footfall.toml or [tool.footfall] in pyproject.toml (working folder); flags win."""
+CONFIG_COMMANDS = ("ground", "eval", "info", "strip")  # the commands a configuration file sets options of
+
+
+def _config_defaults(group=None) -> dict:
+    """Options from footfall.toml or [tool.footfall] in pyproject.toml (working folder); flags win.
+    Keys are the flags' long names (``hold-toes`` or ``hold_toes``). Top-level keys go to every
+    command that has the option, a [ground] (etc.) table to that command only. With ``group``
+    (the click group), a key that no command has is an error: a typo must not pass unseen."""
     for name, section in (("footfall.toml", None), ("pyproject.toml", ("tool", "footfall"))):
         path = Path(name)
         if not path.is_file():
@@ -57,14 +63,58 @@ def _config_defaults() -> dict:
             raise _fail(f"{name}: cannot read the configuration: {error}", 2)
         for key in section or ():
             data = data.get(key, {})
-        if data:
-            table = {k.replace("-", "_"): v for k, v in data.items() if not isinstance(v, dict)}
-            out = {command: dict(table) for command in ("ground", "eval", "info", "strip")}
-            for command, sub in data.items():
-                if isinstance(sub, dict):
-                    out.setdefault(command, {}).update({k.replace("-", "_"): v for k, v in sub.items()})
-            return out
+        if not data:
+            continue
+        where = f"{name}{' [' + '.'.join(section) + ']' if section else ''}"
+        table = {k.replace("-", "_"): v for k, v in data.items() if not isinstance(v, dict)}
+        tables = {command: {k.replace("-", "_"): v for k, v in sub.items()}
+                  for command, sub in data.items() if isinstance(sub, dict)}
+        out = {command: dict(table) for command in CONFIG_COMMANDS}
+        for command, sub in tables.items():
+            out.setdefault(command, {}).update(sub)
+        return out if group is None else _checked_config(where, table, tables, group)
     return {}
+
+
+def _checked_config(where: str, table: dict, tables: dict, group) -> dict:
+    """The per-command defaults, keyed by each option's parameter name (``--ground`` is
+    ``ground_height``); a key no command has, or a table for no command, fails with a hint."""
+    names = {}  # command -> {key as written in the file: parameter name}
+    flags = {}  # command -> the keys to suggest: the long flags' names
+    for command in CONFIG_COMMANDS:
+        if command not in group.commands:
+            continue
+        names[command], flags[command] = {}, set()
+        for param in group.commands[command].params:
+            if param.param_type_name == "option":
+                names[command][param.name] = param.name
+                for flag in param.opts:
+                    if flag.startswith("--"):
+                        names[command][flag[2:].replace("-", "_")] = param.name
+                        flags[command].add(flag[2:].replace("-", "_"))
+    for command in tables:
+        if command not in names:
+            raise _fail(f"{where}: no table [{command}]: the file sets options of {', '.join(names)}", 2)
+    every = set().union(*(set(n) for n in names.values()))
+    every_flag = set().union(*flags.values())
+    for command, keys in [(None, table)] + list(tables.items()):
+        known = every if command is None else set(names[command])
+        suggested = every_flag if command is None else flags[command]
+        for key in keys:
+            if key not in known:
+                import difflib
+
+                close = difflib.get_close_matches(key, sorted(suggested), n=1)
+                hint = f" (did you mean {close[0].replace('_', '-')!r}?)" if close else ""
+                scope = f" of {command}" if command else ""
+                shown = sorted(k.replace("_", "-") for k in suggested)
+                raise _fail(f"{where}: unknown option {key.replace('_', '-')!r}{scope}{hint}; "
+                            f"options: {', '.join(shown)}", 2)
+    out = {}
+    for command, aliases in names.items():
+        given = {**{k: v for k, v in table.items() if k in aliases}, **tables.get(command, {})}
+        out[command] = {aliases[k]: v for k, v in given.items()}
+    return out
 
 
 @app.callback(invoke_without_command=True)
@@ -76,7 +126,7 @@ def main(ctx: typer.Context,
     if ctx.invoked_subcommand is None:
         typer.echo(ctx.get_help())
         raise typer.Exit(0)
-    ctx.default_map = {**_config_defaults(), **(ctx.default_map or {})}
+    ctx.default_map = {**_config_defaults(ctx.command), **(ctx.default_map or {})}
 
 
 def _read(path: str, debug: bool = False) -> bvh.Motion:
