@@ -229,9 +229,11 @@ def test_batch_with_one_broken_file(tmp_path):
 def test_config_file_sets_defaults_and_flags_win(tmp_path):
     (tmp_path / "footfall.toml").write_text('units = "cm"\n')
     done = run("ground", SAMPLE, "-o", tmp_path / "o.bvh", cwd=tmp_path)
-    assert done.returncode == 0 and b"given (--units)" in done.stderr
+    assert done.returncode == 0 and b"given (units in footfall.toml)" in done.stderr  # not a flag typed
     flag = run("ground", SAMPLE, "-o", tmp_path / "p.bvh", "--units", "auto", cwd=tmp_path)
     assert flag.returncode == 0 and b"cmu" in flag.stderr
+    typed = run("ground", SAMPLE, "-o", tmp_path / "q.bvh", "--units", "cm", cwd=tmp_path)
+    assert typed.returncode == 0 and b"given (--units)" in typed.stderr
 
 
 def test_config_file_takes_the_flags_names_and_refuses_a_typo(tmp_path):

@@ -48,11 +48,12 @@ def _fail(message: str, code: int = 1) -> "typer.Exit":
 CONFIG_COMMANDS = ("ground", "eval", "info", "strip")  # the commands a configuration file sets options of
 
 
-def _config_defaults(group=None) -> dict:
+def _config_defaults(group=None) -> tuple[dict, str | None]:
     """Options from footfall.toml or [tool.footfall] in pyproject.toml (working folder); flags win.
     Keys are the flags' long names (``hold-toes`` or ``hold_toes``). Top-level keys go to every
     command that has the option, a [ground] (etc.) table to that command only. With ``group``
-    (the click group), a key that no command has is an error: a typo must not pass unseen."""
+    (the click group), a key that no command has is an error: a typo must not pass unseen.
+    Returns the defaults per command and the file (and table) they came from."""
     for name, section in (("footfall.toml", None), ("pyproject.toml", ("tool", "footfall"))):
         path = Path(name)
         if not path.is_file():
@@ -72,8 +73,8 @@ def _config_defaults(group=None) -> dict:
         out = {command: dict(table) for command in CONFIG_COMMANDS}
         for command, sub in tables.items():
             out.setdefault(command, {}).update(sub)
-        return out if group is None else _checked_config(where, table, tables, group)
-    return {}
+        return (out if group is None else _checked_config(where, table, tables, group)), where
+    return {}, None
 
 
 def _checked_config(where: str, table: dict, tables: dict, group) -> dict:
@@ -126,7 +127,33 @@ def main(ctx: typer.Context,
     if ctx.invoked_subcommand is None:
         typer.echo(ctx.get_help())
         raise typer.Exit(0)
-    ctx.default_map = {**_config_defaults(ctx.command), **(ctx.default_map or {})}
+    defaults, where = _config_defaults(ctx.command)
+    ctx.default_map = {**defaults, **(ctx.default_map or {})}
+    ctx.meta["footfall.config"] = where
+
+
+def _credit_config(ctx: typer.Context, summary: dict) -> dict:
+    """The report's "given (--units)" says "given (units in footfall.toml)" where the value came
+    from the configuration file, not a flag: a forgotten file must not pass for a typed flag."""
+    where = ctx.meta.get("footfall.config")
+    if not where:
+        return summary
+    changes = {}
+    for param in ctx.command.params:
+        source = ctx.get_parameter_source(param.name)
+        if source is not None and source.name == "DEFAULT_MAP":
+            for flag in param.opts + param.secondary_opts:
+                if flag.startswith("--"):
+                    changes[f"given ({flag})"] = f"given ({flag[2:]} in {where})"
+    if not changes:
+        return summary
+    out = dict(summary)
+    for key, value in summary.items():
+        if isinstance(value, str):
+            for old, new in changes.items():
+                value = value.replace(old, new)
+            out[key] = value
+    return out
 
 
 def _read(path: str, debug: bool = False) -> bvh.Motion:
@@ -284,6 +311,7 @@ def _expand(inputs: list[str]) -> list[tuple[str, str]]:
                     "  cat a.bvh | footfall ground - -o - > b.bvh\n\n"
                     "  footfall ground take.bvh -o out.bvh --units cm --up z --fps 30")
 def ground(
+    ctx: typer.Context,
     inputs: List[str] = typer.Argument(..., help="BVH files, folders (searched recursively), globs, or - for stdin."),
     output: Optional[str] = typer.Option(None, "-o", "--output", help="Output file (one input), folder (several), or - for stdout."),
     method: str = typer.Option("footfall", "--method", "-m", help=f"Grounding method: {', '.join(METHODS)} (the paper's two are references)."),
@@ -317,7 +345,7 @@ def ground(
         if target not in (None, "-") and os.path.isdir(target):  # -o FOLDER: the same name inside it
             target = os.path.join(target, "stdin.bvh" if source == "-" else os.path.basename(source))
         try:
-            summary = _ground_one(source, target, options, force, in_place)
+            summary = _credit_config(ctx, _ground_one(source, target, options, force, in_place))
         except Exception as error:  # noqa: BLE001 - one line, never a traceback (unless --debug)
             if debug:
                 raise
@@ -334,10 +362,12 @@ def ground(
     files = _expand(inputs)
     if not files:
         raise _fail("no .bvh files found in the inputs", 1)
-    _run_batch(files, Path(output), options, force, jobs or os.cpu_count() or 1, report, quiet)
+    _run_batch(files, Path(output), options, force, jobs or os.cpu_count() or 1, report, quiet,
+               credit=lambda summary: _credit_config(ctx, summary))
 
 
-def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, report, quiet: bool) -> None:
+def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, report, quiet: bool,
+               credit=lambda summary: summary) -> None:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
     from rich.table import Table
@@ -375,7 +405,7 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
             rows.append({"file": source, "error": error})
             table.add_row(source, "-", "-", "-", "-", "[red]failed[/red]")
         else:
-            rows.append(summary)
+            rows.append(credit(summary))
             table.add_row(source, str(summary["frames"]), summary["units"], str(len(summary["flights"])),
                           f"{summary['distance_m']:.2f}", "ok")
     console.print(table)
