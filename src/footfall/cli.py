@@ -70,10 +70,12 @@ def _config_defaults(group=None) -> tuple[dict, str | None]:
         table = {k.replace("-", "_"): v for k, v in data.items() if not isinstance(v, dict)}
         tables = {command: {k.replace("-", "_"): v for k, v in sub.items()}
                   for command, sub in data.items() if isinstance(sub, dict)}
+        if group is not None:
+            return _checked_config(where, table, tables, group), where
         out = {command: dict(table) for command in CONFIG_COMMANDS}
         for command, sub in tables.items():
             out.setdefault(command, {}).update(sub)
-        return (out if group is None else _checked_config(where, table, tables, group)), where
+        return out, where
     return {}, None
 
 
