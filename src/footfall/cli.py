@@ -48,11 +48,12 @@ def _fail(message: str, code: int = 1) -> "typer.Exit":
 CONFIG_COMMANDS = ("ground", "eval", "info", "strip")  # the commands a configuration file sets options of
 
 
-def _config_defaults(group=None) -> tuple[dict, str | None]:
+def _config_defaults(group) -> tuple[dict, str | None]:
     """Options from footfall.toml or [tool.footfall] in pyproject.toml (working folder); flags win.
     Keys are the flags' long names (``hold-toes`` or ``hold_toes``). Top-level keys go to every
-    command that has the option, a [ground] (etc.) table to that command only. With ``group``
-    (the click group), a key that no command has is an error: a typo must not pass unseen.
+    command that has the option, a [ground] (etc.) table to that command only. ``group`` is the
+    click group whose commands' options are checked: a key that no command has is an error (a
+    typo must not pass unseen).
     Returns the defaults per command and the file (and table) they came from."""
     for name, section in (("footfall.toml", None), ("pyproject.toml", ("tool", "footfall"))):
         path = Path(name)
@@ -70,12 +71,7 @@ def _config_defaults(group=None) -> tuple[dict, str | None]:
         table = {k.replace("-", "_"): v for k, v in data.items() if not isinstance(v, dict)}
         tables = {command: {k.replace("-", "_"): v for k, v in sub.items()}
                   for command, sub in data.items() if isinstance(sub, dict)}
-        if group is not None:
-            return _checked_config(where, table, tables, group), where
-        out = {command: dict(table) for command in CONFIG_COMMANDS}
-        for command, sub in tables.items():
-            out.setdefault(command, {}).update(sub)
-        return out, where
+        return _checked_config(where, table, tables, group), where
     return {}, None
 
 

@@ -164,12 +164,12 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
     gt, rec = truth.translation[f:], translation[f:].copy()
     rec[:, [0, 2]] += gt[0, [0, 2]] - rec[0, [0, 2]]
     horizontal_error = np.linalg.norm(rec[:, [0, 2]] - gt[:, [0, 2]], axis=1)
-    path = float(np.linalg.norm(np.diff(gt[:, [0, 2]], axis=0), axis=1).sum())
+    path = _path_length(gt)
     vertical_error = rec[:, 1] - gt[:, 1]
     out = {
         "frames": int(len(gt)),
         "path_m": path,
-        "rec_path_m": float(np.linalg.norm(np.diff(rec[:, [0, 2]], axis=0), axis=1).sum()),
+        "rec_path_m": _path_length(rec),
         "h_rmse_m": float(np.sqrt(np.mean(horizontal_error ** 2))),
         "final_h_err_m": float(horizontal_error[-1]),
         "drift_pct": float(100.0 * horizontal_error[-1] / path) if path > 0 else float("nan"),
@@ -222,6 +222,11 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
     return out
 
 
+def _path_length(translation: np.ndarray) -> float:
+    """Metres travelled horizontally by a (frames, 3) canonical translation."""
+    return float(np.linalg.norm(np.diff(translation[:, [0, 2]], axis=0), axis=1).sum())
+
+
 def _horizontal_speeds(world: np.ndarray, lag: int, frame_time: float) -> np.ndarray:
     """(frames - lag, points) horizontal speed of each point over ``lag`` frames, m/s."""
     return np.linalg.norm(world[lag:, :, [0, 2]] - world[:-lag, :, [0, 2]], axis=2) / (lag * frame_time)
@@ -230,15 +235,15 @@ def _horizontal_speeds(world: np.ndarray, lag: int, frame_time: float) -> np.nda
 def evaluate_file(path: Path, methods: list[str], options: Options, info: dict | None = None) -> dict:
     motion = bvh.load(path)
     truth, body = truth_from(motion, options, flights=(info or {}).get("flights") or None)
-    travel = float(np.linalg.norm(np.diff(truth.translation[truth.first:, [0, 2]], axis=0), axis=1).sum())
+    carrier = motion.skeleton.joints[body.carrier.value].name
+    travel = _path_length(truth.translation[truth.first:])
     if travel < TRAVEL_MIN:
-        carrier = motion.skeleton.joints[body.carrier.value].name
         raise Unscorable(f"the carrier {carrier} travels {100 * travel:.1f} cm: an in-place clip has no true "
                          "path to score against (eval wants captures with their real translation; "
                          "ground this one with footfall ground)")
     # the stripped file is grounded through the joint the truth came from: once a moving ROOT
     # above the hips is zeroed, inference would pick the hips below it (a static ROOT's child)
-    options = replace(options, joint=motion.skeleton.joints[body.carrier.value].name)
+    options = replace(options, joint=carrier)
     stripped = bvh.parse_bvh(strip_bytes(motion, joint=options.joint), path=str(path))
     row = {"file": path.name, "class": (info or {}).get("class") or classify(path.name),
            "frames": motion.n_frames, "flights_true": [list(f) for f in truth.flights],
