@@ -10,8 +10,11 @@ import pytest
 from footfall import bvh
 from footfall.evaluate import score, truth_from
 from footfall import grounding
-from footfall.grounding import (GRAVITY, HEEL_FLAT_SOLE, HEEL_REST_POSE, JITTER, METHODS, _fall_after_landing,
-                                calibrate_feet, hang_from_grips, jitters)
+from footfall.grounding import GRAVITY, METHODS, feet, flights, hanging, momentum, pinning
+from footfall.grounding.feet import HEEL_FLAT_SOLE, HEEL_REST_POSE, calibrate_feet
+from footfall.grounding.flights import JITTER, _fall_after_landing
+from footfall.grounding.hanging import hang_from_grips
+from footfall.grounding.signal import jitters
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
 from conftest import BUNDLED, DATA, ODD, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped
@@ -97,7 +100,6 @@ def test_a_60_fps_run_keeps_its_stances():
 def test_the_foot_rolls_on_its_tissue(monkeypatch):
     """At push-off the toes turn under the forefoot's plantar tissue: rolling on it, the bundled
     run ends nearer its true end than rolling on the bare pad radii does."""
-    from footfall import grounding
     motion = bvh.load(RUN)
     truth = truth_from(motion, Options())[0]
     clip = stripped(RUN)
@@ -108,7 +110,7 @@ def test_the_foot_rolls_on_its_tissue(monkeypatch):
         return s["final_h_err_m"]
 
     with_tissue = final_error()
-    monkeypatch.setattr(grounding, "PLANTAR_TISSUE", 0.0)
+    monkeypatch.setattr(feet, "PLANTAR_TISSUE", 0.0)
     without = final_error()
     assert with_tissue < 0.8 * without
 
@@ -117,7 +119,6 @@ def test_landing_braking_is_carried_back_to_the_flight(monkeypatch):
     """The ground brakes the body right after a landing; carrying the post-landing velocities
     back to the landing with the pendulum's deceleration keeps that out of the flight's speed:
     the bundled jump ends nearer its true end than with the braked velocities taken as they are."""
-    from footfall import grounding
     truth = truth_from(bvh.load(JUMP), Options())[0]
     clip = stripped(JUMP)
 
@@ -125,7 +126,7 @@ def test_landing_braking_is_carried_back_to_the_flight(monkeypatch):
         return score(truth, ground_motion(clip).grounding.translation, 0.0)["final_h_err_m"]
 
     carried = final_error()
-    monkeypatch.setattr(grounding, "_pendulum_acceleration", lambda lever, *args: np.zeros((len(lever), 2)))
+    monkeypatch.setattr(momentum, "pendulum_acceleration", lambda lever, *args: np.zeros((len(lever), 2)))
     as_they_are = final_error()
     assert carried < 0.8 * as_they_are
 
@@ -204,7 +205,7 @@ def test_a_late_take_off_pays_for_the_impossible_fall_it_leaves():
     lost beyond free fall, and every later take-off pays it. Without the cost, the 30 fps DAZ
     run's flight search chose a take-off 4 frames after that drop and pinned a foot already
     6-12 cm up (first 0.5 s: 0.47 m off)."""
-    from footfall.grounding import GRAVITY, _fall_losses, _floor_velocities, _late_costs
+    from footfall.grounding.flights import _late_costs, fall_losses as _fall_losses, floor_velocities as _floor_velocities
     dt = 1 / 30
     t = np.arange(12) * dt
     com = 0.9 + 1.0 * t - 0.5 * GRAVITY * t ** 2  # ballistic from frame 0: never impossible
@@ -223,7 +224,7 @@ def test_a_fast_foot_touching_down_does_not_outvote_the_planted_one():
     consensus started from its own height-weighted mean, where three points outvote one, and
     pinned the fast foot (-2.6 m/s); started from the neighbouring frames' step, the planted
     point keeps the support."""
-    from footfall.grounding import _pinning_steps
+    from footfall.grounding.pinning import pinning_steps as _pinning_steps
     dt, n_frames = 1 / 30, 61
     delta = np.zeros((n_frames - 1, 4, 3))
     heights = np.zeros((n_frames, 4))
@@ -237,7 +238,7 @@ def test_a_fast_foot_touching_down_does_not_outvote_the_planted_one():
 
 
 def test_window_medians_count_their_stance_samples():
-    from footfall.grounding import _window_medians
+    from footfall.grounding.momentum import window_medians as _window_medians
     velocity = np.arange(40, dtype=float).reshape(20, 2)  # transition i: (2i, 2i + 1)
     usable = np.ones(20, bool)
     usable[5:8] = False
@@ -668,7 +669,7 @@ def test_a_body_hanging_from_monkey_bars_holds_its_hands_still(monkeypatch):
 
     true_travel = travel(truth.translation)
     held = travel(result.grounding.translation)
-    monkeypatch.setattr(grounding, "hang_from_grips", lambda *args: [])
+    monkeypatch.setattr(hanging, "hang_from_grips", lambda *args: [])
     feet_only = ground_motion(stripped(MONKEY_BARS)).grounding.translation
     assert np.linalg.norm(held - true_travel) < 0.1
     assert np.linalg.norm(travel(feet_only) - true_travel) > 1.0
@@ -695,7 +696,7 @@ def test_hands_held_overhead_on_planted_feet_hold_nothing():
     as on a bar, but the feet carry the body within friction, so the feet's path stays."""
     walk = _raised_arms(stripped(WALK))
     body_result = ground_motion(walk)
-    from footfall.grounding import grip_candidates
+    from footfall.grounding.hanging import grip_candidates
     from footfall.pipeline import _grip_parts
     from footfall.body import grip_joints, infer_body
     from footfall.kinematics import forward_kinematics
@@ -754,16 +755,16 @@ def test_held_toes_hold_the_one_planted_toe_and_leave_the_rest():
     delta = np.array([[[-0.0035, 0.0002], [0.03, 0.0]],  # toe 0 planted, nearly still under the step; toe 1 swings
                       [[-0.0035, 0.0002], [0.03, 0.0]],  # the same motion, toe 0 high in its second frame
                       [[-0.0035, 0.0], [-0.0045, 0.0]]])  # both planted, 1 mm apart
-    low, high = 0.01, grounding.TOE_HOLD_HEIGHT + 0.01
+    low, high = 0.01, pinning.TOE_HOLD_HEIGHT + 0.01
     above = np.array([[low, low], [low, low], [high, low], [low, low]])
-    held_step, held = grounding.hold_planted_toes(step, delta, above, toes, dt)
+    held_step, held = pinning.hold_planted_toes(step, delta, above, toes, dt)
     assert held.tolist() == [True, False, True]
     np.testing.assert_allclose(held_step[0], [0.0035, -0.0002], atol=1e-9)  # toe 0 exactly still
     np.testing.assert_array_equal(held_step[1], step[1])
     slides = np.hypot(*(delta[2] + held_step[2]).T)
     assert slides.sum() == pytest.approx(0.001, abs=1e-6)  # the gap between them, nothing more
     swinging = np.full_like(delta, 0.003)  # (7, 3) mm a frame with the step: 0.9 m/s at 120 fps, a foot in swing
-    assert not grounding.hold_planted_toes(step, swinging, np.full_like(above, low), toes, dt)[1].any()
+    assert not pinning.hold_planted_toes(step, swinging, np.full_like(above, low), toes, dt)[1].any()
 
 
 def test_held_toes_slide_less_on_the_bundled_walk():

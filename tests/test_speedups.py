@@ -9,7 +9,8 @@ import os
 import numpy as np
 import pytest
 
-from footfall import bvh, grounding, textscan
+from footfall import bvh, textscan
+from footfall.grounding import _native, flights, pinning
 from footfall.pipeline import Options, ground_motion
 
 from conftest import BUNDLED, SHARED_CLIPS, stripped
@@ -35,16 +36,16 @@ def test_parser_and_scanner_match_their_numpy_twins(path):
 
 
 def _both_ways(monkeypatch, *args, **kwargs):
-    monkeypatch.setattr(grounding, "_speedups", speedups)
-    with_c = grounding.refine_flight(*args, **kwargs)
-    monkeypatch.setattr(grounding, "_speedups", None)
-    without = grounding.refine_flight(*args, **kwargs)
+    monkeypatch.setattr(_native, "speedups", speedups)
+    with_c = flights.refine_flight(*args, **kwargs)
+    monkeypatch.setattr(_native, "speedups", None)
+    without = flights.refine_flight(*args, **kwargs)
     return with_c, without
 
 
 def test_the_c_search_is_used_unless_disabled():
     disabled = bool(os.environ.get("FOOTFALL_NO_SPEEDUPS"))
-    assert (grounding._speedups is None) == disabled
+    assert (_native.speedups is None) == disabled
 
 
 def test_flight_search_matches_numpy_on_random_curves(monkeypatch):
@@ -76,18 +77,18 @@ def test_landing_search_matches_numpy(monkeypatch):
     curve = 0.95 + 0.2 * np.abs(np.sin(2.5 * t)) + rng.normal(0, 0.003, len(t))
     for k in range(0, len(t) - 1, 37):
         for v in (-1.0, 0.0, 0.8, 2.5, 30.0):
-            monkeypatch.setattr(grounding, "_speedups", speedups)
-            with_c = grounding._first_landing(curve, k, v, 1 / 120, 9.81)
-            monkeypatch.setattr(grounding, "_speedups", None)
-            assert grounding._first_landing(curve, k, v, 1 / 120, 9.81) == with_c, (k, v)
+            monkeypatch.setattr(_native, "speedups", speedups)
+            with_c = flights._first_landing(curve, k, v, 1 / 120, 9.81)
+            monkeypatch.setattr(_native, "speedups", None)
+            assert flights._first_landing(curve, k, v, 1 / 120, 9.81) == with_c, (k, v)
 
 
 @pytest.mark.parametrize("path", BUNDLED + SHARED_CLIPS[:4], ids=lambda p: p.name)
 def test_grounding_identical_without_the_c_search(monkeypatch, path):
     clip = stripped(path)
-    monkeypatch.setattr(grounding, "_speedups", speedups)
+    monkeypatch.setattr(_native, "speedups", speedups)
     with_c = ground_motion(clip).to_bytes()
-    monkeypatch.setattr(grounding, "_speedups", None)
+    monkeypatch.setattr(_native, "speedups", None)
     assert ground_motion(clip).to_bytes() == with_c
 
 
@@ -95,27 +96,27 @@ def test_grounding_identical_without_c_on_more_contact_points(monkeypatch):
     """Feet, knees and hands (10 points): past 8 points numpy's own sums change their order,
     which the C twins do not follow, so the numpy twin adds the points one by one too."""
     clip = stripped(next(p for p in BUNDLED if "02_01_walk" in p.name))
-    monkeypatch.setattr(grounding, "_speedups", speedups)
+    monkeypatch.setattr(_native, "speedups", speedups)
     with_c = ground_motion(clip, Options(contacts="all"))
     assert with_c.grounding.contact.shape[1] >= 8
-    monkeypatch.setattr(grounding, "_speedups", None)
+    monkeypatch.setattr(_native, "speedups", None)
     without = ground_motion(clip, Options(contacts="all"))
     assert without.to_bytes() == with_c.to_bytes()
     assert without.grounding.contact.tobytes() == with_c.grounding.contact.tobytes()
 
 
 def test_sequential_pinning_steps_match_the_python_twin(monkeypatch):
-    """_sequential_steps in C and in Python, forwards and backwards: the same steps, to the
+    """RobustPinning.sweep in C and in Python, forwards and backwards: the same steps, to the
     bit, on a real walk's contact motion and on random motion with zero weights in it."""
     walk = next(p for p in BUNDLED if "02_01_walk" in p.name)
     captured = {}
-    original = grounding._pinning_steps
+    original = pinning.pinning_steps
 
     def spy(delta3, heights_world, dt, *args, **kwargs):
         captured.update(delta=delta3[..., [0, 2]].copy(), heights=heights_world, dt=dt)
         return original(delta3, heights_world, dt, *args, **kwargs)
 
-    monkeypatch.setattr(grounding, "_pinning_steps", spy)
+    monkeypatch.setattr(pinning, "pinning_steps", spy)
     ground_motion(bvh.load(walk))
     low = np.maximum(captured["heights"][1:], captured["heights"][:-1])
     cases = [(captured["delta"], np.exp(-0.5 * (np.maximum(low, 0.0) / 0.02) ** 2) + 1e-12, captured["dt"])]
@@ -126,30 +127,28 @@ def test_sequential_pinning_steps_match_the_python_twin(monkeypatch):
     for delta, weight, dt in cases:
         for reverse in (False, True):
             start = np.array([0.003, -0.001])
-            planar = (np.ascontiguousarray(delta[..., 0]), np.ascontiguousarray(delta[..., 1]),
-                      np.ascontiguousarray(weight))
-            monkeypatch.setattr(grounding, "_speedups", speedups)
-            with_c = grounding._sequential_steps(*planar, start, dt, 0.15, 3, reverse=reverse)
-            monkeypatch.setattr(grounding, "_speedups", None)
-            without = grounding._sequential_steps(*planar, start, dt, 0.15, 3, reverse=reverse)
+            monkeypatch.setattr(_native, "speedups", speedups)
+            with_c = pinning.RobustPinning(delta, weight, dt, 0.15, 3).sweep(start, reverse=reverse)
+            monkeypatch.setattr(_native, "speedups", None)
+            without = pinning.RobustPinning(delta, weight, dt, 0.15, 3).sweep(start, reverse=reverse)
             assert with_c.tobytes() == without.tobytes()
 
 
 def test_robust_pinning_steps_match_the_numpy_twin(monkeypatch):
-    """_pinning_steps with its robust reweighting in C and in numpy: the same steps and weights,
+    """pinning_steps with its robust reweighting in C and in numpy: the same steps and weights,
     to the bit, on a real walk (with and without the COM prior) and on random motion of 5, 10 and
     17 points with zero weights in it (both add the points one by one from the first)."""
     walk = next(p for p in BUNDLED if "02_01_walk" in p.name)
     captured = {}
-    original = grounding._pinning_steps
+    original = pinning.pinning_steps
 
     def spy(delta3, above_floor, dt, *args, **kwargs):
         captured.update(delta3=delta3.copy(), above_floor=above_floor.copy(), dt=dt, kwargs=kwargs)
         return original(delta3, above_floor, dt, *args, **kwargs)
 
-    monkeypatch.setattr(grounding, "_pinning_steps", spy)
+    monkeypatch.setattr(pinning, "pinning_steps", spy)
     ground_motion(bvh.load(walk))
-    monkeypatch.setattr(grounding, "_pinning_steps", original)
+    monkeypatch.setattr(pinning, "pinning_steps", original)
     rng = np.random.default_rng(5)
     cases = [(captured["delta3"], captured["above_floor"], captured["dt"], captured["kwargs"]),
              (captured["delta3"], captured["above_floor"], captured["dt"], {})]
@@ -158,8 +157,8 @@ def test_robust_pinning_steps_match_the_numpy_twin(monkeypatch):
         heights[rng.random((400, n_points)) < 0.3] = 5.0  # far above the floor: weight ~1e-12
         cases.append((rng.normal(0, 0.01, (399, n_points, 3)), heights, 1 / 30, {}))
     for delta3, above_floor, dt, kwargs in cases:
-        monkeypatch.setattr(grounding, "_speedups", speedups)
-        steps_c, robust_c = grounding._pinning_steps(delta3, above_floor, dt, **kwargs)
-        monkeypatch.setattr(grounding, "_speedups", None)
-        steps, robust = grounding._pinning_steps(delta3, above_floor, dt, **kwargs)
+        monkeypatch.setattr(_native, "speedups", speedups)
+        steps_c, robust_c = pinning.pinning_steps(delta3, above_floor, dt, **kwargs)
+        monkeypatch.setattr(_native, "speedups", None)
+        steps, robust = pinning.pinning_steps(delta3, above_floor, dt, **kwargs)
         assert steps_c.tobytes() == steps.tobytes() and robust_c.tobytes() == robust.tobytes()

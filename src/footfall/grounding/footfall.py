@@ -1,0 +1,115 @@
+"""footfall's own method, stage by stage (README "How it works"): filter the input, fit the foot
+pads and find the flights, lay each flight's parabola, pin what stands on the floor, carry the
+body through the air at the stance's speed, let the hands hold a hanging body, check the result.
+
+Each stage is a module of this package; this one only calls them in order. Canonical frame
+(metres, seconds, +Y up); frames 0-based, flights (k, n) inside, [k + 1, n) reported.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from . import hanging
+from .checks import frame_rate_check, supported_falls
+from .feet import calibrate_feet, pad_bottoms, rolling_radii
+from .flights import airborne_ranges, ballistic_flights, impact_frames, near_flights, solve_flights, vertical_path
+from .model import GroundingInput, GroundingResult
+from .momentum import carry_through_flights, flight_allowance, flight_velocities, landing_braking, support_lever
+from .pinning import hold_planted_toes, pin_contacts
+from .signal import clean_input
+
+
+def ground_footfall(data: GroundingInput) -> GroundingResult:
+    dt, g, first = data.frame_time, data.gravity, data.first
+    # filter: single-frame spikes out; input that jitters (pose estimation) low-passed at 6 Hz
+    points, com, noise, smoothed = clean_input(data.points, data.com, dt, g, first, data.smooth)
+    # pads and flights: the heel pads that leave the least fall beyond gravity, on stance frames
+    support = _calibrated_support(points, com, data)
+    lever = support_lever(points, support.heights, com)  # the COM's offset from the lowest pad
+    # flights solved offline: the parabola that joins the supported motion at both ends
+    flights = solve_flights(support.com_glued, support.coarse, lever, dt, g, first)
+    # heights: the lowest pad on the floor, or the flight's parabola; a take cut in the air flies on
+    y, airborne, flights, cut_in_air = vertical_path(support.com_glued, com[:, 1], support.glued_y, flights,
+                                                     support.unlanded, dt, g, first)
+    above_floor = support.heights + y[:, None] - data.ground  # pad bottoms above the floor
+    # pinning: the horizontal step that keeps what stands on the floor still, the pads rolling
+    stance_step, weights = pin_contacts(points, com, data.point_rotations,
+                                        rolling_radii(support.radii, data.point_kinds), above_floor, dt, g,
+                                        first, smoothed)
+    step, held = _held_toes(stance_step, points, above_floor, data)
+    step[:first] = 0.0
+    horizontal = np.zeros((len(points), 2))
+    horizontal[1:] = np.cumsum(step, axis=0)
+    # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
+    com_h = com[:, [0, 2]]
+    braking = landing_braking(lever, support.com_glued - data.ground, dt, g, first)
+    velocities = flight_velocities((stance_step + np.diff(com_h, axis=0)) / dt, airborne, flights, braking, dt, first)
+    vertical_velocity = np.zeros(len(points))
+    vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
+    carry_through_flights(horizontal, com_h, flights, velocities, vertical_velocity,
+                          flight_allowance(step, com_h, dt), dt)
+    # hanging: the hands hold a body that hangs from them, where the feet would need more than friction
+    grips = hanging.hang(horizontal, com_h, data.hands, data.head_height, dt, first, g, smoothed)
+    # checks: a supported body falling faster than gravity says the frame rate is wrong
+    likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, flights, dt, g, first), dt)
+    result = GroundingResult(np.column_stack([horizontal[:, 0], y, horizontal[:, 1]]),
+                             _contact_weights(weights, airborne), airborne,
+                             airborne_ranges(flights, cut_in_air, len(points)), "footfall",
+                             radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
+                             input_jitter=noise, smoothed_how=smoothed, likely_fps=likely_fps, grips=grips,
+                             toes_held=int(held[first:].sum()))
+    if warning:
+        result.warnings.append(warning)
+    return result
+
+
+class Support(NamedTuple):
+    radii: np.ndarray  # (K,) pad radii, metres
+    heel_how: str | None  # how the heel pads were set
+    heights: np.ndarray  # (F, K) pad bottoms, body-relative
+    glued_y: np.ndarray  # (F,) the carrier height that puts the lowest pad on the floor
+    com_glued: np.ndarray  # (F,) the supported COM height
+    coarse: list  # flights (k, n) found on it
+    unlanded: list  # a take-off whose parabola stays up to the clip's end: (k, velocity)
+
+
+def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInput) -> Support:
+    """The pads calibrated on the stance frames (calibrate_feet), the flights found on the
+    supported COM they give (ballistic_flights), and again on the stance those flights leave."""
+    dt, g, first = data.frame_time, data.gravity, data.first
+    rest_radii = np.zeros(points.shape[1]) if data.radii is None else np.asarray(data.radii, float)
+    stance, heel_how = None, []
+    for _ in range(2):
+        radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance, heel_how,
+                               data.point_feet)
+        heights = pad_bottoms(points, radii)
+        glued_y = data.ground - heights.min(axis=1)
+        com_glued = com[:, 1] + glued_y
+        unlanded: list = []
+        coarse = ballistic_flights(com_glued, dt, g, first, unlanded=unlanded)
+        stance = ~near_flights(len(points), coarse, impact_frames(dt))
+    return Support(radii, heel_how[-1] if heel_how else None, heights, glued_y, com_glued, coarse, unlanded)
+
+
+def _held_toes(step: np.ndarray, points: np.ndarray, above_floor: np.ndarray,
+               data: GroundingInput) -> tuple[np.ndarray, np.ndarray]:
+    """With ``hold_toes``, the steps that hold the planted toes still (hold_planted_toes) and the
+    transitions changed; else a copy of the steps and no transition. The flights keep the stance
+    velocity of the pinning: held toes change where the body stands, not how fast it moves."""
+    if not (data.hold_toes and data.point_kinds):
+        return step.copy(), np.zeros(len(step), bool)
+    toes = np.array([kind in ("toe", "toe tip") for kind in data.point_kinds])
+    step, held = hold_planted_toes(step, np.diff(points[..., [0, 2]], axis=0), above_floor, toes, data.frame_time)
+    held[:data.first] = False
+    return step.copy(), held
+
+
+def _contact_weights(weights: np.ndarray, airborne: np.ndarray) -> np.ndarray:
+    """(F, K) each point's robust weight over the frame's largest, 0 in the air and at frame 0."""
+    contact = np.zeros((len(airborne), weights.shape[1]))
+    contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
+    contact[airborne] = 0.0  # nothing is planted in the air
+    return contact

@@ -1,0 +1,53 @@
+"""What the grounding stage takes and gives: body-relative contact candidates in, the carrier's
+world translation out.
+
+Canonical frame throughout: metres, seconds, +Y up, X and Z horizontal; frames are 0-based
+rows. A flight is reported as the half-open range [first airborne frame, first frame back on
+the floor); the grips as [first, last] frames held, both ends included (README "Frame ranges").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+GRAVITY = 9.81  # m/s^2
+FRICTION = 0.5  # shoe on floor: the lower end of the available friction (0.5-1.0)
+COM_PRIOR_SECONDS = 0.2  # the centre of mass keeps its horizontal velocity over ~0.2 s (a quarter stride)
+
+
+@dataclass(frozen=True)
+class GroundingInput:
+    points: np.ndarray  # (frames, points, 3) contact candidates, body-relative
+    com: np.ndarray  # (frames, 3) centre of mass, body-relative
+    frame_time: float  # seconds
+    first: int = 0  # frames before it (a reference pose) copy this frame's translation
+    ground: float = 0.0  # floor height, metres
+    gravity: float = GRAVITY
+    point_rotations: list | None = None  # per point, (frames, 3, 3) world rotation of its joint
+    point_kinds: tuple[str, ...] | None = None  # "ankle", "toe", "toe tip", ...
+    point_feet: tuple[int, ...] | None = None  # per point, its foot (-1: none, a knee or a hand)
+    radii: np.ndarray | None = None  # (points,) metres: the pad below each joint centre that touches the floor
+    smooth: bool | None = None  # low-pass the input first: None when it jitters (signal.jitters), or always / never
+    hands: np.ndarray | None = None  # (frames, 2, 3) left and right hand (their End Sites' mean), body-relative
+    head_height: np.ndarray | None = None  # (frames,) the head's top, body-relative height
+    hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (pinning.hold_planted_toes)
+
+
+@dataclass
+class GroundingResult:
+    translation: np.ndarray  # (frames, 3) world translation of the carrier
+    contact: np.ndarray  # (frames, points) contact weight in [0, 1]
+    airborne: np.ndarray  # (frames,) bool
+    flights: list[tuple[int, int]]  # [first airborne frame, first frame back on the floor): the runs of airborne
+    method: str
+    warnings: list[str] = field(default_factory=list)
+    radii: np.ndarray | None = None  # (points,) contact pad radii used, metres
+    heel_how: str | None = None  # how the heel pads under the ankles were set (feet.HEEL_FROM_FALLS, ...)
+    clearance: np.ndarray | None = None  # (frames,) height of the lowest contact pad above the floor, metres
+    input_jitter: float | None = None  # m: the input's frame-to-frame noise, when it was filtered out
+    smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
+    likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
+    grips: list[tuple[int, int]] = field(default_factory=list)  # [first, last] frames hanging from the hands
+    toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)

@@ -1,0 +1,150 @@
+"""The horizontal motion through the air: in flight the centre of mass keeps the velocity of the
+stance on either side of it, and through a landing's impact the ground can change it only within
+a friction cone.
+
+Input: the pinned horizontal path (F, 2) and the flights (k, n) (flights.py); output: the path
+with each flight's frames replaced, later frames shifted to stay continuous. Metres, seconds,
+x and z horizontal; velocities per transition i -> i+1 at index i.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .flights import impact_frames
+from .model import COM_PRIOR_SECONDS, FRICTION
+from .signal import frame_noise, smoothed_acceleration
+
+PENDULUM_MIN_HEIGHT = 0.3  # m: the COM height the pendulum's lever is divided by, at least (a squat's is ~0.5 m)
+
+
+def support_lever(points: np.ndarray, heights: np.ndarray, com: np.ndarray) -> np.ndarray:
+    """(F, 2) horizontal offset of the centre of mass from each frame's lowest pad (the support)."""
+    lowest = np.argmin(heights, axis=1)
+    return com[:, [0, 2]] - points[np.arange(len(points)), lowest][:, [0, 2]]
+
+
+def pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float,
+                          first: int) -> np.ndarray:
+    """(F, 2) horizontal COM acceleration while supported, from the inverted-pendulum relation:
+    the ground's force points from the support (the lowest pad) to the centre of mass, and its
+    vertical part is m (g + a_v), so a_h = (g + a_v) (COM - support)_h / (COM height). ``lever``:
+    support_lever; ``height``: the supported COM's height above the floor, a_v from it, smoothed
+    like the flight test."""
+    vertical = smoothed_acceleration(height, dt, first)
+    return (gravity + vertical)[:, None] * lever / np.maximum(height, PENDULUM_MIN_HEIGHT)[:, None]
+
+
+def landing_braking(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float, first: int) -> np.ndarray:
+    """(F, 2) the integrated horizontal deceleration while supported (pendulum_acceleration)."""
+    return np.cumsum(pendulum_acceleration(lever, height, dt, gravity, first), axis=0) * dt
+
+
+def _friction_limited(pinned: np.ndarray, start: np.ndarray, vertical_change: np.ndarray,
+                      allowance: float) -> np.ndarray:
+    """(n, 2) horizontal velocities that follow ``pinned`` (n, 2) from ``start`` (2,), each change
+    at most FRICTION * |vertical_change| (n,) + ``allowance`` (m/s): a friction cone per frame."""
+    out = []
+    vx, vz = float(start[0]), float(start[1])
+    for (px, pz), dv in zip(pinned.tolist(), np.abs(vertical_change).tolist()):  # sequential: from the last frame's
+        cx, cz = px - vx, pz - vz
+        bound = FRICTION * dv + allowance
+        size = math.hypot(cx, cz)
+        if size > bound:
+            cx, cz = cx * bound / size, cz * bound / size
+        vx, vz = vx + cx, vz + cz
+        out.append((vx, vz))
+    return np.array(out).reshape(len(pinned), 2)
+
+
+def window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray, stops: np.ndarray,
+                   first: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per window [start, stop) of transitions (clipped to [first, len)), the median of ``velocity``
+    (F-1, 2) over its ``usable`` transitions (NaN where fewer than two are), and their number."""
+    out = np.full((len(starts), 2), np.nan)
+    if not len(starts):
+        return out, np.zeros(0, int)
+    width = int((stops - starts).max())
+    index = starts[:, None] + np.arange(width)[None, :]
+    valid = (index >= first) & (index < stops[:, None]) & (index < len(velocity))
+    index = np.clip(index, 0, len(velocity) - 1)
+    valid &= usable[index]
+    values = np.where(valid[..., None], velocity[index], np.nan)
+    counts = valid.sum(axis=1)
+    enough = counts >= 2
+    if enough.any():
+        out[enough] = np.nanmedian(values[enough], axis=1)
+    return out, counts
+
+
+def flight_velocities(com_velocity: np.ndarray, airborne: np.ndarray, flights: list[tuple[int, int]],
+                      braking: np.ndarray, dt: float, first: int) -> np.ndarray:
+    """(flights, 2) the horizontal COM velocity each flight keeps: the median world COM velocity
+    over COM_PRIOR_SECONDS of stance before take-off and after landing (the pinned motion right at
+    take-off and landing is the least reliable: the toe slides as it bends; measured against
+    30-100 ms slopes in docs/decisions.md), each side counted by its number of stance samples (a
+    median's variance goes as 1/n: the few frames of a brief touch-down, or at the clip's edge,
+    count little). After a landing the ground brakes the body at once (0.4-0.8 m/s within 0.2 s
+    after a jump): each post-landing velocity is first carried back to the landing with the
+    inverted-pendulum deceleration (``braking``, landing_braking). On the take-off side the same
+    correction made flights worse (docs/decisions.md), so it is not applied there."""
+    prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
+    takeoffs = np.array([k for k, _ in flights], dtype=np.intp)
+    landings = np.array([n for _, n in flights], dtype=np.intp)
+    stance = ~airborne[:-1] & ~airborne[1:]
+    v_before, n_before = window_medians(com_velocity, stance, takeoffs - prior, takeoffs, first)
+    v_after, n_after = window_medians(com_velocity - braking[:-1], stance, landings, landings + prior, first)
+    v_after += braking[landings]
+    out = np.zeros((len(flights), 2))
+    for index in range(len(flights)):
+        sides = [(v, float(count)) for v, count in ((v_before[index], n_before[index]), (v_after[index], n_after[index]))
+                 if not np.isnan(v[0])]
+        if sides:
+            out[index] = sum(count * side for side, count in sides) / sum(count for _, count in sides)
+    return out
+
+
+def carry_through_flights(horizontal: np.ndarray, com_h: np.ndarray, flights: list[tuple[int, int]],
+                          velocities: np.ndarray, vertical_velocity: np.ndarray, allowance: float,
+                          dt: float) -> np.ndarray:
+    """``horizontal`` (F, 2), the pinned path, with each flight (k, n) moving the COM in a straight
+    line at its velocity (flight_velocities) from its take-off, and through the landing's impact
+    (impact_frames) the pinned velocity kept within the friction cone from the flight's: the
+    ground's horizontal impulse is at most FRICTION times its vertical one (``vertical_velocity``,
+    the COM's, flight parabola included), plus ``allowance`` (m/s: the solution's own noise), so
+    a foot that touches down still sliding cannot jolt the body. Frames after a flight keep their
+    steps, shifted by what the flight changed. Changed in place, and returned."""
+    n_frames = len(horizontal)
+    margin = impact_frames(dt)
+    carry = np.zeros(2)  # the shift every frame after the last processed flight still owes
+    settled = -1  # frames up to here hold their final values
+    segments = []  # (start, end, carry) to apply once the flights are done
+    for index, (k, n) in enumerate(flights):  # sequential: each flight starts where the last one left the path
+        if settled + 1 < k:
+            segments.append((settled + 1, k, carry.copy()))
+        v = velocities[index]
+        t = np.arange(n - k + 1)[:, None] * dt
+        flight_com = horizontal[k] + (carry if k > settled else 0.0) + com_h[k] + v * t
+        stop = min(n + margin, (flights[index + 1][0] if index + 1 < len(flights) else n_frames) - 1)
+        if stop > n:  # the impact: the pinned velocity, within the friction cone from the flight's
+            pinned = (np.diff(horizontal[n:stop + 1], axis=0) + np.diff(com_h[n:stop + 1], axis=0)) / dt
+            landing = _friction_limited(pinned, v, np.diff(vertical_velocity[n:stop + 1]), allowance)
+            flight_com = np.concatenate([flight_com, flight_com[-1] + np.cumsum(landing, axis=0) * dt])
+        new = flight_com - com_h[k:k + len(flight_com)]
+        n = k + len(flight_com) - 1
+        carry = carry + (new[-1] - (horizontal[n] + carry))
+        horizontal[k:n + 1] = new
+        settled = n
+    if settled + 1 < n_frames:
+        segments.append((settled + 1, n_frames, carry.copy()))
+    for start, end, owed in segments:
+        horizontal[start:end] += owed
+    return horizontal
+
+
+def flight_allowance(step: np.ndarray, com_h: np.ndarray, dt: float) -> float:
+    """m/s: three sigmas of the pinned solution's frame-to-frame noise in velocity, which any
+    bound on its changes must allow (jittery input deviates by noise alone)."""
+    return 3.0 * np.sqrt(2.0) * frame_noise(np.cumsum(step + np.diff(com_h, axis=0), axis=0)) / dt

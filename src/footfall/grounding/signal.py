@@ -1,0 +1,147 @@
+"""Filters over frames, for every stage of the grounding: the noise measure, the despiking,
+the zero-phase Gaussian low-pass, the Savitzky-Golay smoothing that physics is judged on, the
+least-squares slopes, and the runs of a mask.
+
+Arrays are (frames, ...), frame 0 first; ``first`` is the first frame of motion (frames before
+it, a reference pose, are left as they are); seconds and metres.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# Pose-estimation output jitters frame to frame (each frame solved on its own); optical mocap does
+# not. Jitter beyond what the body's motion explains is filtered before grounding (README "Noise").
+JITTER_FLOOR = 0.0005  # m of frame-to-frame noise in the body-relative centre of mass, beyond ...
+JITTER_MOTION = 0.1  # ... this share of g dt^2, which fast motion alone reaches at 24-30 fps
+SMOOTH_SECONDS = 0.022  # Gaussian sigma: -3 dB at 6 Hz, the usual cut-off for gait markers (Winter)
+WEIGHT_SMOOTH_FRAMES = 1.4  # Gaussian sigma, frames, of the motion jittery input's contact weights come from
+SPIKE = 0.03  # m: a contact point this far from its 3-frame median (relative to the COM) is a spike
+
+
+def frame_noise(series: np.ndarray) -> float:
+    """Robust frame-to-frame noise (m) of (frames, ...) positions: the spread (MAD) of their 4th
+    differences, which white noise of sigma gives as sqrt(70) sigma and smooth motion barely
+    moves; the mean over the columns."""
+    if len(series) < 20:
+        return 0.0
+    fourth = np.diff(series, n=4, axis=0)
+    spread = 1.4826 * np.median(np.abs(fourth - np.median(fourth, axis=0)), axis=0)
+    return float(np.mean(spread) / np.sqrt(70.0))
+
+
+def jitters(com: np.ndarray, dt: float, gravity: float, first: int) -> float | None:
+    """The body-relative COM's horizontal frame-to-frame noise (m) when it is beyond what motion
+    explains (JITTER_FLOOR + JITTER_MOTION g dt^2), else None. The 23 shared captures: 0.05-0.29 mm
+    at 120 fps and up to 1.2 mm at 30; with 0.5 degrees of jitter on every joint angle 1.3 mm and more."""
+    noise = frame_noise(com[first:, [0, 2]])
+    return noise if noise > JITTER_FLOOR + JITTER_MOTION * gravity * dt * dt else None
+
+
+def low_pass(series: np.ndarray, dt: float, first: int, sigma: float | None = None) -> np.ndarray:
+    """Zero-phase Gaussian smoothing along frames (sigma SMOOTH_SECONDS, or ``sigma`` frames),
+    the ends reflected; frames before ``first`` (a reference pose) are kept as they are."""
+    sigma = SMOOTH_SECONDS / dt if sigma is None else sigma
+    half = int(math.ceil(3 * sigma))
+    if half < 1 or len(series) - first <= 2 * half:
+        return series
+    kernel = np.exp(-0.5 * (np.arange(-half, half + 1) / sigma) ** 2)
+    kernel /= kernel.sum()
+    part = series[first:]
+    padded = np.concatenate([part[half:0:-1], part, part[-2:-half - 2:-1]], axis=0)
+    flat = padded.reshape(len(padded), -1)
+    smooth = np.empty((len(part), flat.shape[1]))
+    for column in range(flat.shape[1]):
+        smooth[:, column] = np.convolve(flat[:, column], kernel, "valid")
+    out = series.copy()
+    out[first:] = smooth.reshape(part.shape)
+    return out
+
+
+def despike(series: np.ndarray, threshold: float) -> np.ndarray:
+    """Replace single-frame spikes (farther than ``threshold`` from the 3-frame median)."""
+    if len(series) < 3:
+        return series.copy()
+    before, here, after = series[:-2], series[1:-1], series[2:]
+    smooth = series.copy()  # the ends: the median of (x0, x0, x1) is x0
+    low = np.minimum(before, here)
+    high = np.maximum(before, here)
+    np.minimum(high, after, out=high)
+    np.maximum(low, high, out=smooth[1:-1])  # median of three
+    del low, high
+    spike = np.abs(series - smooth) > threshold
+    np.copyto(smooth, series, where=~spike)
+    return smooth
+
+
+def clean_input(points: np.ndarray, com: np.ndarray, dt: float, gravity: float, first: int,
+                smooth: bool | None) -> tuple[np.ndarray, np.ndarray, float | None, str | None]:
+    """The contact points despiked and, when the input jitters beyond what motion explains (or
+    ``smooth`` is True), both they and the centre of mass low-passed at 6 Hz. Returns (points,
+    com, the jitter measured (m) or None, how it was smoothed: "jitter", "given" or None).
+    Spikes are found in the points' offsets from the centre of mass: those do not depend on which
+    joint carries the translation (a floor root's body-relative COM rises and falls with the hips,
+    and a 3-frame median read a 30 fps leap's turn as a spike)."""
+    points = despike(points - com[:, None, :], SPIKE) + com[:, None, :]
+    if smooth is None:  # inferred: the input jitters beyond what motion explains, or not
+        noise = jitters(com, dt, gravity, first)
+        smoothed = "jitter" if noise is not None else None
+    else:
+        noise, smoothed = None, ("given" if smooth else None)
+    if smoothed:  # jitter beyond what motion explains (pose estimation), or asked: filter it first
+        points, com = low_pass(points, dt, first), low_pass(com, dt, first)
+    return points, com, noise, smoothed
+
+
+SMOOTHING_SECONDS = 0.075  # capture jitter swamps per-frame accelerations; physics holds over ~75 ms
+
+
+def _savgol_kernel(window: int) -> np.ndarray:
+    """Quadratic Savitzky-Golay smoothing weights (least squares over the window)."""
+    x = np.arange(window, dtype=float) - window // 2
+    design = np.vander(x, 3, increasing=True)
+    return np.linalg.pinv(design)[0]
+
+
+def smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
+    """Savitzky-Golay (quadratic) over ~75 ms: keeps parabolas exact, removes jitter. The
+    ends use the quadratic fitted to the first and last window (as scipy's mode="interp")."""
+    window = int(round(SMOOTHING_SECONDS / dt)) | 1
+    out = series.copy()
+    if window >= 5 and len(series) - first > window:
+        part = series[first:]
+        smooth = np.convolve(part, _savgol_kernel(window)[::-1], "same")
+        half = window // 2
+        t = np.arange(window)
+        for edge, target in ((part[:window], slice(0, half)), (part[-window:], slice(len(part) - half, None))):
+            fit = np.polyval(np.polyfit(t, edge, 2), t)
+            smooth[target] = fit[:half] if target.start == 0 else fit[-half:]
+        out[first:] = smooth
+    return out
+
+
+def smoothed_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarray:
+    """(F,) second derivative of ``series`` after ``smoothed`` (zeros for under three frames)."""
+    if len(series) <= 2:
+        return np.zeros(len(series))
+    return np.gradient(np.gradient(smoothed(series, dt, first), dt), dt)
+
+
+def slope(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Least-squares slope of y (n, ...) against t (n,)."""
+    centred = t - t.mean()
+    return np.dot(centred, y) / np.dot(centred, centred)
+
+
+def slope_weights(t: np.ndarray) -> np.ndarray:
+    """The weights w with w @ y the least-squares slope of y against t (n,): for a convolution."""
+    centred = t - t.mean()
+    return centred / np.dot(centred, centred)
+
+
+def mask_runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """[start, stop) of each run of True in a (frames,) mask."""
+    edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
+    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
