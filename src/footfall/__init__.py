@@ -10,9 +10,10 @@ from __future__ import annotations
 import os
 
 from .bvh import BvhError, Motion, load, parse_bvh
+from .interop import from_bvhio, to_bvhio
 from .pipeline import Options, Result, ground_motion
 
-__all__ = ["BvhError", "Motion", "Options", "Result", "ground", "load", "parse_bvh", "save"]
+__all__ = ["BvhError", "Motion", "Options", "Result", "from_bvhio", "ground", "load", "parse_bvh", "save", "to_bvhio"]
 __version__ = "0.1.0"
 
 

@@ -41,27 +41,41 @@ def jitters(com: np.ndarray, dt: float, gravity: float, first: int) -> float | N
 
 
 def low_pass(series: np.ndarray, dt: float, first: int, sigma: float | None = None) -> np.ndarray:
-    """Zero-phase Gaussian smoothing along frames (sigma SMOOTH_SECONDS, or ``sigma`` frames),
-    the ends reflected; frames before ``first`` (a reference pose) are kept as they are."""
+    """Zero-phase Gaussian smoothing along frames (sigma SMOOTH_SECONDS, or ``sigma`` frames, the
+    kernel 3 sigmas wide), the ends mirrored; frames before ``first`` (a reference pose) are kept
+    as they are. scipy's gaussian_filter1d, imported here only (jittery input alone is smoothed,
+    and importing scipy costs a run 0.3 s); where scipy is missing (Blender's Python), the same
+    kernel by numpy, which agrees to 1e-15 (tests/test_grounding.py)."""
     sigma = SMOOTH_SECONDS / dt if sigma is None else sigma
     half = int(math.ceil(3 * sigma))
     if half < 1 or len(series) - first <= 2 * half:
         return series
+    out = series.copy()
+    try:
+        from scipy.ndimage import gaussian_filter1d
+    except ImportError:
+        out[first:] = _gaussian_numpy(series[first:], sigma, half)
+    else:
+        out[first:] = gaussian_filter1d(series[first:], sigma, axis=0, mode="mirror", radius=half)
+    return out
+
+
+def _gaussian_numpy(part: np.ndarray, sigma: float, half: int) -> np.ndarray:
+    """low_pass's Gaussian without scipy: the kernel over 2 half + 1 frames, the ends mirrored."""
     kernel = np.exp(-0.5 * (np.arange(-half, half + 1) / sigma) ** 2)
     kernel /= kernel.sum()
-    part = series[first:]
     padded = np.concatenate([part[half:0:-1], part, part[-2:-half - 2:-1]], axis=0)
     flat = padded.reshape(len(padded), -1)
     smooth = np.empty((len(part), flat.shape[1]))
     for column in range(flat.shape[1]):
         smooth[:, column] = np.convolve(flat[:, column], kernel, "valid")
-    out = series.copy()
-    out[first:] = smooth.reshape(part.shape)
-    return out
+    return smooth.reshape(part.shape)
 
 
 def despike(series: np.ndarray, threshold: float) -> np.ndarray:
-    """Replace single-frame spikes (farther than ``threshold`` from the 3-frame median)."""
+    """Replace single-frame spikes (farther than ``threshold`` from the 3-frame median, the ends'
+    median that of (x0, x0, x1): scipy's median_filter with mode="nearest", which takes 3.4x as
+    long on a 72,000-frame take and costs every run scipy's import, so numpy's min and max here)."""
     if len(series) < 3:
         return series.copy()
     before, here, after = series[:-2], series[1:-1], series[2:]
@@ -107,7 +121,9 @@ def _savgol_kernel(window: int) -> np.ndarray:
 
 def smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
     """Savitzky-Golay (quadratic) over ~75 ms: keeps parabolas exact, removes jitter. The
-    ends use the quadratic fitted to the first and last window (as scipy's mode="interp")."""
+    ends use the quadratic fitted to the first and last window: scipy.signal.savgol_filter with
+    mode="interp" to 1e-15 (tested), here in numpy because every grounding runs it and importing
+    scipy.signal costs a run 1.1 s, twice the bundled walk's whole grounding."""
     window = int(round(SMOOTHING_SECONDS / dt)) | 1
     out = series.copy()
     if window >= 5 and len(series) - first > window:

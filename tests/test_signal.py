@@ -1,0 +1,67 @@
+"""The grounding's filters against scipy's, which are the field's reference: footfall keeps its
+own Savitzky-Golay and 3-frame median on the path every grounding takes (importing scipy.signal
+or scipy.ndimage costs a run 0.3-1.1 s), and calls scipy's Gaussian only for jittery input."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy.ndimage import gaussian_filter1d, median_filter
+from scipy.signal import savgol_filter
+
+from footfall.grounding import signal
+
+from conftest import BUNDLED
+
+
+def _curves():
+    rng = np.random.default_rng(7)
+    t = np.arange(900) / 120
+    yield 0.9 + 0.03 * np.sin(7 * t) + rng.normal(0, 0.002, len(t))  # a stance's bob with capture jitter
+    yield 1.0 + 2.0 * t - 4.905 * t ** 2  # a parabola: the smoothing keeps it exact
+    yield np.cumsum(rng.normal(0, 0.01, 300))
+
+
+@pytest.mark.parametrize("dt", [1 / 120, 1 / 60, 1 / 30])
+def test_savitzky_golay_is_scipys_with_fitted_ends(dt):
+    window = int(round(signal.SMOOTHING_SECONDS / dt)) | 1
+    for curve in _curves():
+        if window < 5:  # under 5 frames (30 fps: 75 ms is 3 frames) there is nothing to smooth
+            assert np.array_equal(signal.smoothed(curve, dt, 0), curve)
+            continue
+        ours = signal.smoothed(curve, dt, 0)
+        assert np.abs(ours - savgol_filter(curve, window, 2, mode="interp")).max() < 1e-12
+    parabola = list(_curves())[1]
+    assert np.abs(signal.smoothed(parabola, 1 / 120, 0) - parabola).max() < 1e-12
+
+
+def test_despiking_median_is_scipys_nearest_median():
+    rng = np.random.default_rng(3)
+    series = np.cumsum(rng.normal(0, 0.004, (500, 4, 3)), axis=0)
+    series[rng.random(series.shape) < 0.02] += 0.1  # single-frame spikes
+    median = median_filter(series, size=(3, 1, 1), mode="nearest")
+    expected = np.where(np.abs(series - median) > signal.SPIKE, median, series)
+    assert np.array_equal(signal.despike(series, signal.SPIKE), expected)
+
+
+def test_gaussian_without_scipy_is_scipys():
+    rng = np.random.default_rng(1)
+    series = np.cumsum(rng.normal(0, 0.01, (400, 5, 3)), axis=0)
+    for sigma in (1.4, 2.64, 5.0):
+        half = int(np.ceil(3 * sigma))
+        scipys = gaussian_filter1d(series, sigma, axis=0, mode="mirror", radius=half)
+        assert np.abs(signal._gaussian_numpy(series, sigma, half) - scipys).max() < 1e-12
+        assert np.array_equal(signal.low_pass(series, 1 / 120, 0, sigma), scipys)
+
+
+def test_a_clean_clip_is_grounded_without_importing_scipy():
+    """Start-up: a clip that does not jitter never imports scipy (0.3 s a run, more than the
+    bundled walk's whole grounding)."""
+    code = ("import sys, footfall; footfall.ground(footfall.load(sys.argv[1])); "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'scipy'))")
+    walk = next(p for p in BUNDLED if "sample" in p.name or "02_01" in p.name)
+    out = subprocess.run([sys.executable, "-c", code, str(walk)], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
