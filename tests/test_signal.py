@@ -27,7 +27,7 @@ def _curves():
 
 @pytest.mark.parametrize("dt", [1 / 120, 1 / 60, 1 / 30])
 def test_savitzky_golay_is_scipys_with_fitted_ends(dt):
-    window = int(round(signal.SMOOTHING_SECONDS / dt)) | 1
+    window = int(round(signal.PHYSICS_WINDOW_SECONDS / dt)) | 1
     for curve in _curves():
         if window < 5:  # under 5 frames (30 fps: 75 ms is 3 frames) there is nothing to smooth
             assert np.array_equal(signal.smoothed(curve, dt, 0), curve)

@@ -258,7 +258,7 @@ def _fall_after_landing(com_glued: np.ndarray, k: int, n: int, stop: int, dt: fl
     continued. A depth d below it after t seconds is 2 d / t of velocity lost (at a steady
     excess acceleration); the largest over the span, 0 if it never goes below."""
     duration = (n - k) * dt
-    v_landing = (com_glued[n] - com_glued[k]) / duration - 0.5 * gravity * duration
+    v_landing = parabola_velocity(com_glued, k, n, dt, gravity) - gravity * duration
     t = np.arange(1, stop - n + 1) * dt
     below = com_glued[n] + v_landing * t - 0.5 * gravity * t * t - tolerance - com_glued[n + 1:stop + 1]
     return float(max(0.0, np.max(2.0 * below / t))) if len(t) else 0.0

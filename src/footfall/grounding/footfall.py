@@ -36,17 +36,17 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
                                                      support.unlanded, dt, g, first)
     above_floor = support.heights + y[:, None] - data.ground  # pad bottoms above the floor
     # pinning: the horizontal step that keeps what stands on the floor still, the pads rolling
-    stance_step, weights = pin_contacts(points, com, data.point_rotations,
+    pinned_step, weights = pin_contacts(points, com, data.point_rotations,
                                         rolling_radii(support.radii, data.point_kinds), above_floor, dt, g,
                                         first, smoothed)
-    step, held = _held_toes(stance_step, points, above_floor, data)
+    step, held = _held_toes(pinned_step, points, above_floor, data)
     step[:first] = 0.0
     horizontal = np.zeros((len(points), 2))
     horizontal[1:] = np.cumsum(step, axis=0)
     # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
     com_h = com[:, [0, 2]]
     braking = landing_braking(lever, support.com_glued - data.ground, dt, g, first)
-    velocities = flight_velocities((stance_step + np.diff(com_h, axis=0)) / dt, airborne, flights, braking, dt, first)
+    velocities = flight_velocities((pinned_step + np.diff(com_h, axis=0)) / dt, airborne, flights, braking, dt, first)
     vertical_velocity = np.zeros(len(points))
     vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
     carry_through_flights(horizontal, com_h, flights, velocities, vertical_velocity,

@@ -15,7 +15,7 @@ import numpy as np
 from . import _native
 from .feet import contact_displacements
 from .model import COM_PRIOR_SECONDS, GRAVITY
-from .signal import SMOOTH_SECONDS, WEIGHT_SMOOTH_FRAMES, frame_noise, low_pass
+from .signal import JITTER_SIGMA_SECONDS, WEIGHT_SMOOTH_FRAMES, frame_noise, low_pass
 
 HEIGHT_SCALE = 0.02  # m: a pad's weight falls as a Gaussian of this sigma with its height above the floor
 SPEED_SCALE = 0.15  # m/s: a pad sliding this fast against the consensus step counts half
@@ -56,20 +56,25 @@ class RobustPinning:
                                    np.ascontiguousarray(step, dtype=np.float64), 0.0, 0.0, 0, float(self.dt),
                                    float(self.speed_scale), int(self.iterations), out, robust)
             return out, robust
-        for _ in range(self.iterations):  # world speed of each point, squared, in units of speed_scale
-            x = self.along + step[:, 0:1]
-            z = self.across + step[:, 1:2]
-            x *= x
-            z *= z
-            x += z
-            slide = np.sqrt(x, out=x)
-            slide /= self.dt
-            slide /= self.speed_scale
-            slide *= slide
-            slide += 1.0
-            robust = self.weight / slide
+        for _ in range(self.iterations):
+            robust = self.robust_weights(slice(None), step)
             step = -_sum_over_points(robust[..., None] * self.delta) / _sum_over_points(robust)[:, None]
         return step, robust
+
+    def robust_weights(self, rows, step: np.ndarray) -> np.ndarray:
+        """(rows, K) each point's weight over 1 + (its world speed under ``step`` / speed_scale)^2,
+        in place over one buffer (the operations of the C twins, in their order)."""
+        x = self.along[rows] + step[:, 0:1]
+        z = self.across[rows] + step[:, 1:2]
+        x *= x
+        z *= z
+        x += z
+        slide = np.sqrt(x, out=x)
+        slide /= self.dt
+        slide /= self.speed_scale
+        slide *= slide
+        slide += 1.0
+        return self.weight[rows] / slide
 
     def sweep(self, start: np.ndarray, reverse: bool) -> np.ndarray:
         """(F-1, 2) the robust step of each transition, frame by frame, each started from the
@@ -145,9 +150,7 @@ def _within_friction(pinning: RobustPinning, step: np.ndarray, robust: np.ndarra
     wild = np.hypot(*(step - prior).T) > gravity * COM_PRIOR_SECONDS / 2 * dt + 3.0 * np.sqrt(2.0) * noise
     if wild.any():
         step[wild] = prior[wild]
-        x = pinning.along[wild] + prior[wild, 0:1]
-        z = pinning.across[wild] + prior[wild, 1:2]
-        robust[wild] = pinning.weight[wild] / (1.0 + (np.hypot(x, z) / dt / pinning.speed_scale) ** 2)
+        robust[wild] = pinning.robust_weights(wild, prior[wild])
     return step, robust
 
 
@@ -203,7 +206,7 @@ def pin_contacts(points: np.ndarray, com: np.ndarray, rotations: list | None, ro
     motion; where that steadier solution departs from its weighted mean (it kept its median
     velocity: a point slid), the step departs alike."""
     displacements = contact_displacements(points, rotations, rolling)
-    extra = math.sqrt(max(0.0, WEIGHT_SMOOTH_FRAMES ** 2 - (SMOOTH_SECONDS / dt) ** 2))  # frames
+    extra = math.sqrt(max(0.0, WEIGHT_SMOOTH_FRAMES ** 2 - (JITTER_SIGMA_SECONDS / dt) ** 2))  # frames
     if not (smoothed and extra > 0.1):
         return pinning_steps(displacements, above_floor, dt, com_steps=np.diff(com[:, [0, 2]], axis=0), gravity=gravity)
     steadier = contact_displacements(low_pass(points, dt, first, extra), rotations, rolling)

@@ -16,9 +16,10 @@ import numpy as np
 # not. Jitter beyond what the body's motion explains is filtered before grounding (README "Noise").
 JITTER_FLOOR = 0.0005  # m of frame-to-frame noise in the body-relative centre of mass, beyond ...
 JITTER_MOTION = 0.1  # ... this share of g dt^2, which fast motion alone reaches at 24-30 fps
-SMOOTH_SECONDS = 0.022  # Gaussian sigma: -3 dB at 6 Hz, the usual cut-off for gait markers (Winter)
+JITTER_SIGMA_SECONDS = 0.022  # Gaussian sigma: -3 dB at 6 Hz, the usual cut-off for gait markers (Winter)
 WEIGHT_SMOOTH_FRAMES = 1.4  # Gaussian sigma, frames, of the motion jittery input's contact weights come from
-SPIKE = 0.03  # m: a contact point this far from its 3-frame median (relative to the COM) is a spike
+SPIKE = 0.03  # m: a contact point this far from its 3-frame median (relative to the COM) is a spike: no
+# foot travels 3 cm against its two neighbour frames' path and back (a 120 fps frame is 8 ms)
 
 
 def frame_noise(series: np.ndarray) -> float:
@@ -41,12 +42,12 @@ def jitters(com: np.ndarray, dt: float, gravity: float, first: int) -> float | N
 
 
 def low_pass(series: np.ndarray, dt: float, first: int, sigma: float | None = None) -> np.ndarray:
-    """Zero-phase Gaussian smoothing along frames (sigma SMOOTH_SECONDS, or ``sigma`` frames, the
+    """Zero-phase Gaussian smoothing along frames (sigma JITTER_SIGMA_SECONDS, or ``sigma`` frames, the
     kernel 3 sigmas wide), the ends mirrored; frames before ``first`` (a reference pose) are kept
     as they are. scipy's gaussian_filter1d, imported here only (jittery input alone is smoothed,
     and importing scipy costs a run 0.3 s); where scipy is missing (Blender's Python), the same
     kernel by numpy, which agrees to 1e-15 (tests/test_grounding.py)."""
-    sigma = SMOOTH_SECONDS / dt if sigma is None else sigma
+    sigma = JITTER_SIGMA_SECONDS / dt if sigma is None else sigma
     half = int(math.ceil(3 * sigma))
     if half < 1 or len(series) - first <= 2 * half:
         return series
@@ -109,7 +110,8 @@ def clean_input(points: np.ndarray, com: np.ndarray, dt: float, gravity: float, 
     return points, com, noise, smoothed
 
 
-SMOOTHING_SECONDS = 0.075  # capture jitter swamps per-frame accelerations; physics holds over ~75 ms
+PHYSICS_WINDOW_SECONDS = 0.075  # capture jitter swamps per-frame accelerations; physics holds over ~75 ms
+# (the Savitzky-Golay window the falls, braking and grips are judged on)
 
 
 def _savgol_kernel(window: int) -> np.ndarray:
@@ -124,7 +126,7 @@ def smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
     ends use the quadratic fitted to the first and last window: scipy.signal.savgol_filter with
     mode="interp" to 1e-15 (tested), here in numpy because every grounding runs it and importing
     scipy.signal costs a run 1.1 s, twice the bundled walk's whole grounding."""
-    window = int(round(SMOOTHING_SECONDS / dt)) | 1
+    window = int(round(PHYSICS_WINDOW_SECONDS / dt)) | 1
     out = series.copy()
     if window >= 5 and len(series) - first > window:
         part = series[first:]
