@@ -96,3 +96,8 @@ def bones_along_x(motion: bvh.Motion, metres_per_unit: float, step: int = 4, ski
         columns.append(np.column_stack([position, angles]))
     converted = bvh.Skeleton(tuple(joints), width)
     return bvh.parse_bvh(bvh.format_bvh(converted, np.column_stack(columns), motion.frame_time * step))
+
+
+import sys  # noqa: E402  (the benchmarks' variant builders: the same clips as other exporters write them)
+
+sys.path.insert(0, str(ROOT / "benchmarks"))

@@ -9,7 +9,7 @@ import pytest
 from footfall import bvh
 from footfall.pipeline import ground_motion
 
-from conftest import BUNDLED, ODD, SHARED_CLIPS, frame_tokens, needs_shared
+from conftest import BUNDLED, ODD, ROOT, SHARED_CLIPS, frame_tokens, needs_shared
 
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
 DAZ = next(p for p in BUNDLED if "daz" in p.name)
@@ -145,3 +145,21 @@ def test_write_atomic_leaves_no_temporary(tmp_path):
     target = tmp_path / "out.bvh"
     bvh.write_atomic(b"abc", target)
     assert target.read_bytes() == b"abc" and [p.name for p in tmp_path.iterdir()] == ["out.bvh"]
+
+
+def test_position_channels_in_another_order_are_written_in_their_own_columns():
+    """A Z-up export lists its root's positions as Xposition Zposition Yposition: the grounded
+    values go to the columns those names head (they went by x, y, z order: an error, or values
+    in the wrong columns), and the turned walk grounds as the original does."""
+    import variants
+    from footfall.pipeline import strip_bytes
+
+    walk = bvh.load(ROOT / "data" / "cmu_02_01_walk.bvh")
+    turned = variants.turned_axes(walk, variants.Z_UP)
+    assert turned.skeleton.joints[0].channels[:3] == ("Xposition", "Zposition", "Yposition")
+    result = ground_motion(bvh.parse_bvh(strip_bytes(turned)))
+    written = bvh.parse_bvh(result.to_bytes())
+    columns = [written.skeleton.joints[0].channel_column(n) for n in ("Xposition", "Yposition", "Zposition")]
+    assert np.abs(written.values[:, columns] - result.translation).max() < 1e-6  # each axis in its own column
+    plain = ground_motion(bvh.parse_bvh(strip_bytes(walk))).grounding.translation
+    assert np.abs(result.grounding.translation - plain).max() < 1e-6  # Z up inferred: the same path

@@ -60,6 +60,11 @@ class Joint:
     def channel_column(self, name: str) -> int | None:
         return self.first_channel + self.channels.index(name) if name in self.channels else None
 
+    @property
+    def position_channels(self) -> tuple[str, ...]:
+        """Its position channels in the file's order (Zposition Xposition Yposition in some exports)."""
+        return tuple(name for name in self.channels if name in POSITION_CHANNELS)
+
 
 @dataclass(frozen=True)
 class Skeleton:
@@ -579,7 +584,7 @@ def render_parts(motion: Motion, joint: int, translation: np.ndarray, decimals: 
     n_frames = motion.n_frames
     translation = np.asarray(translation, dtype=np.float64).reshape(n_frames, 3)
     header = list(text.header_lines)
-    present = [name for name in POSITION_CHANNELS if name in target.channels]
+    present = list(target.position_channels)  # in the file's order, as the columns are
     replace_columns = [target.channel_column(name) for name in present]
     new_values = translation[:, [POSITION_CHANNELS.index(n) for n in present]]
     unchanged = new_values == (motion.values[:, replace_columns] if current is None else current)

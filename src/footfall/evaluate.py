@@ -50,6 +50,13 @@ class Truth:
     hips: np.ndarray  # (frames, 3) body-relative position of the joint where the legs meet, canonical
     hips_name: str
     floor_slope: tuple[float, float] = (0.0, 0.0)  # the floor's rise per metre of x and of z (FLOOR_TILT_MAX)
+    carrier_parent_rotation: np.ndarray | None = None  # (frames, 3, 3): the carrier's parent's world rotation
+    canonical: np.ndarray | None = None  # (3, 3) file axes -> the truth's canonical frame, metres
+
+    def canonical_translation(self, local: np.ndarray) -> np.ndarray:
+        """(frames, 3) the truth's canonical world translation of the carrier's position channels
+        ``local`` (file units): how a grounded file's values read in the truth's frame."""
+        return np.einsum("fij,fj->fi", self.carrier_parent_rotation, local) @ self.canonical.T
 
     def floor_under(self, world: np.ndarray) -> np.ndarray:
         """The capture's floor height under world positions (..., 3)."""
@@ -106,7 +113,8 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
     carrier_position = pose.at(carrier) @ canonical.T
     hips = leg_root(motion.skeleton, carrier, feet_by_name(motion.skeleton, carrier))
     return Truth(translation, points, carrier_position, first, frame_time, floor, list(flights),
-                 pose.at(hips) @ canonical.T, motion.skeleton.joints[hips].name, slope), body
+                 pose.at(hips) @ canonical.T, motion.skeleton.joints[hips].name, slope,
+                 pose.carrier_parent_rotation, canonical), body
 
 
 def fit_floor(lowest_point: np.ndarray, frame_time: float) -> tuple[float, tuple[float, float]]:
@@ -233,8 +241,16 @@ def _horizontal_speeds(world: np.ndarray, lag: int, frame_time: float) -> np.nda
 
 
 def evaluate_file(path: Path, methods: list[str], options: Options, info: dict | None = None) -> dict:
-    motion = bvh.load(path)
-    truth, body = truth_from(motion, options, flights=(info or {}).get("flights") or None)
+    return evaluate_motion(bvh.load(path), methods, options, info, name=Path(path).name)
+
+
+def evaluate_motion(motion: bvh.Motion, methods: list[str], options: Options, info: dict | None = None,
+                    name: str = "", truth_options: Options | None = None) -> dict:
+    """Every method's scores on one capture with its true translation. ``truth_options`` read the
+    truth (its units, up axis) when they are known and the grounding is to infer them (a file
+    turned or scaled on purpose); the grounded file is then scored in the truth's frame, so a
+    wrong guess of units or axes costs what it costs the user."""
+    truth, body = truth_from(motion, truth_options or options, flights=(info or {}).get("flights") or None)
     carrier = motion.skeleton.joints[body.carrier.value].name
     travel = _path_length(truth.translation[truth.first:])
     if travel < TRAVEL_MIN:
@@ -244,8 +260,8 @@ def evaluate_file(path: Path, methods: list[str], options: Options, info: dict |
     # the stripped file is grounded through the joint the truth came from: once a moving ROOT
     # above the hips is zeroed, inference would pick the hips below it (a static ROOT's child)
     options = replace(options, joint=carrier)
-    stripped = bvh.parse_bvh(strip_bytes(motion, joint=options.joint), path=str(path))
-    row = {"file": path.name, "class": (info or {}).get("class") or classify(path.name),
+    stripped = bvh.parse_bvh(strip_bytes(motion, joint=options.joint), path=motion.path)
+    row = {"file": name or Path(motion.path or "clip").name, "class": (info or {}).get("class") or classify(name),
            "frames": motion.n_frames, "flights_true": [list(f) for f in truth.flights],
            "units": body.unit_name, "up": body.up.value, "methods": {}}
     for method in methods:
@@ -255,8 +271,10 @@ def evaluate_file(path: Path, methods: list[str], options: Options, info: dict |
             found: list = []
         else:
             result = ground_motion(stripped, replace(options, method=method))
-            translation = result.grounding.translation
+            translation = truth.canonical_translation(result.translation)
             found = [list(f) for f in result.grounding.flights]
+            row.setdefault("inferred", {})[method] = {"units": result.body.unit_name, "up": result.body.up.value,
+                                                      "metres_per_unit": float(result.body.units.value)}
         seconds = time.perf_counter() - started
         scores = score(truth, translation, seconds)
         scores["flights_found"] = len(found)

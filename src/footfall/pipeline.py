@@ -138,7 +138,7 @@ def _released(motion: Motion, carrier: int) -> tuple[np.ndarray, Motion]:
     """(the carrier's position channel values, the motion without its value table): all the
     writer needs besides the text."""
     spec = motion.skeleton.joints[carrier]
-    columns = [spec.channel_column(n) for n in POSITION_CHANNELS if n in spec.channels]
+    columns = [spec.channel_column(n) for n in spec.position_channels]  # as render_parts' ``current``
     return motion.values[:, columns].copy(), motion.with_values(np.empty((motion.n_frames, 0)))
 
 
