@@ -8,7 +8,6 @@ The first motion frame (after a reference pose) is aligned horizontally, not ver
 from __future__ import annotations
 
 import csv
-import re
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -16,9 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from . import bvh
-from .body import choose_carrier, feet_by_name, infer_body, leg_root, positions_needed
+from .body import choose_carrier, feet_by_name, infer_body, leg_root
 from .bvh import POSITION_CHANNELS
-from .grounding import GRAVITY, GroundingResult, mask_runs
+from .grounding import mask_runs
 from .kinematics import forward_kinematics
 from .pipeline import Options, body_relative_points, ground_motion, strip_bytes
 
@@ -52,6 +51,7 @@ class Truth:
     floor_slope: tuple[float, float] = (0.0, 0.0)  # the floor's rise per metre of x and of z (FLOOR_TILT_MAX)
     carrier_parent_rotation: np.ndarray | None = None  # (frames, 3, 3): the carrier's parent's world rotation
     canonical: np.ndarray | None = None  # (3, 3) file axes -> the truth's canonical frame, metres
+    joints: np.ndarray | None = None  # (frames, joints, 3) every joint (and End Site), body-relative, canonical
 
     def canonical_translation(self, local: np.ndarray) -> np.ndarray:
         """(frames, 3) the truth's canonical world translation of the carrier's position channels
@@ -89,7 +89,7 @@ def read_manifest(path: Path) -> dict[str, dict]:
 
 def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Truth, object]:
     carrier = int(choose_carrier(motion.skeleton, motion.values, options.joint).value)
-    pose = forward_kinematics(motion, carrier, keep_positions=positions_needed(motion.skeleton, carrier))
+    pose = forward_kinematics(motion, carrier)
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units, pose=pose)
     spec = motion.skeleton.joints[carrier]
     local = np.zeros((motion.n_frames, 3))
@@ -114,7 +114,7 @@ def truth_from(motion: bvh.Motion, options: Options, flights=None) -> tuple[Trut
     hips = leg_root(motion.skeleton, carrier, feet_by_name(motion.skeleton, carrier))
     return Truth(translation, points, carrier_position, first, frame_time, floor, list(flights),
                  pose.at(hips) @ canonical.T, motion.skeleton.joints[hips].name, slope,
-                 pose.carrier_parent_rotation, canonical), body
+                 pose.carrier_parent_rotation, canonical, pose.positions @ canonical.T), body
 
 
 def fit_floor(lowest_point: np.ndarray, frame_time: float) -> tuple[float, tuple[float, float]]:
@@ -173,6 +173,7 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
     rec[:, [0, 2]] += gt[0, [0, 2]] - rec[0, [0, 2]]
     horizontal_error = np.linalg.norm(rec[:, [0, 2]] - gt[:, [0, 2]], axis=1)
     path = _path_length(gt)
+    net = float(np.linalg.norm(gt[-1, [0, 2]] - gt[0, [0, 2]]))
     vertical_error = rec[:, 1] - gt[:, 1]
     out = {
         "frames": int(len(gt)),
@@ -181,6 +182,8 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
         "h_rmse_m": float(np.sqrt(np.mean(horizontal_error ** 2))),
         "final_h_err_m": float(horizontal_error[-1]),
         "drift_pct": float(100.0 * horizontal_error[-1] / path) if path > 0 else float("nan"),
+        # the final error over the net displacement: a loop cycle's stride error
+        "net_err_pct": float(100.0 * horizontal_error[-1] / net) if net > 0 else float("nan"),
         "v_rmse_m": float(np.sqrt(np.mean(vertical_error ** 2))),
         "seconds": float(seconds),
     }
@@ -227,6 +230,9 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
         out[f"{key}_mps"] = float(speed_rec[chosen].mean()) if chosen.any() else None
         out[f"{key}_truth_mps"] = float(speed_gt[chosen].mean()) if chosen.any() else None
     out["penetration_frac"] = float(np.mean((world_rec[..., 1] < -PENETRATION_DEPTH).any(axis=1)))
+    if truth.joints is not None:  # any joint of the body (knees, hands, hips, head) under footfall's floor
+        lowest = (truth.joints[f:, :, 1] + rec[:, None, 1]).min(axis=1)
+        out["below_floor_frames"] = int(np.sum(lowest < -PENETRATION_DEPTH))
     return out
 
 

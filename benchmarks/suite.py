@@ -1,0 +1,235 @@
+"""The generalisation suite: the shared clips as users bring them, scored against their truth.
+
+Families (each at 120 and 30 fps unless said): ``whole`` takes; ``cut-start`` (starting in the
+middle of a flight, or of a stance where there is none) and ``cut-end`` (ending in the middle of a
+flight), 3 s long; ``loop``, one pose-matched cycle of a walk or run; ``toeless`` (the toes folded
+into the foot, the End Site at the ball) and ``ankle`` (the foot ends at the ankle); the wild
+forms of issue 25 at 120 fps (``y-down`` mirrored and turned, ``z-up``, ``child`` and ``giant``
+scales, ``five-toes``, ``quadruped``); ``terrain``, the takes whose feet stand above the floor.
+Frames 0-based; a cut keeps [start, stop); a loop [first, last], its last pose its first's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+import variants
+from footfall import bvh, evaluate
+from footfall.body import UNITS_TO_M
+from footfall.kinematics import forward_kinematics
+from footfall.pipeline import Options
+
+CUT_SECONDS = 3.0
+LOOP_SECONDS = (0.5, 1.6)  # a cycle's length
+LOOP_MIN_TRAVEL = 0.6  # m the truth moves over the cycle
+WILD = ("y-down-mirror", "y-down-turned", "z-up", "child", "giant", "five-toes", "quadruped")
+CMU_UNIT = UNITS_TO_M["cmu"]
+
+
+@dataclass
+class Case:
+    family: str
+    clip: str  # the source clip's stem
+    cls: str  # walk, run, jump, dance, other, terrain
+    rate: int  # fps
+    motion: bvh.Motion
+    flights: list = field(default_factory=list)  # true flight frames, [a, b) in this clip's frames
+    truth: Options = field(default_factory=Options)  # how the truth is read (its known units and up axis)
+    loop: bool = False
+    expect_units: float | None = None  # metres per unit a correct inference gives
+    expect_up: str | None = None
+
+    @property
+    def name(self) -> str:
+        return f"{self.clip}@{self.rate}/{self.family}"
+
+
+def _info(folder: Path) -> dict:
+    return evaluate.read_manifest(folder / "manifest.csv") if (folder / "manifest.csv").exists() else {}
+
+
+def _shift(flights, start: int, stop: int, step: int = 1) -> list:
+    """Flight frames [a, b) of the source, in a cut [start, stop) taken every ``step``-th frame."""
+    out = []
+    for a, b in flights:
+        a2, b2 = max(a, start), min(b, stop)
+        if b2 > a2:
+            out.append(((a2 - start + step - 1) // step, (b2 - start) // step))
+    return [f for f in out if f[1] > f[0]]
+
+
+def _fps(motion: bvh.Motion) -> int:
+    return int(round(1.0 / motion.frame_time))
+
+
+def _stance_frame(motion: bvh.Motion, around: int) -> int:
+    """A frame near ``around`` where the truth's lowest foot point stands still (mid-stance)."""
+    truth, _ = evaluate.truth_from(motion, Options(), flights=[])
+    world = truth.points + truth.translation[:, None, :]
+    lowest = np.argmin(world[..., 1], axis=1)
+    rows = np.arange(len(world) - 1)
+    speed = np.linalg.norm(world[rows + 1, lowest[:-1]][:, [0, 2]] - world[rows, lowest[:-1]][:, [0, 2]], axis=1)
+    window = slice(around, min(len(speed), around + int(1.0 / motion.frame_time)))
+    return around + int(np.argmin(speed[window])) if window.stop > window.start else around
+
+
+def cuts(motion: bvh.Motion, clip: str, cls: str, flights: list) -> list[Case]:
+    """cut-start and cut-end of one clip, at its own rate."""
+    fps, n = _fps(motion), motion.n_frames
+    length = int(CUT_SECONDS * fps)
+    out = []
+    usable = [(a, b) for a, b in flights if b - a >= 3]
+    starts = [(a + b) // 2 for a, b in usable if n - (a + b) // 2 >= fps]
+    start = starts[0] if starts else _stance_frame(motion, max(1, n // 3))
+    stop = min(n, start + length)
+    if stop - start >= fps:
+        out.append(Case("cut-start", clip, cls, fps, variants.cut(motion, start, stop), _shift(flights, start, stop)))
+    ends = [(a + b) // 2 for a, b in usable if (a + b) // 2 >= fps]
+    if ends:
+        stop = ends[-1]
+        start = max(1, stop - length)
+        out.append(Case("cut-end", clip, cls, fps, variants.cut(motion, start, stop), _shift(flights, start, stop)))
+    return out
+
+
+def _body_poses(motion: bvh.Motion) -> tuple[np.ndarray, np.ndarray]:
+    """(frames, joints, 3) joint positions relative to the carrier, and the (frames, 3) true
+    translation, canonical metres."""
+    truth, body = evaluate.truth_from(motion, Options(), flights=[])
+    positions = forward_kinematics(motion, body.carrier.value).positions @ body.canonical.T
+    return positions - positions[:, :1], truth.translation
+
+
+def loop_cycle(motion: bvh.Motion) -> tuple[int, int] | None:
+    """[first, last] of the cycle whose end pose is most like its first, LOOP_SECONDS long, the
+    truth travelling LOOP_MIN_TRAVEL or more; None when no such pair."""
+    positions, translation = _body_poses(motion)
+    fps = 1.0 / motion.frame_time
+    low, high = int(LOOP_SECONDS[0] * fps), int(LOOP_SECONDS[1] * fps)
+    first_motion = 1
+    best, best_cost = None, np.inf
+    flat = positions.reshape(len(positions), -1)
+    for lag in range(low, min(high, len(positions) - first_motion - 1) + 1):
+        a = np.arange(first_motion, len(positions) - lag)
+        cost = np.sqrt(np.mean((flat[a + lag] - flat[a]) ** 2, axis=1))
+        travel = np.linalg.norm(translation[a + lag][:, [0, 2]] - translation[a][:, [0, 2]], axis=1)
+        cost[travel < LOOP_MIN_TRAVEL] = np.inf
+        k = int(np.argmin(cost))
+        if cost[k] < best_cost:
+            best, best_cost = (int(a[k]), int(a[k] + lag)), float(cost[k])
+    return best
+
+
+def wild(motion: bvh.Motion, clip: str, cls: str, flights: list, units: float) -> list[Case]:
+    """Issue 25's forms of one clip (CMU units in, its up +Y)."""
+    fps = _fps(motion)
+    out = []
+    for family, matrix, up in (("y-down-mirror", variants.Y_DOWN_MIRROR, "-y"),
+                               ("y-down-turned", variants.Y_DOWN_TURNED, "-y"), ("z-up", variants.Z_UP, "z")):
+        out.append(Case(family, clip, cls, fps, variants.turned_axes(motion, matrix), flights,
+                        Options(units=units, up=up), expect_units=units, expect_up=up))
+    inches = variants.in_units(motion, units, UNITS_TO_M["in"])
+    child = variants.scaled(inches, 0.55, math.sqrt(0.55))  # a child: 0.55 the size, sqrt(0.55) the time
+    out.append(Case("child", clip, cls, _fps(child), child, flights, Options(units="in", up="y"),
+                    expect_units=UNITS_TO_M["in"], expect_up="y"))
+    giant = variants.scaled(variants.in_units(motion, units, UNITS_TO_M["cm"]), 2.0)  # a 2x character in cm
+    out.append(Case("giant", clip, cls, fps, giant, flights, Options(units=0.005, up="y"), expect_units=0.005,
+                    expect_up="y"))
+    for family, build in (("five-toes", variants.five_toes), ("quadruped", variants.quadruped)):
+        try:
+            out.append(Case(family, clip, cls, fps, build(motion), flights))
+        except ValueError:
+            pass
+    return out
+
+
+def cases(data: Path, terrain: Path | None = None, families: set[str] | None = None) -> list[Case]:
+    """Every case of the suite from the clips in ``data`` (and ``terrain``), or those of ``families``."""
+    want = (lambda family: True) if families is None else (lambda family: family in families)
+    info = _info(data)
+    out: list[Case] = []
+    for path in sorted(data.glob("*.bvh")):
+        motion = bvh.load(path)
+        row = info.get(path.name, {})
+        cls, flights, clip = row.get("class") or evaluate.classify(path.name), row.get("flights", []), path.stem
+        cmu = "daz_release" not in path.name
+        for step in (1, 4):
+            at_rate = motion if step == 1 else variants.decimated(motion, step)
+            rate_flights = _shift(flights, 0, motion.n_frames, step)
+            fps = _fps(at_rate)
+            if want("whole"):
+                out.append(Case("whole", clip, cls, fps, at_rate, rate_flights))
+            if want("cut-start") or want("cut-end"):
+                out += [c for c in cuts(at_rate, clip, cls, rate_flights) if want(c.family)]
+            if want("loop") and cls in ("walk", "run"):
+                cycle = loop_cycle(at_rate)
+                if cycle:
+                    a, b = cycle
+                    out.append(Case("loop", clip, cls, fps, variants.cut(at_rate, a, b + 1),
+                                    _shift(rate_flights, a, b + 1), loop=True))
+            if cmu and want("toeless"):
+                out.append(Case("toeless", clip, cls, fps, variants.toeless(at_rate), rate_flights))
+            if cmu and want("ankle"):
+                out.append(Case("ankle", clip, cls, fps, variants.ankle_only(at_rate), rate_flights))
+        if cmu:
+            out += [c for c in wild(motion, clip, cls, flights, CMU_UNIT) if want(c.family)]
+    if terrain is not None and terrain.is_dir() and want("terrain"):
+        terrain_info = _info(terrain)
+        sources = [(p, info) for p in sorted(data.glob("*.bvh"))
+                   if any(k in p.name for k in ("03_01", "01_08", "01_14"))]
+        sources += [(p, terrain_info) for p in sorted(terrain.glob("*.bvh"))]
+        for path, rows in sources:
+            motion = bvh.load(path)
+            flights = rows.get(path.name, {}).get("flights", [])
+            for step in (1, 4):
+                at_rate = motion if step == 1 else variants.decimated(motion, step)
+                out.append(Case("terrain", path.stem, "terrain", _fps(at_rate), at_rate,
+                                _shift(flights, 0, motion.n_frames, step)))
+    return out
+
+
+def score_case(case: Case, methods: list[str], options: Options = Options()) -> dict:
+    """evaluate_motion's row for one case, with the suite's own measures: the loop's stride error,
+    the frames with a joint over 2 cm under footfall's floor, whether units and up were found."""
+    info = {"class": case.cls, "flights": case.flights}
+    row = evaluate.evaluate_motion(case.motion, methods, options, info, name=case.name, truth_options=case.truth)
+    row.update(family=case.family, clip=case.clip, rate=case.rate)
+    for method in methods:
+        scores = row["methods"][method]
+        inferred = row.get("inferred", {}).get(method)
+        if inferred and case.expect_units is not None:
+            scores["units_right"] = abs(math.log(inferred["metres_per_unit"] / case.expect_units)) < 0.05
+            scores["up_right"] = inferred["up"] == case.expect_up
+    return row
+
+
+def run(data: Path, terrain: Path | None, methods: list[str], families: set[str] | None = None,
+        options: Options = Options(), progress=None) -> list[dict]:
+    rows = []
+    for case in cases(data, terrain, families):
+        try:
+            rows.append(score_case(case, methods, options))
+        except Exception as error:  # noqa: BLE001 - a case that fails is a row that says so
+            rows.append({"family": case.family, "clip": case.clip, "rate": case.rate, "class": case.cls,
+                         "file": case.name, "error": f"{type(error).__name__}: {error}", "methods": {}})
+        if progress:
+            progress(rows[-1])
+    return rows
+
+
+def medians(rows: list[dict], method: str, key: str, **where) -> tuple[float | None, int]:
+    """The median of ``key`` over the rows matching ``where`` (family, rate, class), and how many."""
+    values = []
+    for row in rows:
+        if any(row.get(k) != v for k, v in where.items()):
+            continue
+        value = row["methods"].get(method, {}).get(key)
+        if value is not None and np.isfinite(value):
+            values.append(float(value))
+    return (float(np.median(values)) if values else None), len(values)
+
+
