@@ -15,8 +15,8 @@ from footfall.pipeline import strip_bytes
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "data"
 SHARED = ROOT.parent / "shared" / "data"
-# the bundled clips on a flat floor, T-pose first; ODD: the others (the monkey-bar excerpt)
-ODD = sorted(p for p in DATA.glob("cmu_*.bvh") if "excerpt" in p.name)
+# the bundled clips on a flat floor, T-pose first; ODD: the others (the monkey-bar excerpt, the walk over steps)
+ODD = sorted(p for p in DATA.glob("cmu_*.bvh") if "excerpt" in p.name or "terrain" in p.name)
 BUNDLED = sorted(p for p in DATA.glob("cmu_*.bvh") if p not in ODD)
 SHARED_CLIPS = sorted(SHARED.glob("*.bvh")) if SHARED.is_dir() else []
 

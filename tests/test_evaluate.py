@@ -147,5 +147,5 @@ def test_a_known_floor_tilt_is_recovered_and_a_steep_one_refused():
 def test_a_body_hanging_from_bars_leaves_the_floor_level():
     """The monkey-bar excerpt's lowest points are its swinging feet, up to 0.6 m over the floor:
     no plane through them is a floor, and the floor stays level under its standing frames."""
-    truth, _ = truth_from(bvh.load(ODD[0]), Options())
+    truth, _ = truth_from(bvh.load(next(p for p in ODD if "monkey_bars" in p.name)), Options())
     assert truth.floor_slope == (0.0, 0.0)

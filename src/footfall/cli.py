@@ -161,7 +161,7 @@ def _read(path: str, debug: bool = False) -> bvh.Motion:
 
 
 def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole: float = 0.0,
-             smooth: bool | None = None, hang: bool = True, hold_toes: bool = False) -> Options:
+             smooth: bool | None = None, hang: bool = True, hold_toes: bool = False, floor: str = "auto") -> Options:
     if method not in METHODS:
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
     if up is not None and up not in ("y", "z", "x"):
@@ -178,11 +178,13 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
         raise _fail("--fps must be positive", 2)
     if not 0.0 <= sole < 0.2:
         raise _fail(f"--sole is metres of sole under the feet, 0 to 0.2, not {sole}", 2)
+    if floor not in ("auto", "flat", "terrain"):
+        raise _fail(f"unknown --floor {floor!r}; use auto, flat or terrain", 2)
     if hold_toes and method != "footfall":
         raise _fail(f"--hold-toes is footfall's own (the paper's methods pin one point as written), not {method}'s", 2)
     return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
                    ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang,
-                   hold_toes=hold_toes)
+                   hold_toes=hold_toes, floor=floor)
 
 
 def _describe(summary: dict, output: str) -> str:
@@ -222,6 +224,10 @@ def _describe(summary: dict, output: str) -> str:
                      f"{', '.join(f'{a}-{b}' for a, b in grips[:6])}{', ...' if len(grips) > 6 else ''}): "
                      "both hands overhead holding their distance, where the feet would swing the body "
                      "harder than friction allows")
+    if summary.get("footholds"):
+        heights = [h["height_m"] for h in summary["footholds"]]
+        lines.append(f"  terrain     {len(heights)} footholds, {min(heights):.2f} to {max(heights):.2f} m above the floor: "
+                     "the feet stand at distinct heights (steps, boxes); --floor flat keeps one floor")
     if summary.get("toes_held_frames"):
         lines.append(f"  toes held   still in {summary['toes_held_frames']} frames (--hold-toes): where they stand "
                      "planted at the floor, the body moves so they do not slide")
@@ -324,6 +330,7 @@ def ground(
     smooth: Optional[bool] = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so)."),
     hang: bool = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are over the head and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line). --no-hang keeps the feet's path."),
     hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 3.9 -> 4.2 % (walks 3.0 -> 3.9): their capture's own toes slide, which the default follows."),
+    floor: str = typer.Option("auto", "--floor", help="auto: where the feet stand at distinct heights (steps, boxes, a platform), each foothold is the floor under that foot (the report's terrain line); flat: one floor at --ground; terrain: footholds even where one floor explains the motion as well."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
     jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
@@ -333,7 +340,7 @@ def ground(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Ground BVH files: fill in the carrier joint's translation so the body travels over the floor."""
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes)
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes, floor)
     if output is None and not in_place:
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))

@@ -33,6 +33,7 @@ class Options:
     smooth: bool | None = None  # smooth at 6 Hz first; default: when the input jitters (pose estimation)
     hang: bool = True  # the hands may hold a body hanging from them (footfall's method only)
     hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (footfall's method only)
+    floor: str = "auto"  # "auto": terrain where the feet stand at distinct heights; "flat": one floor; "terrain"
 
 
 @dataclass
@@ -109,6 +110,9 @@ class Result:
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
             "grips": [[int(a), int(b)] for a, b in self.grounding.grips],
             "toes_held_frames": self.grounding.toes_held,
+            "footholds": [{"frames": [h.start, h.stop], "foot": self.body.contact_points[
+                               next(k for k, p in enumerate(self.body.contact_points) if p.foot == h.foot)].name,
+                           "height_m": h.height, "position_m": list(h.position)} for h in self.grounding.footholds],
             "distance_m": round(float(steps.sum()), 4),
             "input_travel_m": round(self.input_travel_m, 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
@@ -255,7 +259,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
                           radii=np.array([p.radius * float(body.units.value) + options.sole
                                           for p in body.contact_points]),
                           smooth=options.smooth, hands=hands, head_height=head_height,
-                          hold_toes=options.hold_toes)
+                          hold_toes=options.hold_toes, terrain=options.floor)
     grounding = solve(data, options.method)
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T

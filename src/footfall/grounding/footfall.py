@@ -12,9 +12,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import hanging
+from . import hanging, terrain
 from .checks import frame_rate_check, supported_falls
-from .feet import calibrate_feet, pad_bottoms, rolling_radii
+from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
 from .flights import airborne_ranges, ballistic_flights, impact_frames, near_flights, solve_flights, vertical_path
 from .model import GroundingInput, GroundingResult
 from .momentum import carry_through_flights, flight_allowance, flight_velocities, landing_braking, support_lever
@@ -23,18 +23,40 @@ from .signal import clean_input
 
 
 def ground_footfall(data: GroundingInput) -> GroundingResult:
-    dt, g, first = data.frame_time, data.gravity, data.first
     # filter: single-frame spikes out; input that jitters (pose estimation) low-passed at 6 Hz
-    points, com, noise, smoothed = clean_input(data.points, data.com, dt, g, first, data.smooth)
+    points, com, noise, smoothed = clean_input(data.points, data.com, data.frame_time, data.gravity, data.first,
+                                               data.smooth)
+    result, support = _ground(points, com, data, smoothed, data.ground)
+    # terrain: where the feet stand at several heights, the floor under each is its foothold's
+    holds = (None if data.terrain == "flat" else
+             terrain.footholds(contact_displacements(points, data.point_rotations,
+                                                     rolling_radii(support.radii, data.point_kinds)),
+                               pad_bottoms(points, support.radii), data.point_feet, com[:, 1],
+                               result.contact, result.airborne, data.frame_time, data.gravity, data.first))
+    if holds:
+        levels = terrain.level_field(holds, data.point_feet, len(points))
+        stepped, _ = _ground(points, com, data, smoothed, data.ground + levels)
+        if data.terrain == "terrain" or _more_physical(stepped, result):
+            result = stepped
+            result.footholds = terrain.placed(holds, points, result.translation, data.point_feet)
+    result.input_jitter, result.smoothed_how = noise, smoothed
+    return result
+
+
+def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed: str | None,
+            floor) -> tuple[GroundingResult, "Support"]:
+    """The method's stages on cleaned input, over a floor at ``floor``: one height, or (F, K) one
+    under each pad at each frame (terrain)."""
+    dt, g, first = data.frame_time, data.gravity, data.first
     # pads and flights: the heel pads that leave the least fall beyond gravity, on stance frames
-    support = _calibrated_support(points, com, data)
+    support = _calibrated_support(points, com, data, floor)
     lever = support_lever(points, support.heights, com)  # the COM's offset from the lowest pad
     # flights solved offline: the parabola that joins the supported motion at both ends
     flights = solve_flights(support.com_glued, support.coarse, lever, dt, g, first)
     # heights: the lowest pad on the floor, or the flight's parabola; a take cut in the air flies on
     y, airborne, flights, cut_in_air = vertical_path(support.com_glued, com[:, 1], support.glued_y, flights,
                                                      support.unlanded, dt, g, first)
-    above_floor = support.heights + y[:, None] - data.ground  # pad bottoms above the floor
+    above_floor = support.heights + y[:, None] - support.floor  # pad bottoms above the floor
     # pinning: the horizontal step that keeps what stands on the floor still, the pads rolling
     pinned_step, weights = pin_contacts(points, com, data.point_rotations,
                                         rolling_radii(support.radii, data.point_kinds), above_floor, dt, g,
@@ -45,7 +67,7 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
     horizontal[1:] = np.cumsum(step, axis=0)
     # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
     com_h = com[:, [0, 2]]
-    braking = landing_braking(lever, support.com_glued - data.ground, dt, g, first)
+    braking = landing_braking(lever, support.com_glued - support.floor, dt, g, first)
     velocities = flight_velocities((pinned_step + np.diff(com_h, axis=0)) / dt, airborne, flights, braking, dt, first)
     vertical_velocity = np.zeros(len(points))
     vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
@@ -59,39 +81,53 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
                              _contact_weights(weights, airborne), airborne,
                              airborne_ranges(flights, cut_in_air, len(points)), "footfall",
                              radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
-                             input_jitter=noise, smoothed_how=smoothed, likely_fps=likely_fps, grips=grips,
-                             toes_held=int(held[first:].sum()))
+                             likely_fps=likely_fps, grips=grips, toes_held=int(held[first:].sum()))
     if warning:
         result.warnings.append(warning)
-    return result
+    return result, support
+
+
+def _more_physical(stepped: GroundingResult, flat: GroundingResult) -> bool:
+    """Whether the footholds at their heights explain the motion at least as well as one floor:
+    no more frames in the air. A step onto a support below, read on one floor, is a fall faster
+    than gravity, a flight; footholds taken at wrong heights make falls of their own."""
+    return int(stepped.airborne.sum()) <= int(flat.airborne.sum())
 
 
 class Support(NamedTuple):
     radii: np.ndarray  # (K,) pad radii, metres
     heel_how: str | None  # how the heel pads were set
-    heights: np.ndarray  # (F, K) pad bottoms, body-relative
+    heights: np.ndarray  # (F, K) pad bottoms, body-relative, over their floor's level (terrain) or not (one floor)
+    floor: float  # the floor's height the heights are still over (one floor), or 0 (terrain: already taken off)
     glued_y: np.ndarray  # (F,) the carrier height that puts the lowest pad on the floor
     com_glued: np.ndarray  # (F,) the supported COM height
     coarse: list  # flights (k, n) found on it
     unlanded: list  # a take-off whose parabola stays up to the clip's end: (k, velocity)
 
 
-def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInput) -> Support:
+def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInput, floor) -> Support:
     """The pads calibrated on the stance frames (calibrate_feet), the flights found on the
-    supported COM they give (ballistic_flights), and again on the stance those flights leave."""
+    supported COM they give (ballistic_flights), and again on the stance those flights leave.
+    ``floor``: one height, or (F, K) the level under each pad (terrain)."""
     dt, g, first = data.frame_time, data.gravity, data.first
     rest_radii = np.zeros(points.shape[1]) if data.radii is None else np.asarray(data.radii, float)
+    terrain_levels = np.ndim(floor) == 2
+    over = points
+    if terrain_levels:  # the pads' heights over the level each stands on
+        over = points.copy()
+        over[..., 1] -= floor
+    offset = 0.0 if terrain_levels else floor
     stance, heel_how = None, []
     for _ in range(2):
-        radii = calibrate_feet(points, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance, heel_how,
+        radii = calibrate_feet(over, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance, heel_how,
                                data.point_feet)
-        heights = pad_bottoms(points, radii)
-        glued_y = data.ground - heights.min(axis=1)
+        heights = pad_bottoms(over, radii)
+        glued_y = offset - heights.min(axis=1)
         com_glued = com[:, 1] + glued_y
         unlanded: list = []
         coarse = ballistic_flights(com_glued, dt, g, first, unlanded=unlanded)
         stance = ~near_flights(len(points), coarse, impact_frames(dt))
-    return Support(radii, heel_how[-1] if heel_how else None, heights, glued_y, com_glued, coarse, unlanded)
+    return Support(radii, heel_how[-1] if heel_how else None, heights, offset, glued_y, com_glued, coarse, unlanded)
 
 
 def _held_toes(step: np.ndarray, points: np.ndarray, above_floor: np.ndarray,

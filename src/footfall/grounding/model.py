@@ -33,6 +33,7 @@ class GroundingInput:
     hands: np.ndarray | None = None  # (frames, 2, 3) left and right hand (their End Sites' mean), body-relative
     head_height: np.ndarray | None = None  # (frames,) the head's top, body-relative height
     hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (pinning.hold_planted_toes)
+    terrain: str = "auto"  # "auto": footholds at distinct heights are terrain; "flat": one floor; "terrain"
 
 
 @dataclass
@@ -51,3 +52,4 @@ class GroundingResult:
     likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
     grips: list[tuple[int, int]] = field(default_factory=list)  # [first, last] frames hanging from the hands
     toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)
+    footholds: list = field(default_factory=list)  # terrain.Foothold per support: foot, [start, stop), height, position

@@ -1,0 +1,244 @@
+"""Terrain: the floor is where the feet stand. Each foot stands on footholds, each at a height
+(its level); a flat take's footholds all stand at one level, the floor.
+
+Input: each pad's bottom, body-relative (F, K), the pads' feet, and a first grounding on one flat
+floor (its contact weights and flights); output: the footholds and, per frame and pad, the level
+under it (F, K), metres above the floor, or None when every foothold stands on one level.
+A foothold is [first, last) frames of one foot planted; frames 0-based; metres, seconds, +Y up.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .signal import mask_runs
+
+BIAS_SAMPLES = 3  # links of one pairing of pad kinds, at least, to measure its disagreement on
+LEVEL_TOLERANCE = 0.1  # m: a step between two planted feet under this is no support above the other: a
+# capture's feet disagree on one floor by up to 10 cm (CMU's dances and jumps: a foot on pointe, or landing on its
+# heel, beside a flat one), and its floor drifts ~5 cm in 3 m; stairs rise 15-18 cm, a curb 10-15
+STILL_SPEED = 0.8  # m/s: two feet whose pads move this slowly against each other both stand (a swing: 1-5 m/s)
+FOOTHOLD_SECONDS = 0.05  # a foot planted this long is a foothold (a heel strike's impact: ~40 ms)
+HANDOVER_SECONDS = 0.35  # the double support between two feet's planted runs lies this near them (pass-1
+# contact starts late on a foot landing on a step above the other, ends early on one left above)
+FLOOR_SECONDS = 0.3  # the floor is the lowest level stood on this long, in all
+
+
+@dataclass(frozen=True)
+class Foothold:
+    foot: int  # index of the foot (BodyModel.feet)
+    start: int  # first frame planted
+    stop: int  # first frame after it
+    height: float  # m above the floor: its level
+    position: tuple[float, float]  # (x, z) world, metres: where the foot stands (its lowest pad's median)
+
+
+def _relative_speed(motion: np.ndarray, feet: np.ndarray, a: int, b: int, dt: float) -> np.ndarray:
+    """(F,) the slowest speed at which a pad of foot ``a`` moves against a pad of foot ``b`` (over
+    ~40 ms): two planted pads stand still against each other whatever the body does. ``motion``:
+    (F-1, K, 3) each pad's contact point's body-relative motion, rolling included (a heel strike
+    and a toe-off turn the foot about the point that stays put)."""
+    pa, pb = motion[:, feet == a], motion[:, feet == b]
+    speed = np.zeros((len(motion) + 1, pa.shape[1], pb.shape[1]))
+    speed[1:] = np.linalg.norm(pa[:, :, None, :] - pb[:, None, :, :], axis=3) / dt
+    width = max(1, int(round(0.04 / dt)))
+    kernel = np.ones(width) / width
+    flat = speed.reshape(len(speed), -1)
+    smooth = np.column_stack([np.convolve(flat[:, k], kernel, "same") for k in range(flat.shape[1])])
+    return smooth.min(axis=1)
+
+
+def _planted_runs(contact: np.ndarray, airborne: np.ndarray, feet: np.ndarray, dt: float,
+                  first: int) -> list[tuple[int, int, int]]:
+    """(start, stop, foot) of each run in which a foot's largest contact weight is over a half,
+    outside the flights, at least FOOTHOLD_SECONDS long; in time order."""
+    out = []
+    for f in sorted(set(feet[feet >= 0].tolist())):
+        planted = (contact[:, feet == f].max(axis=1) > 0.5) & ~airborne
+        planted[:first] = False
+        out += [(a, b, f) for a, b in mask_runs(planted) if (b - a) * dt >= FOOTHOLD_SECONDS]
+    return sorted(out)
+
+
+def _still_windows(speed: np.ndarray, dt: float) -> list[tuple[int, int]]:
+    """[start, stop) of each window FOOTHOLD_SECONDS or longer in which two feet stand still
+    against each other (their slowest pads' relative speed under STILL_SPEED)."""
+    return [(a, b) for a, b in mask_runs(speed < STILL_SPEED) if (b - a) * dt >= FOOTHOLD_SECONDS]
+
+
+def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tuple[list, list]:
+    """The footholds (start, stop, foot) and the links between consecutive ones. From one foot's
+    planted run to the next run, of another foot, the weight passes across a double support: the
+    longest window in which the two feet stand still against each other (_still_windows) within
+    HANDOVER_SECONDS of the first one's end and the next one's start. Both feet stand there,
+    whatever the body does: both runs are stretched over it (a foot that lands on a step above
+    the other is planted before it is the lowest, where the first grounding's contact starts; one
+    left on the step above stays planted after it stops being the lowest), and the link's frames
+    are those of the window outside the first grounding's flights (which a step down may fake).
+    Consecutive runs of one foot within HANDOVER_SECONDS are one foothold. Links (earlier, later,
+    frames or None for a gap with no double support)."""
+    reach = int(round(HANDOVER_SECONDS / dt))
+    windows = {pair: _still_windows(speed, dt) for pair, speed in still.items()}
+    holds: list[list[int]] = []
+    for run in sorted(runs):
+        if holds and holds[-1][2] == run[2] and run[0] - holds[-1][1] <= reach:
+            holds[-1][1] = max(holds[-1][1], run[1])
+        else:
+            holds.append(list(run))
+    links = []
+    for i in range(1, len(holds)):
+        a_start, a_stop, a_foot = holds[i - 1]
+        b_start, b_stop, b_foot = holds[i]
+        if a_foot == b_foot:
+            links.append((i - 1, i, None))
+            continue
+        lo, hi = max(a_start, b_start - reach), min(b_stop, a_stop + reach)
+        candidates = [(s, e) for s, e in windows[tuple(sorted((a_foot, b_foot)))] if s < hi and e > lo]
+        frames = None
+        if candidates:
+            s, e = max(candidates, key=lambda w: min(w[1], hi) - max(w[0], lo))
+            holds[i][0], holds[i - 1][1] = min(b_start, s), max(a_stop, e)
+            grounded = np.arange(s, e)[~airborne[s:e]]
+            frames = grounded if len(grounded) else np.arange(s, e)
+        links.append((i - 1, i, frames))
+    return [tuple(h) for h in holds], links
+
+
+def _steps(holds: list, links: list, bottoms: np.ndarray, feet: np.ndarray) -> list:
+    """Per link across a double support, the step from the earlier foothold's support to the
+    later's: the difference of the two feet's lowest bottoms while both stand, less the pads' own
+    disagreement. A landing heel beside a pushing-off toe reads a step wherever their pads'
+    radii are off (by 1-5 cm in CMU's walks, the same way at every step: over a 16 s walk that adds
+    up to 0.6 m), so the median step of each pairing of pad kinds is taken off its steps: real
+    steps go up and down. None for a link without a double support."""
+    by_foot = {f: bottoms[:, feet == f] for f in set(feet[feet >= 0].tolist())}
+    raw, pairs = [], []
+    for j, i, frames in links:
+        if frames is None:
+            raw.append(None)
+            pairs.append(None)
+            continue
+        lower = {k: by_foot[holds[k][2]][frames] for k in (i, j)}
+        raw.append(float(np.median(lower[i].min(axis=1) - lower[j].min(axis=1))))
+        pairs.append(tuple(int(np.bincount(lower[k].argmin(axis=1)).argmax()) for k in (i, j)))
+    known = [r for r in raw if r is not None]
+    overall = float(np.median(known)) if known else 0.0
+    bias = {}
+    for pair in set(p for p in pairs if p is not None):
+        same = [r for r, p in zip(raw, pairs) if p == pair]
+        bias[pair] = float(np.median(same)) if len(same) >= BIAS_SAMPLES else overall
+    return [None if r is None else r - bias[p] for r, p in zip(raw, pairs)]
+
+
+def _levels_of(holds: list, links: list, steps: list) -> tuple[list[float], list[int]]:
+    """Each foothold's height relative to the first of its chain, and its chain: footholds linked
+    by double supports form one chain, each its link's step (_steps) above the last when the step
+    is over LEVEL_TOLERANCE and the upper one bears the body alone at some time (_carries_alone);
+    else on the same level (the feet's own noise on one floor, which would add up over a walk, or
+    a foot held up). A handover with no double support (a flight, a gap) starts another chain,
+    since nothing measured links the heights across it (a flight's take-off and landing velocities
+    are biased by the push-off and the impact by as much as its fall)."""
+    levels, chains = [0.0] * len(holds), list(range(len(holds)))
+    for (j, i, frames), step in zip(links, steps):
+        if step is None:
+            continue
+        upper = i if step > 0 else j
+        levels[i] = levels[j] + (step if abs(step) > LEVEL_TOLERANCE and _carries_alone(holds, upper) else 0.0)
+        chains[i] = chains[j]
+    return levels, chains
+
+
+def _carries_alone(holds: list, k: int, frames: int = 2) -> bool:
+    """Whether foothold ``k`` bears the body alone for a while (``frames`` or more with no other
+    foot's foothold): a foot on a support above the other takes the weight when the other lifts;
+    one held up against the standing leg (a dancer's retire, a foot on the knee) never does."""
+    start, stop, foot = holds[k]
+    covered = np.zeros(stop - start, bool)
+    for a, b, f in holds:
+        if f != foot and b > start and a < stop:
+            covered[max(a, start) - start:min(b, stop) - start] = True
+    return int(np.sum(~covered)) >= frames
+
+
+def _anchored(levels: list[float], chains: list[int], durations: list[float]) -> np.ndarray:
+    """Each chain's levels over its floor: the lowest level its footholds stand on FLOOR_SECONDS
+    or more in all (within LEVEL_TOLERANCE); a take on the floor steps off it and comes back."""
+    levels, chains, durations = np.asarray(levels), np.asarray(chains), np.asarray(durations)
+    out = np.empty(len(levels))
+    for chain in np.unique(chains):
+        members = np.flatnonzero(chains == chain)
+        order = members[np.argsort(levels[members])]
+        floor = levels[order[0]]
+        for k in order:  # the lowest level stood on long enough (a glitch's one foothold is not the floor)
+            near = members[np.abs(levels[members] - levels[k]) <= LEVEL_TOLERANCE]
+            if durations[near].sum() >= FLOOR_SECONDS:
+                floor = float(np.median(levels[near]))
+                break
+        out[members] = levels[members] - floor
+    return out
+
+
+def footholds(motion: np.ndarray, bottoms: np.ndarray, feet, com_y: np.ndarray, contact: np.ndarray,
+              airborne: np.ndarray, dt: float, gravity: float, first: int) -> list[tuple[int, int, int, float]] | None:
+    """(start, stop, foot, level) of every foothold, or None when all stand on one level.
+    ``motion``: (F-1, K, 3) the pads' contact points' body-relative motion (feet.contact_displacements);
+    ``bottoms``: (F, K) their bottoms' heights; ``contact``, ``airborne``: a flat grounding's;
+    ``com_y``: (F,) the body-relative centre of mass height."""
+    feet = np.asarray(feet if feet is not None else [-1] * bottoms.shape[1])
+    if len(set(feet[feet >= 0].tolist())) < 2:
+        return None
+    runs = _planted_runs(contact, airborne, feet, dt, first)
+    if len(runs) < 2:
+        return None
+    ids = sorted(set(feet[feet >= 0].tolist()))
+    still = {(a, b): _relative_speed(motion, feet, a, b, dt) for i, a in enumerate(ids) for b in ids[i + 1:]}
+    holds, links = _handovers(runs, still, airborne, dt)
+    durations = [(b - a) * dt for a, b, _ in holds]
+    levels = _anchored(*_levels_of(holds, links, _steps(holds, links, bottoms, feet)), durations)
+    if np.all(np.abs(levels) <= LEVEL_TOLERANCE):
+        return None
+    return [(a, b, f, float(level)) for (a, b, f), level in zip(holds, levels)]
+
+
+def placed(holds: list, points: np.ndarray, translation: np.ndarray, feet) -> list[Foothold]:
+    """The footholds with where each stands: its foot's lowest pad's median world position over it."""
+    feet = np.asarray(feet)
+    out = []
+    for start, stop, foot, level in holds:
+        pads = points[start:stop][:, feet == foot]
+        lowest = pads[np.arange(len(pads)), pads[..., 1].argmin(axis=1)] + translation[start:stop]
+        x, z = np.median(lowest[:, [0, 2]], axis=0)
+        out.append(Foothold(int(foot), int(start), int(stop), round(float(level), 4), (round(float(x), 4), round(float(z), 4))))
+    return out
+
+
+def level_field(holds: list, feet, n_frames: int) -> np.ndarray:
+    """(F, K) the level under each pad: its foot's foothold's while planted, the lower of the last
+    and the next between them (a swinging foot is above both: stepping up, it is below the next
+    until it lands), the nearest before the first and after the last; a pad of no foot (a knee,
+    a hand) the lowest of the feet's."""
+    feet = np.asarray(feet)
+    per_foot = {}
+    for f in sorted(set(feet[feet >= 0].tolist())):
+        mine = sorted((a, b, level) for a, b, g, level in holds if g == f)
+        field = np.full(n_frames, np.nan)
+        if not mine:
+            per_foot[f] = field
+            continue
+        field[:mine[0][0]] = mine[0][2]
+        for (a, b, level), after in zip(mine, mine[1:] + [None]):
+            field[a:b] = level
+            if after is not None:
+                field[b:after[0]] = min(level, after[2])
+            else:
+                field[b:] = level
+        per_foot[f] = field
+    lowest = np.nanmin(np.column_stack(list(per_foot.values())), axis=1)
+    lowest = np.where(np.isnan(lowest), 0.0, lowest)
+    out = np.empty((n_frames, len(feet)))
+    for k, f in enumerate(feet.tolist()):
+        column = per_foot.get(f)
+        out[:, k] = lowest if column is None else np.where(np.isnan(column), lowest, column)
+    return out

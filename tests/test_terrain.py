@@ -1,0 +1,43 @@
+"""Terrain: where the feet stand at distinct heights, each foothold is the floor under its foot;
+a take on one floor comes out as it did."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from footfall import bvh
+from footfall.evaluate import score, truth_from
+from footfall.pipeline import Options, ground_motion
+
+from conftest import BUNDLED, DATA, stripped
+
+TERRAIN = DATA / "cmu_03_01_walk_uneven_terrain.bvh"  # supports 17-41 cm above the take's lowest floor
+
+
+def test_a_walk_over_steps_climbs_onto_them():
+    """CMU 03_01 steps down 25 cm and onto lower blocks: on one floor its body sank at each step
+    down and the pinning followed the foot coming down (0.25 m vertical RMSE, 30 % drift); on its
+    footholds the vertical error halves and the drift falls by a third."""
+    motion = bvh.load(TERRAIN)
+    truth, _ = truth_from(motion, Options(), flights=[])
+    flat = ground_motion(stripped(TERRAIN), Options(floor="flat"))
+    stepped = ground_motion(stripped(TERRAIN))
+    assert not flat.grounding.footholds
+    heights = [h.height for h in stepped.grounding.footholds]
+    assert min(heights) == 0.0 and 0.15 < max(heights) < 0.45  # the truth's supports: 0-0.24 m over its lowest
+    flat_score = score(truth, flat.grounding.translation, 0.0)
+    stepped_score = score(truth, stepped.grounding.translation, 0.0)
+    assert stepped_score["v_rmse_m"] < 0.6 * flat_score["v_rmse_m"]
+    assert stepped_score["drift_pct"] < 0.7 * flat_score["drift_pct"]
+    summary = stepped.summary()
+    assert [f["frames"] for f in summary["footholds"]] == [[h.start, h.stop] for h in stepped.grounding.footholds]
+
+
+def test_a_take_on_one_floor_finds_no_terrain():
+    """The bundled flat takes (a walk, a run, a jump, the DAZ run): no footholds, and the same
+    bytes as with --floor flat."""
+    for path in BUNDLED:
+        clip = stripped(path)
+        auto = ground_motion(clip)
+        assert not auto.grounding.footholds, path.name
+        assert auto.to_bytes() == ground_motion(clip, Options(floor="flat")).to_bytes()
