@@ -211,7 +211,8 @@ def five_toes(motion: bvh.Motion, spread: float = 0.4) -> bvh.Motion:
     by five toes of two bones each, fanned across the forefoot (``spread`` of the toe's length to
     either side), the big toe the longest, their angles still."""
     nodes = nodes_of(motion)
-    for foot, toe in _feet(nodes):
+    for toe_name in [nodes[toe].name for _, toe in _feet(nodes)]:
+        toe = next(i for i, n in enumerate(nodes) if n.name == toe_name)
         ends = [i for i, n in enumerate(nodes) if n.parent == toe and n.end_site]
         if not ends:
             continue
@@ -219,13 +220,13 @@ def five_toes(motion: bvh.Motion, spread: float = 0.4) -> bvh.Motion:
         side = np.cross(tip, [0.0, 1.0, 0.0])
         side = side / (np.linalg.norm(side) or 1.0) * np.linalg.norm(tip) * spread
         nodes = without(nodes, {ends[0]})
-        base = nodes[toe].name
+        toe = next(i for i, n in enumerate(nodes) if n.name == toe_name)
         for k, (across, length) in enumerate(zip(np.linspace(-1, 1, 5), (1.0, 0.9, 0.85, 0.8, 0.7))):
             reach = (tip * length + side * across) * 0.25
             parent = toe
             for bone in range(2):
                 frames = len(nodes[0].columns[0])
-                nodes.append(Node(f"{base}{k + 1}_{bone + 1}", parent, reach if bone == 0 else reach * 0.6,
+                nodes.append(Node(f"{toe_name}{k + 1}_{bone + 1}", parent, reach if bone == 0 else reach * 0.6,
                                   ("Zrotation", "Yrotation", "Xrotation"), [np.zeros(frames) for _ in range(3)]))
                 parent = len(nodes) - 1
             nodes.append(Node(nodes[parent].name + "_End", parent, reach * 0.5, end_site=True))

@@ -24,10 +24,12 @@ UNIT_NAMES = {"mm": "millimetres", "cm": "centimetres", "in": "inches",
               "cmu": "CMU-ASF units (1/0.45 in = 5.644 cm)", "m": "metres"}
 TYPICAL_HIP_HEIGHT_M = 0.92  # standing adult, hip joint above the sole
 TYPICAL_LEG_LENGTH_M = 1.1  # adult, hip joint to toe tip along the bones (thigh, shank, foot)
-UP_AXES = {"y": 1, "z": 2, "x": 0}
+UP_AXES = ("y", "-y", "z", "-z", "x", "-x")  # the file's up axis and its sign: "-y" for a Y-down export
 
 _FOOT_NAME = re.compile(r"foot|toe|ankle|heel|ball", re.IGNORECASE)
 _HAND_NAME = re.compile(r"hand|finger|thumb|index|middle|ring|pinky|wrist|palm", re.IGNORECASE)
+_NOT_LEG_NAME = re.compile(r"hand|finger|thumb|wrist|palm|arm|elbow|shoulder|clavicle|collar|head|neck|eye|jaw|"
+                           r"nose|ear|spine|chest|tail", re.IGNORECASE)
 
 # de Leva (1996) segment mass fractions (male), matched to joint names
 # First match wins, so CMU's and Mixamo's "LeftUpLeg" weighs as a shank, not a thigh (4.3 % of the
@@ -97,14 +99,36 @@ class BodyModel:
         return _axes_to_canonical(self.up.value) * float(self.units.value)
 
 
+def up_axis_name(text) -> str:
+    """The up axis as footfall writes it ("y", "-y", "z", ...) from what a user types ("+Y", "y", "-z")."""
+    key = str(text).strip().lower().replace(" ", "").lstrip("+")
+    if key not in UP_AXES:
+        raise ValueError(f"unknown up axis {text!r}; use one of: {', '.join(UP_AXES)} (a minus sign for a file "
+                         "whose up points along the axis's negative side, as Y-down exports do)")
+    return key
+
+
+def up_vector(up: str) -> np.ndarray:
+    """The file-axes unit vector of an up axis ("-y": (0, -1, 0))."""
+    out = np.zeros(3)
+    out["xyz".index(up[-1])] = -1.0 if up.startswith("-") else 1.0
+    return out
+
+
+_CANONICAL = {  # file axes -> canonical (+Y up), each a turn (det +1): Y up, Z up with Y forward, ...
+    "y": ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+    "-y": ((1, 0, 0), (0, -1, 0), (0, 0, -1)),  # turned 180 degrees about X
+    "z": ((1, 0, 0), (0, 0, 1), (0, -1, 0)),  # canonical (x, y, z) = (x, z, -y)
+    "-z": ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
+    "x": ((0, 1, 0), (1, 0, 0), (0, 0, -1)),
+    "-x": ((0, 1, 0), (-1, 0, 0), (0, 0, 1)),
+}
+
+
 def _axes_to_canonical(up: str) -> np.ndarray:
-    if up == "y":
-        return np.eye(3)
-    if up == "z":  # Z up, Y forward: canonical (x, y, z) = (x, z, -y)
-        return np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])
-    if up == "x":
-        return np.array([[0.0, 1, 0], [1, 0, 0], [0, 0, -1]])
-    raise ValueError(f"unknown up axis {up!r}; use one of: y, z, x")
+    if up not in _CANONICAL:
+        raise ValueError(f"unknown up axis {up!r}; use one of: {', '.join(UP_AXES)}")
+    return np.array(_CANONICAL[up], dtype=float)
 
 
 # ----------------------------------------------------------------------------- carrier
@@ -299,15 +323,41 @@ def heel_ends(skeleton: Skeleton, chain) -> list[int]:
     return [end for end in _end_sites_below(skeleton, ankle) if end not in chain and not _null_end(skeleton, end)]
 
 
+def _not_a_leg(skeleton: Skeleton, end: int, carrier: int) -> bool:
+    """Whether a chain end's way up to the carrier passes a joint named like an arm, a hand, the
+    head or the spine: no leg of a body (a VR rig's hands and head, a legless skeleton's)."""
+    chain = skeleton.ancestors(end)
+    chain = chain[: chain.index(carrier)] if carrier in chain else chain
+    return any(_NOT_LEG_NAME.search(skeleton.joints[j].name) for j in chain if not skeleton.joints[j].is_end_site)
+
+
+def _branch(skeleton: Skeleton, end: int, split: int) -> int:
+    """The joint just below ``split`` on the way from it to ``end`` (which leg an end is on)."""
+    chain = skeleton.ancestors(end)
+    return chain[chain.index(split) - 1] if split in chain and chain.index(split) > 0 else end
+
+
+def _foot_chain(skeleton: Skeleton, end: int, carrier: int, rest: np.ndarray | None) -> tuple[int, ...]:
+    """A foot found by geometry: the end and its ancestors (up to two) within a foot's length of
+    it in the rest pose, a third of the carrier-to-end distance; ankle first."""
+    chain = skeleton.ancestors(end)
+    chain = chain[: chain.index(carrier)]
+    foot = chain[: min(3, len(chain))]
+    if rest is not None:
+        limit = np.linalg.norm(rest[end] - rest[carrier]) / 3.0
+        foot = [j for j in foot if np.linalg.norm(rest[j] - rest[end]) <= limit] or [end]
+    return _without_null_tip(skeleton, tuple(reversed(foot)))
+
+
 def find_feet(skeleton: Skeleton, carrier: int, pose, rest: np.ndarray | None = None) -> tuple[tuple[int, ...], ...]:
-    """Per foot, the joints from the ankle down to the end site (by name, else by geometry:
-    the two end sites lying farthest down, each with the ancestors (up to two) that stay within
-    a foot's length of it in the rest pose ``rest``, a third of the carrier-to-end distance)."""
+    """Per foot, the joints from the ankle down to the end site: by name, else by geometry: the
+    two chain ends lying farthest down on different legs (below the joint where the candidates'
+    ways part), each with the ancestors that stay within a foot's length of it; an end whose way
+    up passes an arm, a hand, the head or the spine is no foot (a VR rig's hands and head)."""
     feet = feet_by_name(skeleton, carrier)
     if feet:
         return feet
-    # geometry: the two end sites farthest below the carrier on average, on different branches
-    ends = _end_sites_below(skeleton, carrier)
+    ends = [e for e in _end_sites_below(skeleton, carrier) if not _not_a_leg(skeleton, e, carrier)]
     if not ends:
         return ()
     median = np.nanmedian(pose.at_many(ends), axis=0)
@@ -316,17 +366,44 @@ def find_feet(skeleton: Skeleton, carrier: int, pose, rest: np.ndarray | None = 
     # down is the side where two end sites lie far from the carrier (the feet), not one (the head)
     reach = {sign: np.sort(sign * median[:, up])[::-1] for sign in (1.0, -1.0)}
     down = max(reach, key=lambda sign: reach[sign][min(1, len(ends) - 1)])
-    order = np.argsort(down * median[:, up])[::-1]
-    chosen = [ends[k] for k in order[:2]]
-    out = []
-    for end in chosen:
-        chain = skeleton.ancestors(end)
-        chain = chain[: chain.index(carrier)]
-        foot = chain[: min(3, len(chain))]
-        if rest is not None:
-            limit = np.linalg.norm(rest[end] - rest[carrier]) / 3.0
-            foot = [j for j in foot if np.linalg.norm(rest[j] - rest[end]) <= limit] or [end]
-        out.append(_without_null_tip(skeleton, tuple(reversed(foot))))
+    order = [ends[k] for k in np.argsort(down * median[:, up])[::-1]]
+    common = set(skeleton.ancestors(order[0]))
+    for end in order[1:]:
+        common &= set(skeleton.ancestors(end))
+    split = max(common, key=lambda j: len(skeleton.ancestors(j))) if common else carrier
+    chosen, legs = [], set()
+    for end in order:
+        leg = _branch(skeleton, end, split)
+        if leg not in legs:
+            chosen.append(end)
+            legs.add(leg)
+        if len(chosen) == 2:
+            break
+    return tuple(_foot_chain(skeleton, end, carrier, rest) for end in chosen)
+
+
+FLOOR_REACH = 0.1  # of the leg's length: a limb whose end comes this near the feet's lowest stands too (a quadruped's)
+
+
+def limbs_on_the_floor(skeleton: Skeleton, carrier: int, pose, feet, up: np.ndarray, rest: np.ndarray) -> tuple:
+    """The other legs that stand: chain ends (not on a foot, not the head's) whose height comes
+    within FLOOR_REACH of the leg's length of the feet's lowest point in a twentieth of the frames
+    or more, on legs of their own (a quadruped's front legs, named like arms: Truebones' elephant
+    names them Hand). A human's hands stay a leg's length over the floor but when crawling."""
+    on_feet = {j for chain in feet for j in chain} | {e for chain in feet for e in heel_ends(skeleton, chain)}
+    hips = leg_root(skeleton, carrier, feet)
+    leg = float(np.median([np.linalg.norm(rest[chain[-1]] - rest[hips]) for chain in feet]))
+    lowest = np.min([pose.at(chain[-1]) @ up for chain in feet], axis=0)
+    out, legs = [], {_branch(skeleton, chain[0], hips) for chain in feet}
+    for end in _end_sites_below(skeleton, carrier):
+        if end in on_feet or end not in pose.kept or _HEAD_NAME.search(skeleton.joints[skeleton.joints[end].parent].name):
+            continue
+        if np.percentile(pose.at(end) @ up - lowest, 5) > FLOOR_REACH * leg:
+            continue
+        branch = _branch(skeleton, end, hips)
+        if branch not in legs:
+            out.append(_foot_chain(skeleton, end, carrier, rest))
+            legs.add(branch)
     return tuple(out)
 
 
@@ -461,7 +538,8 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
             radius = float(height - lowest)  # the rest pose stands flat on its lowest foot point
             points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, kind, radius))
         for j, height in zip(heels, heel_heights):
-            points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, "heel", float(height - lowest)))
+            kind = _end_kind(skeleton, j, chain, rest_positions, up_vector, rest_is_standing)
+            points.append(ContactPoint(skeleton.joints[j].name, j, np.zeros(3), f, kind, float(height - lowest)))
         if toes is not None:  # the toes' tip, ahead of the ball along the flat foot; it rests as low as the ball
             points.append(ContactPoint(skeleton.joints[end].name + " (toes)", end, toes, f, "toe tip",
                                        float(rest_heights[-1] - lowest)))
@@ -475,6 +553,20 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
         for i in hand_end_sites(skeleton):
             points.append(ContactPoint(skeleton.joints[i].name, i, np.zeros(3), -1, "hand"))
     return tuple(points)
+
+
+def _end_kind(skeleton: Skeleton, end: int, chain, rest: np.ndarray, up: np.ndarray, standing: bool) -> str:
+    """A foot's other chain end, by where it lies on the foot: behind the ankle, a heel; ahead of it
+    (the other toes of a five-toed foot, 13 cm before the ankle), a toe tip. Where the rest pose
+    does not stand, the name says (a heel End Site is named so)."""
+    if "heel" in skeleton.joints[skeleton.joints[end].parent].name.lower() or "heel" in skeleton.joints[end].name.lower():
+        return "heel"
+    if not standing:
+        return "heel"
+    forward = rest[chain[-1]] - rest[chain[0]]
+    forward = forward - (forward @ up) * up
+    offset = rest[end] - rest[chain[0]]
+    return "toe tip" if (offset - (offset @ up) * up) @ forward > 0 else "heel"
 
 
 def rolling_joint(skeleton: Skeleton, point: ContactPoint) -> int:
@@ -528,7 +620,9 @@ def grip_joints(skeleton: Skeleton, carrier: int) -> tuple[list[int], list[int],
 # ----------------------------------------------------------------------------- axes and units
 
 
-def infer_up(pose, carrier: int, feet, frames: slice) -> Inferred:
+def infer_up(pose, carrier: int, feet, frames: slice, head: int | None = None) -> Inferred:
+    """The file's up axis, signed: the direction from the feet to the hips over the clip (its
+    median), checked against the head's above the hips where a head is named."""
     if not feet:
         return Inferred("y", "assumed: no feet found to tell")
     ends = [chain[-1] for chain in feet]
@@ -536,11 +630,17 @@ def infer_up(pose, carrier: int, feet, frames: slice) -> Inferred:
     direction = np.nanmedian(legs.reshape(-1, 3), axis=0)
     axis = int(np.argmax(np.abs(direction)))
     share = np.abs(direction[axis]) / (np.linalg.norm(direction) + 1e-12)
-    name = "xyz"[axis]
-    sign = "+" if direction[axis] > 0 else "-"
-    if sign == "-":
-        return Inferred("y", f"the feet are above the hips along {name} ({sign}{name}); assumed y")
-    return Inferred(name, f"hips above feet along +{name.upper()} ({share:.0%} of the leg direction)")
+    name = ("-" if direction[axis] < 0 else "") + "xyz"[axis]
+    how = f"hips above feet along {_signed(name)} ({share:.0%} of the leg direction)"
+    if head is not None and head in pose.kept:
+        above = float(np.nanmedian((pose.at(head)[frames] - pose.at(carrier)[frames]) @ up_vector(name)))
+        how += "; the head above the hips too" if above > 0 else "; but the head is not above the hips: check it"
+    return Inferred(name, how)
+
+
+def _signed(up: str) -> str:
+    """"+Y", "-Y": an up axis as the report shows it."""
+    return ("-" if up.startswith("-") else "+") + up[-1].upper()
 
 
 def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.ndarray,
@@ -658,6 +758,39 @@ def _rest_positions(motion: Motion, carrier: int) -> np.ndarray:
     return forward_kinematics(rest, carrier).positions[0]
 
 
+def _keep(pose, motion: Motion, carrier: int, joints) -> None:
+    """Evaluate the positions of ``joints`` the pose does not hold yet (feet found by geometry,
+    the hips where they meet)."""
+    missing = sorted({j for j in joints if j is not None and j >= 0} - set(pose.kept))
+    if missing:
+        pose.kept.update(forward_kinematics(motion, carrier, joints=missing, keep_positions=missing).kept)
+
+
+def _head_top(skeleton: Skeleton, carrier: int) -> int | None:
+    """The head's top below the carrier: the End Site (or leaf) of a joint named like a head, or
+    that joint; None when no joint is named so."""
+    parents = {j.parent for j in skeleton.joints}
+    heads = [i for i, j in enumerate(skeleton.joints) if _HEAD_NAME.search(j.name) and not j.is_end_site
+             and skeleton.is_descendant(i, carrier)]
+    if not heads:
+        return None
+    tops = [i for i, j in enumerate(skeleton.joints) if i not in parents and j.parent in heads]
+    return (tops or heads)[0]
+
+
+def _check_upright(pose, hips: int, feet, head: int | None, up: str, frames: slice) -> None:
+    """A given up axis that stands the body on its head (its head under its feet over most of the
+    clip) is refused: grounded so, a Y-down export hangs under its floor."""
+    vector = up_vector(up)
+    ends = np.min([pose.at(chain[-1])[frames] @ vector for chain in feet], axis=0)
+    top = pose.at(head)[frames] @ vector if head is not None else pose.at(hips)[frames] @ vector
+    if np.nanmedian(top - ends) < 0:
+        part = "head" if head is not None else "hips"
+        flipped = up[1:] if up.startswith("-") else "-" + up
+        raise BvhError(f"with {_signed(up)} up the {part} is under the feet: the file's up axis looks like "
+                       f"{_signed(flipped)} (--up {flipped}); leave --up out to infer it")
+
+
 def leg_root(skeleton: Skeleton, carrier: int, feet) -> int:
     """The joint where the legs meet (the hips): the nearest common ancestor of the feet, at or
     below the carrier; the carrier itself for fewer than two feet. A ROOT on the floor above the
@@ -692,11 +825,19 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         pose = forward_kinematics(motion, carrier.value, keep_positions=positions_needed(skeleton, carrier.value))
     rest = _rest_positions(motion, carrier.value)
     feet = find_feet(skeleton, carrier.value, pose, rest)
-    hips = leg_root(skeleton, carrier.value, feet)
     if not feet:
-        warnings.append("no feet found (no End Site below the carrier named foot/toe/ankle): "
-                        "every End Site is a contact candidate")
-    elif not feet_by_name(skeleton, carrier.value):
+        below = _end_sites_below(skeleton, carrier.value)
+        name = skeleton.joints[carrier.value].name
+        if not below:
+            raise BvhError(f"nothing below '{name}' can touch the floor: the skeleton has no End Site or joint "
+                           "under the joint that carries the translation")
+        ends = ", ".join(skeleton.joints[e].name for e in below[:6]) + (", ..." if len(below) > 6 else "")
+        raise BvhError(f"no legs: none of the chains below '{name}' ({ends}) is a leg (each passes an arm, a hand, "
+                       "the head or the spine), so nothing stands on the floor; footfall grounds bodies that stand "
+                       "on their legs")
+    hips = leg_root(skeleton, carrier.value, feet)
+    _keep(pose, motion, carrier.value, [hips, *(j for chain in feet for j in chain)])
+    if not feet_by_name(skeleton, carrier.value):
         names = ", ".join(" > ".join(skeleton.joints[j].name for j in chain) for chain in feet)
         warnings.append(f"no joint is named foot/toe/ankle: the feet are the two End Sites lying "
                         f"farthest down ({names}); check them, or rename the joints")
@@ -705,12 +846,14 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         warnings.append("no joint name matches a body segment (thigh, leg, foot, arm, hand, head...): "
                         "the centre of mass weighs every segment alike, so flights are less exact")
     first = _motion_start(reference, lead_in)
+    head = _head_top(skeleton, carrier.value)
+    if head is not None:
+        _keep(pose, motion, carrier.value, [head])
     if up:
-        if up not in UP_AXES:
-            raise ValueError(f"unknown up axis {up!r}; use one of: y, z")
-        up_axis = Inferred(up, "given (--up)")
+        up_axis = Inferred(up_axis_name(up), "given (--up)")
+        _check_upright(pose, hips, feet, head, up_axis.value, slice(first, None))
     else:
-        up_axis = infer_up(pose, hips, feet, slice(first, None))
+        up_axis = infer_up(pose, hips, feet, slice(first, None), head)
     up_in_rest = rest_up(rest, hips, feet)
     standing = rest_stands(rest, hips, feet, up_in_rest)
     if units is None or units == "auto":
@@ -726,8 +869,13 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         if not value > 0:
             raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
         scale, unit_name = Inferred(value, "given (--units)"), f"{value:g} m"
-    up_file = np.zeros(3)  # the up axis in the file's axes, for positions from the motion
-    up_file["xyz".index(up_axis.value)] = 1.0
+    up_file = up_vector(up_axis.value)  # the up axis in the file's axes, for positions from the motion
+    more = limbs_on_the_floor(skeleton, carrier.value, pose, feet, up_file, rest)
+    if more:  # a quadruped's front legs
+        feet = feet + more
+        warnings.append("more legs stand on the floor than two: "
+                        + ", ".join(" > ".join(skeleton.joints[j].name for j in chain) for chain in more)
+                        + " reach the floor as the feet do, and carry the body with them")
     if tpose is None and reference.value is None and not lead_in.value:
         reference = find_symmetric_reference(skeleton, values, pose, feet, up_file, float(scale.value)) or reference
     toe_forward = None

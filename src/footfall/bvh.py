@@ -166,10 +166,14 @@ def _number(token: str, line: int, what: str) -> float:
     return value
 
 
+_COMMENT = re.compile(r"(?:^|(?<=\s))#.*")  # a '#' that starts a token comments out the rest of its line
+
+
 class _HierarchyParser:
     def __init__(self, lines: list[str]):
         self.tokens: list[tuple[str, int]] = []
         for number, text in enumerate(lines, start=1):
+            text = _COMMENT.sub("", text)  # `End Site #name: Head` (motion-synthesis tools write them)
             for token in text.replace("{", " { ").replace("}", " } ").split():
                 self.tokens.append((token, number))
         self.pos = 0
@@ -303,8 +307,8 @@ class _HierarchyParser:
         return Skeleton(joints=joints, n_channels=self.column)
 
 
-_FRAMES_RE = re.compile(rb"^\s*Frames\s*:\s*(\S+)\s*$", re.IGNORECASE)
-_FRAME_TIME_RE = re.compile(rb"^\s*Frame\s+Time\s*:\s*(\S+)\s*$", re.IGNORECASE)
+_FRAMES_RE = re.compile(rb"^\s*Frames\s*:\s*(\S+)\s*(?:#.*)?$", re.IGNORECASE)
+_FRAME_TIME_RE = re.compile(rb"^\s*Frame\s+Time\s*:\s*(\S+)\s*(?:#.*)?$", re.IGNORECASE)
 
 
 def parse_bvh(data: bytes, path: str | None = None) -> Motion:
@@ -335,7 +339,7 @@ def _parse(data: bytes, path: str | None) -> Motion:
     position = base
     for raw, position in reader:
         lines.append(raw)
-        if raw.strip().upper() == b"MOTION":
+        if raw.split(b"#", 1)[0].strip().upper() == b"MOTION":
             break
     else:
         if not any(raw.strip().upper().startswith(b"HIERARCHY") for raw in lines[:50]):

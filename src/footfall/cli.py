@@ -17,7 +17,7 @@ from typing import List, Optional
 import typer
 
 from . import __version__, bvh
-from .body import UNIT_NAMES, UNITS_TO_M
+from .body import UNIT_NAMES, UNITS_TO_M, _signed, up_axis_name
 from .bvh import BvhError
 from .grounding import METHODS
 from .pipeline import Options, ground_motion, strip_parts
@@ -34,6 +34,8 @@ app = typer.Typer(
 )
 
 UNITS_HELP = f"File units: {'|'.join(UNITS_TO_M)}|auto, or metres per file unit (e.g. 0.01)."
+UP_HELP = ("The file's up axis: y, -y, z, -z, x or -x (a minus sign for a file whose up points along the axis's "
+           "negative side, as Y-down exports do). Default: inferred from the legs, checked against the head.")
 
 
 def _err(message: str) -> None:
@@ -164,8 +166,11 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
              smooth: bool | None = None, hang: bool = True, hold_toes: bool = False, floor: str = "auto") -> Options:
     if method not in METHODS:
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
-    if up is not None and up not in ("y", "z", "x"):
-        raise _fail(f"unknown --up {up!r}; use y or z", 2)
+    if up is not None:
+        try:
+            up = up_axis_name(up)
+        except ValueError as error:
+            raise _fail(str(error).replace("unknown up axis", "unknown --up"), 2)
     if contacts not in (None, "feet", "ends", "all"):
         raise _fail(f"unknown --contacts {contacts!r}; use feet, ends or all", 2)
     if units is not None and units != "auto" and units not in UNITS_TO_M:
@@ -193,7 +198,7 @@ def _describe(summary: dict, output: str) -> str:
         f"{summary['file']} -> {output}",
         f"  frames      {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s; {summary['fps_how']})",
         f"  units       {UNIT_NAMES.get(summary['units'], summary['units'])}: {summary['units_how']}",
-        f"  up axis     +{summary['up'].upper()}: {summary['up_how']}",
+        f"  up axis     {_signed(summary['up'])}: {summary['up_how']}",
         f"  carrier     {summary['carrier']}: {summary['carrier_how']}",
     ]
     if summary["reference_frame"] is not None or summary.get("motion_start"):
@@ -281,6 +286,8 @@ EXPECTED_ERRORS = (BvhError, OSError, ValueError, KeyError)
 
 
 def _one_line(error: BaseException, source: str) -> str:
+    if isinstance(error, KeyError) and not (error.args and isinstance(error.args[0], str) and " " in error.args[0]):
+        error = RuntimeError(f"KeyError: {error}")  # a bare key is footfall's bug, not the user's words
     if not isinstance(error, EXPECTED_ERRORS):  # a bug in footfall: still one line, and how to see more
         return f"{source}: internal error ({type(error).__name__}: {error}); run with --debug for the traceback"
     if isinstance(error, BvhError):
@@ -320,7 +327,7 @@ def ground(
     output: Optional[str] = typer.Option(None, "-o", "--output", help="Output file (one input), folder (several), or - for stdout."),
     method: str = typer.Option("footfall", "--method", "-m", help=f"Grounding method: {', '.join(METHODS)} (the paper's two are references)."),
     joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation (default: the ROOT, or the child below a static ROOT)."),
-    up: Optional[str] = typer.Option(None, "--up", help="Up axis of the file: y or z (default: inferred from the legs)."),
+    up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length."),
     fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong (ground warns, naming a likely rate, when the motion looks played too fast: the supported body falls faster than gravity)."),
     ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres. It meets 1.5 cm of plantar tissue under the lowest foot joint (--ground -0.015 puts the joint itself on the floor at 0)."),
@@ -443,7 +450,7 @@ def plot(
     truth: Optional[str] = typer.Argument(None, help="Optional: the same take with its true translation."),
     output: Path = typer.Option(..., "-o", "--output", help="PNG file to write."),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
-    up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
     fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header is wrong."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
@@ -467,7 +474,7 @@ def view(
     after: Optional[str] = typer.Argument(None, help="Its grounded version (default: ground BEFORE now)."),
     output: Path = typer.Option(..., "-o", "--output", help="HTML file to write (self-contained, works offline)."),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
-    up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
@@ -494,7 +501,7 @@ def view(
 def info(
     path: str = typer.Argument(..., help="A BVH file, or - for stdin."),
     joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation."),
-    up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print JSON instead of text."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
@@ -551,7 +558,7 @@ def strip(
     keep_height: bool = typer.Option(False, "--keep-height", help="Keep the vertical channel, zero the horizontal ones."),
     drop_channels: bool = typer.Option(False, "--drop-channels", help="Remove the ROOT's position channels (a 3-channel ROOT)."),
     joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation."),
-    up: Optional[str] = typer.Option(None, "--up", help="Up axis for --keep-height: y or z."),
+    up: Optional[str] = typer.Option(None, "--up", help="For --keep-height: " + UP_HELP),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
@@ -585,7 +592,7 @@ def eval_command(
     classes: Optional[Path] = typer.Option(None, "--classes", help="CSV of file,class (walk/run/jump/dance/other)."),
     fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the headers are wrong."),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
-    up: Optional[str] = typer.Option(None, "--up", help="Up axis: y or z."),
+    up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
     hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Score footfall with planted toes held still (see footfall ground --help)."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:

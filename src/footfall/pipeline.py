@@ -366,7 +366,7 @@ def strip_parts(motion: Motion, *, keep_height: bool = False, drop_channels: boo
     translation = np.zeros((motion.n_frames, 3))
     if keep_height:
         body = infer_body(motion, joint=joint, up=up)
-        axis = "xyz".index(body.up.value)
+        axis = "xyz".index(body.up.value[-1])
         translation[:, axis] = motion.values[:, columns[axis]]
     if drop_channels:
         if carrier != 0:

@@ -1,0 +1,96 @@
+"""Files from the wild (issue 25), made from the bundled walk: other axes, comments in the
+hierarchy, no legs, five toes, four legs. Each grounds as the walk does, or is refused in a line."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import variants
+from footfall import bvh
+from footfall.evaluate import evaluate_motion
+from footfall.pipeline import Options, ground_motion, strip_bytes
+
+from conftest import DATA
+
+WALK = bvh.load(DATA / "cmu_02_01_walk.bvh")
+PLAIN = ground_motion(bvh.parse_bvh(strip_bytes(WALK)))
+
+
+def _ground(motion: bvh.Motion, **options):
+    return ground_motion(bvh.parse_bvh(strip_bytes(motion)), Options(**options))
+
+
+@pytest.mark.parametrize("matrix, up", [(variants.Y_DOWN_MIRROR, "-y"), (variants.Y_DOWN_TURNED, "-y"),
+                                        (variants.Z_UP, "z"), (variants.X_UP, "x"),
+                                        (np.array([[1.0, 0, 0], [0, 0, -1], [0, -1, 0]]), "-z")],
+                         ids=["y-down-mirrored", "y-down-turned", "z-up", "x-up", "z-down"])
+def test_any_signed_up_axis_is_found_and_grounds_as_the_original(matrix, up):
+    """A Y-down export (Azure Kinect's, MediaPipe's) was grounded upside down with exit 0, its
+    hips 68 cm under the floor; each signed axis is now inferred, and the walk's path and
+    heights come out as in its own axes."""
+    turned = variants.turned_axes(WALK, matrix)
+    result = _ground(turned)
+    assert result.body.up.value == up
+    ours, theirs = result.grounding.translation, PLAIN.grounding.translation  # canonical frames a turn (or a mirror) apart
+    assert np.abs(ours[:, 1] - theirs[:, 1]).max() < 1e-6
+    steps = [np.linalg.norm(np.diff(t[:, [0, 2]], axis=0), axis=1) for t in (ours, theirs)]
+    assert np.abs(steps[0] - steps[1]).max() < 1e-6
+    scores = evaluate_motion(turned, ["footfall"], Options(), name="turned",
+                             truth_options=Options(units="cmu", up=up))["methods"]["footfall"]
+    assert scores["drift_pct"] < 5.0 and scores["v_rmse_m"] < 0.04
+
+
+def test_a_given_up_axis_that_stands_the_body_on_its_head_is_refused(tmp_path):
+    down = tmp_path / "y_down.bvh"
+    down.write_bytes(strip_bytes(variants.turned_axes(WALK, variants.Y_DOWN_TURNED)))
+    run = [sys.executable, "-m", "footfall.cli", "ground", str(down), "-o", str(tmp_path / "out.bvh")]
+    refused = subprocess.run(run + ["--up", "y"], capture_output=True, text=True)
+    assert refused.returncode == 1 and "head is under the feet" in refused.stderr and "--up -y" in refused.stderr
+    assert not (tmp_path / "out.bvh").exists()
+    accepted = subprocess.run(run + ["--up", "-Y"], capture_output=True, text=True)
+    assert accepted.returncode == 0, accepted.stderr
+    assert "up axis     -Y: given (--up)" in accepted.stderr
+
+
+@pytest.mark.parametrize("build", [variants.legless, variants.head_and_hands], ids=["legless", "head-and-hands"])
+def test_a_body_without_legs_is_refused_in_one_line(build, tmp_path):
+    """A VR rig's head and hands were taken as feet ('leg length 2.57 m') and grounded, exit 0."""
+    path = tmp_path / "rig.bvh"
+    path.write_bytes(strip_bytes(build(WALK)))
+    out = subprocess.run([sys.executable, "-m", "footfall.cli", "ground", str(path), "-o", str(tmp_path / "o.bvh")],
+                         capture_output=True, text=True)
+    assert out.returncode == 1
+    assert out.stderr.count("\n") == 1 and "no legs" in out.stderr, out.stderr
+
+
+def test_comments_after_end_site_are_read_and_kept():
+    """`End Site #name: Head` stopped the parser ("expected '{', found '#name:'")."""
+    data = variants.commented(WALK)
+    motion = bvh.parse_bvh(data)
+    assert [j.name for j in motion.skeleton.joints] == [j.name for j in WALK.skeleton.joints]
+    result = _ground(motion)
+    assert np.array_equal(result.grounding.translation, PLAIN.grounding.translation)
+    written = result.to_bytes()
+    assert written.count(b"#name: ") == data.count(b"#name: ") > 0 and b"# written by a synthesis tool" in written
+
+
+def test_a_five_toed_foot_has_toe_tips_not_heels_before_the_ankle():
+    """A video solve's five toe chains: the other toes' tips were taken as heel pads, 13 cm in
+    front of the ankle."""
+    result = _ground(variants.five_toes(WALK))
+    kinds = [p.kind for p in result.body.contact_points]
+    assert kinds.count("toe tip") == 10 and "heel" not in kinds
+    assert abs(result.summary()["distance_m"] - PLAIN.summary()["distance_m"]) < 0.1
+
+
+def test_every_leg_that_reaches_the_floor_is_a_foot():
+    """Four legs, the front ones named like arms (Truebones' elephant names them Hand): all
+    four stand, and the body is grounded as on its hind legs alone."""
+    result = _ground(variants.quadruped(WALK))
+    assert len(result.body.feet) == 4
+    assert any("FrontHand" in result.body.contact_points[k].name for k in range(len(result.body.contact_points)))
+    assert abs(result.summary()["distance_m"] - PLAIN.summary()["distance_m"]) < 0.1
