@@ -382,12 +382,13 @@ def find_feet(skeleton: Skeleton, carrier: int, pose, rest: np.ndarray | None = 
     return tuple(_foot_chain(skeleton, end, carrier, rest) for end in chosen)
 
 
-FLOOR_REACH = 0.1  # of the leg's length: a limb whose end comes this near the feet's lowest stands too (a quadruped's)
+FLOOR_REACH = 0.1  # of the leg's length: a limb whose end comes this near the feet's lowest ...
+FLOOR_SHARE = 0.25  # ... in this share of the frames stands too (a quadruped's leg; a cartwheel's hand is down for 5 %)
 
 
 def limbs_on_the_floor(skeleton: Skeleton, carrier: int, pose, feet, up: np.ndarray, rest: np.ndarray) -> tuple:
     """The other legs that stand: chain ends (not on a foot, not the head's) whose height comes
-    within FLOOR_REACH of the leg's length of the feet's lowest point in a twentieth of the frames
+    within FLOOR_REACH of the leg's length of the feet's lowest point in FLOOR_SHARE of the frames
     or more, on legs of their own (a quadruped's front legs, named like arms: Truebones' elephant
     names them Hand). A human's hands stay a leg's length over the floor but when crawling."""
     on_feet = {j for chain in feet for j in chain} | {e for chain in feet for e in heel_ends(skeleton, chain)}
@@ -398,7 +399,7 @@ def limbs_on_the_floor(skeleton: Skeleton, carrier: int, pose, feet, up: np.ndar
     for end in _end_sites_below(skeleton, carrier):
         if end in on_feet or end not in pose.kept or _HEAD_NAME.search(skeleton.joints[skeleton.joints[end].parent].name):
             continue
-        if np.percentile(pose.at(end) @ up - lowest, 5) > FLOOR_REACH * leg:
+        if np.percentile(pose.at(end) @ up - lowest, 100 * FLOOR_SHARE) > FLOOR_REACH * leg:
             continue
         branch = _branch(skeleton, end, hips)
         if branch not in legs:
