@@ -149,3 +149,20 @@ def test_a_body_hanging_from_bars_leaves_the_floor_level():
     no plane through them is a floor, and the floor stays level under its standing frames."""
     truth, _ = truth_from(bvh.load(next(p for p in ODD if "monkey_bars" in p.name)), Options())
     assert truth.floor_slope == (0.0, 0.0)
+
+
+def test_a_truth_no_body_could_move_is_left_out(tmp_path):
+    """A root that jumps to +-1,460 m in frames 2-6 scored '0.0 %' over a 12,390 m 'true path';
+    such a file is skipped with the reason, and the folder's other clips still score."""
+    from footfall.cli import app
+    from typer.testing import CliRunner
+
+    motion = bvh.load(WALK)
+    values = motion.values.copy()
+    values[2:7, 0] += np.array([1, -1, 1, -1, 1]) * 1460.0 / 0.0564444
+    (tmp_path / "corrupt.bvh").write_bytes(bvh.format_bvh(motion.skeleton, values, motion.frame_time))
+    (tmp_path / "walk.bvh").write_bytes(WALK.read_bytes())
+    result = CliRunner().invoke(app, ["eval", str(tmp_path), "-m", "footfall"])
+    assert result.exit_code == 0, result.stderr
+    assert "skipped" in result.stderr and "corrupt.bvh" in result.stderr and "no body's motion" in result.stderr
+    assert "walk" in result.stdout and "corrupt" not in result.stdout

@@ -31,10 +31,12 @@ FLOOR_TILT_MAX = 0.03  # rise per metre: a capture's floor can read this tilted 
 FLOOR_WINDOW_SECONDS = 0.25  # the floor is fitted to the lowest point of each such window (half a step)
 FLOOR_SLOPE_PRIOR = 0.1  # m: the slope pulled towards level, as if each window also stood this far to either side
 TRAVEL_MIN = 0.01  # m: a truth whose carrier travels less than this has no path to score against
+TRUTH_SPEED_MAX = 15.0  # m/s: a truth whose carrier moves faster (a sprinter's top speed is ~12.4 m/s) is corrupt
 
 
 class Unscorable(ValueError):
-    """A file eval cannot score: its translation does not travel (an in-place clip)."""
+    """A file eval cannot score: its translation does not travel (an in-place clip) or is no
+    body's motion (a corrupt root)."""
 
 
 @dataclass(frozen=True)
@@ -246,6 +248,19 @@ def _horizontal_speeds(world: np.ndarray, lag: int, frame_time: float) -> np.nda
     return np.linalg.norm(world[lag:, :, [0, 2]] - world[:-lag, :, [0, 2]], axis=2) / (lag * frame_time)
 
 
+def _check_plausible(truth: Truth, carrier: str) -> None:
+    """A truth no body can move (its carrier faster than TRUTH_SPEED_MAX between two frames: a
+    corrupt root, jumping 1,460 m in a frame and back) is not scored: its path would make any
+    reconstruction's drift look small."""
+    steps = np.linalg.norm(np.diff(truth.translation[truth.first:], axis=0), axis=1)
+    speeds = steps / truth.frame_time
+    if len(speeds) and speeds.max() > TRUTH_SPEED_MAX:
+        wild = np.flatnonzero(speeds > TRUTH_SPEED_MAX) + truth.first
+        raise Unscorable(f"its true translation is no body's motion: the carrier {carrier} moves {steps.max():.3g} m "
+                         f"in a frame ({speeds.max():.3g} m/s) in {len(wild)} frames from frame {wild[0]}; left out of "
+                         "the scores")
+
+
 def evaluate_file(path: Path, methods: list[str], options: Options, info: dict | None = None) -> dict:
     return evaluate_motion(bvh.load(path), methods, options, info, name=Path(path).name)
 
@@ -258,6 +273,7 @@ def evaluate_motion(motion: bvh.Motion, methods: list[str], options: Options, in
     wrong guess of units or axes costs what it costs the user."""
     truth, body = truth_from(motion, truth_options or options, flights=(info or {}).get("flights") or None)
     carrier = motion.skeleton.joints[body.carrier.value].name
+    _check_plausible(truth, carrier)
     travel = _path_length(truth.translation[truth.first:])
     if travel < TRAVEL_MIN:
         raise Unscorable(f"the carrier {carrier} travels {100 * travel:.1f} cm: an in-place clip has no true "
