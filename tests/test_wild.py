@@ -94,3 +94,46 @@ def test_every_leg_that_reaches_the_floor_is_a_foot():
     assert len(result.body.feet) == 4
     assert any("FrontHand" in result.body.contact_points[k].name for k in range(len(result.body.contact_points)))
     assert abs(result.summary()["distance_m"] - PLAIN.summary()["distance_m"]) < 0.1
+
+
+def _child(motion: bvh.Motion) -> bvh.Motion:
+    """The capture as a child's: 0.55 the size in inches (hips 0.50 m), sqrt(0.55) the time (the
+    same motion under the same gravity)."""
+    import math
+
+    return variants.scaled(variants.in_units(motion, 0.0254 / 0.45, 0.0254), 0.55, math.sqrt(0.55))
+
+
+def test_a_childs_jump_is_read_in_inches_from_its_flight():
+    """Hips 19.7 units: 1.11 m in CMU's unit, 0.50 m in inches. Read as CMU's (the nearer an adult),
+    the child's vertical jump had 37 cm of vertical error; its flight falls under gravity only in
+    inches, and grounded there as an adult moving alike it scores as the original does."""
+    jump = bvh.load(next(p for p in (DATA).glob("cmu_02_04*.bvh")))
+    child = _child(jump)
+    result = _ground(child)
+    assert result.body.unit_name == "in" and "long flights fall" in result.body.units.how
+    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
+                             truth_options=Options(units="in"))["methods"]["footfall"]
+    original = evaluate_motion(jump, ["footfall"], Options(), name="jump")["methods"]["footfall"]
+    assert scores["v_rmse_m"] < 0.03
+    assert scores["drift_pct"] < 1.2 * original["drift_pct"]
+
+
+def test_a_character_scaled_twice_in_its_rig_is_read_at_an_adults_size():
+    """A 2x character in cm has hips 1.99 m up, no human's: read as cm its flights and pads were a
+    giant's (drift 4.9 % against 1.4 %); no common unit gives a human's size, so the scale that
+    gives an adult's is taken (0.005 m per unit), and the report says so."""
+    giant = variants.scaled(variants.in_units(WALK, 0.0254 / 0.45, 0.01), 2.0)
+    result = _ground(giant)
+    assert abs(float(result.body.units.value) / 0.005 - 1.0) < 0.05
+    assert "no common unit gives a human's" in result.body.units.how
+    scores = evaluate_motion(giant, ["footfall"], Options(), name="giant",
+                             truth_options=Options(units=0.005))["methods"]["footfall"]
+    assert scores["v_rmse_m"] < 0.03 and scores["drift_pct"] < 5.0
+
+
+def test_given_units_that_make_no_human_are_warned_of():
+    """--units m on the CMU walk: hips 16 m high, 54.7 m travelled and 8 flights, without a word."""
+    result = _ground(WALK, units="m")
+    assert any("no human's" in w and "cmu" in w for w in result.warnings)
+    assert not any("no human's" in w for w in _ground(WALK, units="cmu").warnings)

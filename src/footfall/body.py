@@ -87,6 +87,8 @@ class BodyModel:
     warnings: tuple[str, ...] = ()
     lead_in: Inferred = Inferred(0, "")  # frames before the motion proper (a reference pose, a blend-in)
     rest_pose: Inferred = Inferred(True, "")  # whether the zero-angle pose stands (the pads start from it)
+    unit_candidates: tuple[str, ...] = ()  # the common units that give a human's size, when inferred
+    measure: tuple[str, float] = ("", 0.0)  # ("hip height" or "leg length", file units) the units were read from
 
     @property
     def motion_start(self) -> int:
@@ -644,27 +646,62 @@ def _signed(up: str) -> str:
     return ("-" if up.startswith("-") else "+") + up[-1].upper()
 
 
-def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.ndarray,
-                standing: bool = True) -> tuple[Inferred, str]:
-    """Units from the hip height of the rest pose (``carrier``: the hips), or from the leg's
-    length, hips to toe tip, when that pose does not stand."""
-    if not feet:
-        return Inferred(UNITS_TO_M["cm"], "assumed cm: no feet found to measure"), "cm"
+HUMAN_HEIGHTS = {"hip height": (0.45, 1.25), "leg length": (0.5, 1.45)}  # m: a child's to a tall adult's
+
+
+def _body_measure(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.ndarray,
+                  standing: bool) -> tuple[str, float, tuple[str, float]]:
+    """(what was measured, its length in file units, (what it is typically, metres)): the rest
+    pose's hip height (``carrier``: the hips), or the leg's length, hips to toe tip, when that pose
+    does not stand."""
     heights = rest_positions @ up_vector
     drops = [heights[carrier] - heights[list(chain)].min() for chain in feet]
     lengths = [np.linalg.norm(np.diff(rest_positions[[carrier, *chain]], axis=0), axis=1).sum() for chain in feet]
-    measured, typical = "rest-pose hip height", ("a standing adult's hip height", TYPICAL_HIP_HEIGHT_M)
     height = float(np.median(drops))
     if not standing or not height > 0:
-        measured, height = "leg length, hips to toe tip,", float(np.median(lengths))
-        typical = ("an adult's", TYPICAL_LEG_LENGTH_M)
-    if height <= 0:
-        return Inferred(UNITS_TO_M["cm"], "assumed cm: the skeleton has no leg length"), "cm"
-    scores = {u: abs(np.log(height * s / typical[1])) for u, s in UNITS_TO_M.items()}
+        return "leg length", float(np.median(lengths)), ("an adult's", TYPICAL_LEG_LENGTH_M)
+    return "hip height", height, ("a standing adult's hip height", TYPICAL_HIP_HEIGHT_M)
+
+
+def _given_units_check(measure: tuple, scale: float, name: str) -> list[str]:
+    """A warning when given units make the body no human's size (--units m on a CMU file: hips 16 m up)."""
+    what, length, _ = measure
+    low, high = HUMAN_HEIGHTS[what]
+    if low <= length * scale <= high:
+        return []
+    fits = [u for u in UNITS_TO_M if low <= length * UNITS_TO_M[u] <= high]
+    hint = f"; in {fits[0]} it is {length * UNITS_TO_M[fits[0]]:.2f} m" if fits else ""
+    return [f"in the units given ({name}) the {what} is {length * scale:.3g} m, no human's ({low}-{high} m){hint}: "
+            "check --units"]
+
+
+def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.ndarray,
+                standing: bool = True) -> tuple[Inferred, str, tuple[str, ...]]:
+    """Units from the hip height of the rest pose (``carrier``: the hips), or from the leg's
+    length, hips to toe tip, when that pose does not stand: the common unit that gives the
+    nearest to an adult's, and every common unit that gives a human's (a child's to a tall adult's:
+    HUMAN_HEIGHTS), which the motion's physics chooses between (pipeline). Where no common unit
+    gives a human's (a character scaled 2x in its rig: 1.99 m hips in cm), the scale that gives an
+    adult's. Returns (metres per unit, its name, the candidates' names)."""
+    if not feet:
+        return Inferred(UNITS_TO_M["cm"], "assumed cm: no feet found to measure"), "cm", ()
+    measured, length, typical = _body_measure(rest_positions, carrier, feet, up_vector, standing)
+    if not length > 0:
+        return Inferred(UNITS_TO_M["cm"], "assumed cm: the skeleton has no leg length"), "cm", ()
+    low, high = HUMAN_HEIGHTS[measured]
+    scores = {u: abs(np.log(length * s / typical[1])) for u, s in UNITS_TO_M.items()}
     best = min(scores, key=scores.get)
-    how = (f"{measured} {height:.4g} file units = {height * UNITS_TO_M[best]:.2f} m in {best}"
+    human = tuple(u for u in sorted(scores, key=scores.get) if low <= length * UNITS_TO_M[u] <= high)
+    label = f"rest-pose {measured}" if measured == "hip height" else f"{measured}, hips to toe tip,"
+    if not human:
+        scale = typical[1] / length
+        shown = ", ".join(f"{length * UNITS_TO_M[u]:.3g} m in {u}" for u in ("cm", "in", "m", "mm"))
+        return Inferred(scale, f"{label} {length:.4g} file units: no common unit gives a human's ({shown}); read "
+                               f"as {scale:.4g} m per unit, {typical[0]} of ~{typical[1]} m (a character scaled in "
+                               "its rig?)"), f"{scale:.4g} m", ()
+    how = (f"{label} {length:.4g} file units = {length * UNITS_TO_M[best]:.2f} m in {best}"
            f" ({typical[0]} is ~{typical[1]} m)")
-    return Inferred(UNITS_TO_M[best], how), best
+    return Inferred(UNITS_TO_M[best], how), best, human
 
 
 # ----------------------------------------------------------------------------- mass
@@ -857,8 +894,9 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         up_axis = infer_up(pose, hips, feet, slice(first, None), head)
     up_in_rest = rest_up(rest, hips, feet)
     standing = rest_stands(rest, hips, feet, up_in_rest)
+    candidates: tuple[str, ...] = ()
     if units is None or units == "auto":
-        scale, unit_name = infer_units(rest, hips, feet, up_in_rest, standing)
+        scale, unit_name, candidates = infer_units(rest, hips, feet, up_in_rest, standing)
     elif isinstance(units, str) and units in UNITS_TO_M:
         scale, unit_name = Inferred(UNITS_TO_M[units], "given (--units)"), units
     else:
@@ -896,6 +934,10 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
                         "start at 0 and the heel's is calibrated from the motion"
                         + ("; a toe-less foot's toes point where the motion lays it on the floor"
                            if any(p.name.endswith("(toes)") for p in points) else ""))
+    measure = _body_measure(rest, hips, feet, up_in_rest, standing)
+    if scale.how.startswith("given"):
+        warnings += _given_units_check(measure, float(scale.value), unit_name)
     return BodyModel(carrier=carrier, tpose_frame=reference, lead_in=lead_in, up=up_axis, units=scale, unit_name=unit_name,
                      feet=feet, contact_points=points, segment_masses=masses,
-                     warnings=tuple(warnings), rest_pose=rest_pose)
+                     warnings=tuple(warnings), rest_pose=rest_pose, unit_candidates=candidates,
+                     measure=(measure[0], measure[1]))

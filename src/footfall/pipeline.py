@@ -7,12 +7,12 @@ the canonical frame (metres, +Y up). Frames are 0-based.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from . import bvh
-from .body import (BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
+from .body import (TYPICAL_HIP_HEIGHT_M, TYPICAL_LEG_LENGTH_M, UNIT_NAMES, UNITS_TO_M, BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
                    knee_of, leg_root, positions_needed, rolling_joint, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
@@ -260,7 +260,9 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
                                           for p in body.contact_points]),
                           smooth=options.smooth, hands=hands, head_height=head_height,
                           hold_toes=options.hold_toes, terrain=options.floor)
-    grounding = solve(data, options.method)
+    grounding = _solve_at_size(data, options.method, body_size(body))
+    if options.units is None and len(body.unit_candidates) > 1 and options.method == "footfall":
+        body, grounding = _scale_from_flights(body, data, grounding, options)
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
     warnings = list(body.warnings) + list(grounding.warnings)
@@ -271,6 +273,88 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
                     input_travel_m=input_travel, floor_how=_floor_how(options))
     result.seconds = time.perf_counter() - started
     return result
+
+
+SIZE_LIMITS = (0.3, 3.0)  # the body sizes, against an adult's, footfall scales to (a toddler's to a giant's)
+ADULT_SIZES = (0.8, 1.25)  # an adult's size, against 0.92 m hips: grounded as it is (CMU's: 0.90-1.04). The
+# constants are measured on adults, and a 2 % change of scale can flip a brief touch-down's reading (05_16)
+
+
+def body_size(body: BodyModel, metres_per_unit: float | None = None) -> float:
+    """The body's size against an adult's: its hip height over 0.92 m (or leg length over 1.1 m);
+    1 for an adult's (ADULT_SIZES)."""
+    what, length = body.measure
+    if not length > 0:
+        return 1.0
+    typical = TYPICAL_HIP_HEIGHT_M if what == "hip height" else TYPICAL_LEG_LENGTH_M
+    scale = float(body.units.value) if metres_per_unit is None else metres_per_unit
+    size = float(np.clip(length * scale / typical, *SIZE_LIMITS))
+    return 1.0 if ADULT_SIZES[0] <= size <= ADULT_SIZES[1] else size
+
+
+def _solve_at_size(data: GroundingInput, method: str, size: float) -> GroundingResult:
+    """The grounding of a body ``size`` times an adult's as that of an adult moving alike: every
+    length over ``size``, every time over sqrt(size), which keeps the accelerations, gravity's
+    among them (the same Froude number: a child's jump of half the height lasts 0.7 the time).
+    Every length footfall knows (1.5 cm of plantar tissue, a 2 cm contact band, a 1 cm lift) is an
+    adult's; a child's or a giant's are the same share of their body. The answer is scaled back."""
+    if size == 1.0:
+        return solve(data, method)
+    k = 1.0 / size
+    adult = replace(data, points=data.points * k, com=data.com * k, frame_time=data.frame_time / np.sqrt(size),
+                    ground=data.ground * k, radii=None if data.radii is None else data.radii * k,
+                    hands=None if data.hands is None else data.hands * k,
+                    head_height=None if data.head_height is None else data.head_height * k)
+    result = solve(adult, method)
+    result.translation = result.translation * size
+    if result.radii is not None:
+        result.radii = result.radii * size
+    if result.clearance is not None:
+        result.clearance = result.clearance * size
+    if result.input_jitter is not None:
+        result.input_jitter *= size
+    if result.likely_fps:
+        result.likely_fps = result.likely_fps / np.sqrt(size)
+    result.footholds = [replace(h, height=h.height * size, position=(h.position[0] * size, h.position[1] * size))
+                        for h in result.footholds]
+    return result
+
+
+SCALE_FIT = 0.3  # |log| of the flights' gravity over the one assumed, at most, for a scale they confirm (CMU's: 0.06)
+
+
+def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: GroundingResult,
+                        options: Options) -> tuple[BodyModel, GroundingResult]:
+    """Where more than one common unit gives a human's size (hips 19.7 units: 1.11 m in CMU's unit,
+    0.50 m in inches, a child's), the scale at which the long flights fall under gravity: a body
+    read 2.2x too big falls at 0.3-0.5 g in the flight search (its parabolas stretched), one read
+    right at 0.86-1.06 g. Without long flights at every candidate (walks, runs), the size nearest an
+    adult's stays, and the report says which others were possible."""
+    scale = float(body.units.value)
+    tries = {body.unit_name: grounding}
+    for name in body.unit_candidates:
+        if name != body.unit_name:
+            k = UNITS_TO_M[name] / scale
+            tries[name] = _solve_at_size(replace(
+                data, points=data.points * k, com=data.com * k,
+                hands=None if data.hands is None else data.hands * k,
+                head_height=None if data.head_height is None else data.head_height * k,
+                radii=np.array([p.radius * UNITS_TO_M[name] + options.sole for p in body.contact_points])),
+                "footfall", body_size(body, UNITS_TO_M[name]))
+    ratios = {name: result.gravity_ratio for name, result in tries.items()}
+    others = ", ".join(f"{body.measure[1] * UNITS_TO_M[n]:.2f} m in {n}" for n in body.unit_candidates
+                       if n != body.unit_name)
+    if any(r is None for r in ratios.values()):
+        how = f"{body.units.how}; also a human's {body.measure[0]}: {others} (no long flight to tell by gravity)"
+        return replace(body, units=Inferred(scale, how)), grounding
+    best = min(ratios, key=lambda n: abs(np.log(max(ratios[n], 1e-6))))
+    fits = ", ".join(f"{ratios[n]:.2f} g in {n}" for n in ratios)
+    if best == body.unit_name or abs(np.log(max(ratios[best], 1e-6))) > SCALE_FIT:
+        how = f"{body.units.how}; the long flights fall at {fits}"
+        return replace(body, units=Inferred(scale, how)), grounding
+    how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
+           f"({body.measure[1] * scale:.2f} m) and {others}; the long flights fall at {fits}: {UNIT_NAMES.get(best, best)}")
+    return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
 
 
 def _floor_how(options: Options) -> str:

@@ -423,3 +423,19 @@ def airborne_ranges(flights: list[tuple[int, int]], cut_in_air: bool, n_frames: 
     if cut_in_air:
         ranges[-1] = (flights[-1][0] + 1, n_frames)
     return ranges
+
+
+GRAVITY_FLIGHT_SECONDS = 0.3  # flights this long tell the gravity they fall under (shorter ones: a run's, which
+# the search makes twice the capture's, misread it by 30-65 %)
+
+
+def measured_gravity(com_glued: np.ndarray, flights: list[tuple[int, int]], dt: float, gravity: float) -> tuple[float | None, int]:
+    """(the gravity the long flights fall under, over the one assumed; how many flights tell it):
+    across each flight (k, n) at least GRAVITY_FLIGHT_SECONDS long, the velocity lost between the
+    stance before take-off and after landing over its duration, their median. At the file's true
+    scale it is 1 (CMU's jumps: 0.86-1.06); lengths read twice too long make it 2. None when no
+    flight is long enough (walks, runs)."""
+    before, after = floor_velocities(com_glued, dt), landing_velocities(com_glued, dt)
+    ratios = [(before[k] - after[n]) / ((n - k) * dt * gravity) for k, n in flights
+              if (n - k) * dt >= GRAVITY_FLIGHT_SECONDS and np.isfinite(before[k])]
+    return (float(np.median(ratios)) if ratios else None), len(ratios)

@@ -15,7 +15,8 @@ import numpy as np
 from . import hanging, terrain
 from .checks import frame_rate_check, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
-from .flights import airborne_ranges, ballistic_flights, impact_frames, near_flights, solve_flights, vertical_path
+from .flights import (airborne_ranges, ballistic_flights, impact_frames, measured_gravity, near_flights, solve_flights,
+                      vertical_path)
 from .model import GroundingInput, GroundingResult
 from .momentum import carry_through_flights, flight_allowance, flight_velocities, landing_braking, support_lever
 from .pinning import hold_planted_toes, pin_contacts
@@ -60,7 +61,7 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     # pinning: the horizontal step that keeps what stands on the floor still, the pads rolling
     pinned_step, weights = pin_contacts(points, com, data.point_rotations,
                                         rolling_radii(support.radii, data.point_kinds), above_floor, dt, g,
-                                        first, smoothed)
+                                        first, smoothed, _shares(data))
     step, held = _held_toes(pinned_step, points, above_floor, data)
     step[:first] = 0.0
     horizontal = np.zeros((len(points), 2))
@@ -77,11 +78,13 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     grips = hanging.hang(horizontal, com_h, data.hands, data.head_height, dt, first, g, smoothed)
     # checks: a supported body falling faster than gravity says the frame rate is wrong
     likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, flights, dt, g, first), dt)
+    gravity_ratio, gravity_flights = measured_gravity(support.com_glued, flights, dt, g)
     result = GroundingResult(np.column_stack([horizontal[:, 0], y, horizontal[:, 1]]),
                              _contact_weights(weights, airborne), airborne,
                              airborne_ranges(flights, cut_in_air, len(points)), "footfall",
                              radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
-                             likely_fps=likely_fps, grips=grips, toes_held=int(held[first:].sum()))
+                             likely_fps=likely_fps, grips=grips, toes_held=int(held[first:].sum()),
+                             gravity_ratio=gravity_ratio, gravity_flights=gravity_flights)
     if warning:
         result.warnings.append(warning)
     return result, support
@@ -128,6 +131,16 @@ def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInpu
         coarse = ballistic_flights(com_glued, dt, g, first, unlanded=unlanded)
         stance = ~near_flights(len(points), coarse, impact_frames(dt))
     return Support(radii, heel_how[-1] if heel_how else None, heights, offset, glued_y, com_glued, coarse, unlanded)
+
+
+def _shares(data: GroundingInput) -> np.ndarray | None:
+    """(K,) each point's share of its kind on its foot (a five-toed foot's toe tips: a fifth each);
+    None when every foot has one point of each kind (CMU's, most skeletons')."""
+    if not data.point_kinds or not data.point_feet:
+        return None
+    keys = list(zip(data.point_feet, data.point_kinds))
+    counts = np.array([keys.count(key) if key[0] >= 0 else 1 for key in keys], float)
+    return None if np.all(counts == 1) else 1.0 / counts
 
 
 def _held_toes(step: np.ndarray, points: np.ndarray, above_floor: np.ndarray,

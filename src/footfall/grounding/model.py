@@ -52,4 +52,6 @@ class GroundingResult:
     likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
     grips: list[tuple[int, int]] = field(default_factory=list)  # [first, last] frames hanging from the hands
     toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)
+    gravity_ratio: float | None = None  # the gravity the long flights fall under, over the one assumed (flights.measured_gravity)
+    gravity_flights: int = 0  # how many flights told it
     footholds: list = field(default_factory=list)  # terrain.Foothold per support: foot, [start, stop), height, position

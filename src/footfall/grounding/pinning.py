@@ -156,7 +156,8 @@ def _within_friction(pinning: RobustPinning, step: np.ndarray, robust: np.ndarra
 
 def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_steps: np.ndarray | None = None,
                   height_scale: float = HEIGHT_SCALE, speed_scale: float = SPEED_SCALE,
-                  iterations: int = ROBUST_ITERATIONS, gravity: float = GRAVITY) -> tuple[np.ndarray, np.ndarray]:
+                  iterations: int = ROBUST_ITERATIONS, gravity: float = GRAVITY,
+                  shares: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Per frame transition (i-1 -> i), the horizontal body step that keeps planted points still,
     and the points' robust weights.
 
@@ -170,10 +171,14 @@ def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_st
     running median of the world COM velocity over COM_PRIOR_SECONDS (_supported_median): the body
     cannot change speed within a few frames, so a foot that touches down while still moving fast
     (a skimming heel strike) does not take the support from the foot that is planted, and a step
-    that would leave that median by more than friction allows keeps it (_within_friction)."""
+    that would leave that median by more than friction allows keeps it (_within_friction).
+    ``shares`` (K,): each point's share of its kind on its foot (a five-toed foot's toe tips
+    a fifth each), so that no foot outvotes another by the number of its points."""
     delta = delta3[..., [0, 2]]  # (F-1, K, 2) body-relative motion of the contact points
     low = np.maximum(above_floor[1:], above_floor[:-1])
     weight = np.exp(-0.5 * (np.maximum(low, 0.0) / height_scale) ** 2) + 1e-12
+    if shares is not None:  # the five toe tips of one foot count as its toes, once
+        weight *= shares
     step = -(weight[..., None] * delta).sum(axis=1) / weight.sum(axis=1, keepdims=True)
     pinning = RobustPinning(delta, weight, dt, speed_scale, iterations)
     step, robust = pinning.refine(step)
@@ -193,7 +198,7 @@ def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_st
 
 def pin_contacts(points: np.ndarray, com: np.ndarray, rotations: list | None, rolling: np.ndarray,
                  above_floor: np.ndarray, dt: float, gravity: float, first: int,
-                 smoothed: str | None) -> tuple[np.ndarray, np.ndarray]:
+                 smoothed: str | None, shares: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(F-1, 2) pinning steps and (F-1, K) robust weights for body-relative ``points`` (F, K, 3),
     their pads rolling on ``rolling`` (contact_displacements) with their joints' ``rotations``,
     ``above_floor`` their bottoms' heights.
@@ -208,10 +213,11 @@ def pin_contacts(points: np.ndarray, com: np.ndarray, rotations: list | None, ro
     displacements = contact_displacements(points, rotations, rolling)
     extra = math.sqrt(max(0.0, WEIGHT_SMOOTH_FRAMES ** 2 - (JITTER_SIGMA_SECONDS / dt) ** 2))  # frames
     if not (smoothed and extra > 0.1):
-        return pinning_steps(displacements, above_floor, dt, com_steps=np.diff(com[:, [0, 2]], axis=0), gravity=gravity)
+        return pinning_steps(displacements, above_floor, dt, com_steps=np.diff(com[:, [0, 2]], axis=0), gravity=gravity,
+                             shares=shares)
     steadier = contact_displacements(low_pass(points, dt, first, extra), rotations, rolling)
     steadier_com = low_pass(com, dt, first, extra)
-    steady_step, weights = pinning_steps(steadier, above_floor, dt, gravity=gravity,
+    steady_step, weights = pinning_steps(steadier, above_floor, dt, gravity=gravity, shares=shares,
                                          com_steps=np.diff(steadier_com[:, [0, 2]], axis=0))
     own_motion = displacements[..., [0, 2]] - steadier[..., [0, 2]]
     return steady_step - np.einsum("fk,fkc->fc", weights, own_motion) / weights.sum(axis=1)[:, None], weights
