@@ -802,3 +802,29 @@ def test_the_ball_of_the_foot_rolls_with_the_foot(monkeypatch):
     assert with_foot["h_rmse_m"] < 0.95 * with_toes["h_rmse_m"]
     assert with_foot["drift_pct"] < with_toes["drift_pct"] - 0.3
     assert abs(with_foot["rec_path_m"] - with_foot["path_m"]) < abs(with_toes["rec_path_m"] - with_toes["path_m"])
+
+
+def test_a_take_cut_in_the_air_at_its_start_falls_to_its_first_landing():
+    """The bundled vertical jump from frame 144, in the middle of its flight: it was glued to the
+    floor until it landed (0.4 m low, 60 % drift, 10 cm vertical RMSE); read backwards, its first
+    landing is a take-off that never comes down, so it falls from its first frame to the
+    touch-down, where the supported body falls at the flight's speed."""
+    import variants
+
+    cut = variants.cut(bvh.load(JUMP), 144, 484)
+    truth, _ = truth_from(cut, Options(), flights=[])
+    result = ground_motion(bvh.parse_bvh(strip_bytes(cut)))
+    g = result.grounding
+    assert g.starts_in_air and g.flights[0][0] == 0 and 28 <= g.flights[0][1] <= 35  # the truth lands at ~32
+    assert g.airborne[:g.flights[0][1]].all()
+    scores = score(truth, g.translation, 0.0)
+    assert scores["v_rmse_m"] < 0.03 and scores["drift_pct"] < 15.0
+
+
+def test_a_run_starting_in_its_stance_is_not_read_as_cut_in_the_air():
+    """Backwards, a take-off looks like a landing (the supported body drops as the feet leave): the
+    bundled run, from its first stance, takes off upward at ~1 m/s right after, so it stands."""
+    import variants
+
+    run = variants.cut(bvh.load(RUN), 1, bvh.load(RUN).n_frames)
+    assert not ground_motion(bvh.parse_bvh(strip_bytes(run))).grounding.starts_in_air

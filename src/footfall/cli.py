@@ -223,6 +223,11 @@ def _describe(summary: dict, output: str) -> str:
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
            f"{', ...' if len(summary['flights']) > 6 else ''})" if summary["flights"] else ""),
     ]
+    if summary.get("starts_in_air") or summary.get("ends_in_air"):
+        ends = [f"starts in the air, falling to its first landing at frame {summary['flights'][0][1]}"
+                if summary.get("starts_in_air") else None,
+                f"ends in the air, from frame {summary['flights'][-1][0]} on" if summary.get("ends_in_air") else None]
+        lines.append(f"  in the air  the take {' and '.join(e for e in ends if e)} (cut mid-flight?)")
     if summary.get("grips"):
         grips = summary["grips"]
         lines.append(f"  hanging     from the hands in {len(grips)} phases (frames "

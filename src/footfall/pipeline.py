@@ -108,6 +108,8 @@ class Result:
             "smoothed_how": self.grounding.smoothed_how,
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
+            "starts_in_air": self.grounding.starts_in_air,
+            "ends_in_air": self.grounding.ends_in_air,
             "grips": [[int(a), int(b)] for a, b in self.grounding.grips],
             "toes_held_frames": self.grounding.toes_held,
             "footholds": [{"frames": [h.start, h.stop], "foot": self.body.contact_points[
@@ -265,7 +267,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
         body, grounding = _scale_from_flights(body, data, grounding, options)
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
-    warnings = list(body.warnings) + list(grounding.warnings)
+    warnings = list(body.warnings) + list(grounding.warnings) + _clip_warnings(grounding, frame_time, first)
     if others is not None:
         warnings += _parts_below_floor(others, grounding.translation[:, 1] - options.ground, frame_time, first)
     result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
@@ -355,6 +357,24 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
            f"({body.measure[1] * scale:.2f} m) and {others}; the long flights fall at {fits}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
+
+
+SHORT_CLIP_SECONDS = 1.0  # a clip this short holds a step or two: little stance to read a flight's speed from
+
+
+def _clip_warnings(grounding: GroundingResult, frame_time: float, first: int) -> list[str]:
+    """What a user should know of a clip too short, or too much in the air, to be read as a take:
+    never a silent floor-standing answer."""
+    frames = len(grounding.airborne) - first
+    out = []
+    supported = int(np.sum(~grounding.airborne[first:]))
+    if supported * frame_time < 0.1:
+        out.append(f"no frame stands on the floor ({supported} of {frames} supported): the clip is in the air "
+                   "throughout, so its height and speed follow its flight alone")
+    elif frames * frame_time < SHORT_CLIP_SECONDS:
+        out.append(f"a short clip ({frames * frame_time:.2f} s): its flights keep the speed of the little stance in "
+                   "it, and its floor is where its feet stand in those frames")
+    return out
 
 
 def _floor_how(options: Options) -> str:

@@ -386,8 +386,65 @@ def _after_landing(com_glued: np.ndarray, pending: list, landing: int, shortest_
     return pending
 
 
+TAKEOFF_SPEED = 0.6  # m/s up: a take-off this fast (a run's: 0.8-1.3) is no landing read backwards (0-0.3)
+HIGHEST_FALL = 1.5  # m: no one lands from a fall higher than this (an apex over a standing high jump's 0.7 m twice)
+
+
+def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
+                   flights: list[tuple[int, int]] = ()) -> tuple[int, float] | None:
+    """(landing frame, landing velocity) of a take cut in the air at its start: read backwards,
+    its first landing is a take-off whose parabola stays above the supported height to the clip's
+    first frame, and above the landing there, on a fall at least CUT_JUMP_HEIGHT high (the test
+    a take cut in the air at its end passes: vertical_path). A take-off read backwards looks the
+    same (the supported body drops as the feet leave, as it does in a landing's squat): where one
+    of ``flights`` takes off within MIN_STANCE_SECONDS of that landing at TAKEOFF_SPEED or more
+    upward, the take starts supported (CMU's runs, after their first stance), as it does where a
+    reference pose leads the motion (``first`` > 0: the capture started standing) or the fall would
+    be higher than HIGHEST_FALL (motion played too fast). None when it starts supported."""
+    if first > 0:
+        return None
+    backwards = np.ascontiguousarray(com_glued[first:][::-1])
+    unlanded: list = []
+    ballistic_flights(backwards, dt, gravity, 0, unlanded=unlanded)
+    if not unlanded:
+        return None
+    k, v_up = unlanded[0]
+    t = np.arange(len(backwards) - k) * dt
+    heights = backwards[k] + v_up * t - 0.5 * gravity * t * t
+    if not (heights[-1] > backwards[k] and v_up * v_up / (2.0 * gravity) >= CUT_JUMP_HEIGHT):
+        return None
+    landing, v_landing = _touchdown(com_glued, first + len(backwards) - 1 - k, dt)
+    if v_landing * v_landing / (2.0 * gravity) > HIGHEST_FALL:
+        return None
+    near = int(round(MIN_STANCE_SECONDS / dt))
+    if any(abs(k2 - landing) <= near and takeoff_velocity(com_glued, k2, dt, first) >= TAKEOFF_SPEED
+           for k2, _ in flights):
+        return None
+    return landing, v_landing
+
+
+def _touchdown(com_glued: np.ndarray, guess: int, dt: float) -> tuple[int, float]:
+    """(frame, velocity) of the touch-down ending a flight that began before the clip, near
+    ``guess``: in the air the supported height follows the legs (the feet come down to meet the
+    floor, and it rises), and from the touch-down on it is the body's own, which keeps falling at
+    the flight's speed before the legs brake it. The touch-down is the first frame, from a
+    frame before the guess to LANDING_SEARCH_SECONDS after it, at which the supported body falls
+    at half its fastest there or faster; its velocity, the fastest fall within the next ~20 ms."""
+    step = np.diff(com_glued) / dt  # transition i -> i+1 at index i
+    lo, hi = max(0, guess - 1), min(len(step), guess + max(3, int(round(LANDING_SEARCH_SECONDS / dt))))
+    if hi <= lo:
+        return guess, float(step[min(guess, len(step) - 1)]) if len(step) else 0.0
+    fastest = float(step[lo:hi].min())
+    if fastest >= 0.0:
+        return guess, fastest
+    n = lo + int(np.argmax(step[lo:hi] <= 0.5 * fastest))
+    reach = max(1, int(round(0.02 / dt)))
+    return n, float(step[n:n + reach + 1].min())
+
+
 def vertical_path(com_glued: np.ndarray, com_y: np.ndarray, glued_y: np.ndarray, flights: list[tuple[int, int]],
-                  unlanded: list, dt: float, gravity: float, first: int) -> tuple[np.ndarray, np.ndarray, list, bool]:
+                  unlanded: list, dt: float, gravity: float, first: int,
+                  leading: tuple[int, float] | None = None) -> tuple[np.ndarray, np.ndarray, list, bool]:
     """The carrier's height (F,): supported (``glued_y``, the lowest pad on the floor), and on each
     flight's parabola in the air, the feet kept above the floor. Returns (height, airborne mask,
     the flights, whether the take is cut in the air). A take cut in the air: after its last
@@ -395,16 +452,28 @@ def vertical_path(com_glued: np.ndarray, com_y: np.ndarray, glued_y: np.ndarray,
     before the clip ends, still above its take-off height (a parabola back below it with no
     landing found is a supported body read wrong), on a jump at least CUT_JUMP_HEIGHT high (with
     no landing to tell, a smaller hop is a foot point dipping and rising: CMU 01_08's last 75 ms).
-    It keeps its take-off velocity under gravity to the end, and the flights gain (k, F - 1)."""
+    It keeps its take-off velocity under gravity to the end, and the flights gain (k, F - 1). A
+    take cut in the air at its start (``leading``: its landing and landing velocity, from
+    started_in_air) falls to that landing from its first frame, and the flights gain (first, n)
+    in front: the flights found before its landing (its feet reaching down, its landing squat)
+    are no flights."""
     n_frames = len(com_glued)
     y = glued_y.copy()
     airborne = np.zeros(n_frames, bool)
+    if leading is not None:
+        n, v_landing = leading
+        flights = [(k, m) for k, m in flights if k >= n]
+        back = np.arange(n - first, -1, -1) * dt  # seconds before the landing, frames first..n
+        heights = com_glued[n] - v_landing * back - 0.5 * gravity * back * back
+        y[first:n + 1] = np.maximum(heights - com_y[first:n + 1], glued_y[first:n + 1])
+        airborne[first:n] = True
     for k, n in flights:  # the parabola through both contact ends: no pop at landing
         heights = flight_heights(com_glued, k, n, dt, gravity)
         y[k:n + 1] = np.maximum(heights - com_y[k:n + 1], glued_y[k:n + 1])
         airborne[k + 1:n] = True
     cut_in_air = False
-    if unlanded and unlanded[0][0] > (flights[-1][1] + impact_frames(dt) if flights else first):
+    last_landing = flights[-1][1] if flights else (leading[0] if leading else None)
+    if unlanded and unlanded[0][0] > (last_landing + impact_frames(dt) if last_landing is not None else first):
         k, v_up = unlanded[0]
         t = np.arange(n_frames - k) * dt
         heights = com_glued[k] + v_up * t - 0.5 * gravity * t * t
@@ -413,15 +482,20 @@ def vertical_path(com_glued: np.ndarray, com_y: np.ndarray, glued_y: np.ndarray,
         y[k:] = np.maximum(heights - com_y[k:], glued_y[k:])
         airborne[k + 1:] = True
         flights = flights + [(k, n_frames - 1)]
+    if leading is not None:
+        flights = [(first, leading[0])] + flights
     return y, airborne, flights, cut_in_air
 
 
-def airborne_ranges(flights: list[tuple[int, int]], cut_in_air: bool, n_frames: int) -> list[tuple[int, int]]:
+def airborne_ranges(flights: list[tuple[int, int]], cut_in_air: bool, n_frames: int,
+                    starts_in_air: bool = False) -> list[tuple[int, int]]:
     """The flights (k, n) as reported: [k + 1, n), the airborne frames; a take cut in the air is
-    airborne through its last frame."""
+    airborne through its last frame, and one that starts in the air from its first."""
     ranges = [(k + 1, n) for k, n in flights]
     if cut_in_air:
         ranges[-1] = (flights[-1][0] + 1, n_frames)
+    if starts_in_air:
+        ranges[0] = (flights[0][0], flights[0][1])
     return ranges
 
 

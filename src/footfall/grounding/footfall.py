@@ -16,7 +16,7 @@ from . import hanging, terrain
 from .checks import frame_rate_check, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
 from .flights import (airborne_ranges, ballistic_flights, impact_frames, measured_gravity, near_flights, solve_flights,
-                      vertical_path)
+                      started_in_air, vertical_path)
 from .model import GroundingInput, GroundingResult
 from .momentum import carry_through_flights, flight_allowance, flight_velocities, landing_braking, support_lever
 from .pinning import hold_planted_toes, pin_contacts
@@ -54,9 +54,11 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     lever = support_lever(points, support.heights, com)  # the COM's offset from the lowest pad
     # flights solved offline: the parabola that joins the supported motion at both ends
     flights = solve_flights(support.com_glued, support.coarse, lever, dt, g, first)
-    # heights: the lowest pad on the floor, or the flight's parabola; a take cut in the air flies on
+    # heights: the lowest pad on the floor, or the flight's parabola; a take cut in the air flies on,
+    # and one that starts in the air falls to its first landing
+    leading = started_in_air(support.com_glued, dt, g, first, flights)
     y, airborne, flights, cut_in_air = vertical_path(support.com_glued, com[:, 1], support.glued_y, flights,
-                                                     support.unlanded, dt, g, first)
+                                                     support.unlanded, dt, g, first, leading)
     above_floor = support.heights + y[:, None] - support.floor  # pad bottoms above the floor
     # pinning: the horizontal step that keeps what stands on the floor still, the pads rolling
     pinned_step, weights = pin_contacts(points, com, data.point_rotations,
@@ -81,10 +83,11 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     gravity_ratio, gravity_flights = measured_gravity(support.com_glued, flights, dt, g)
     result = GroundingResult(np.column_stack([horizontal[:, 0], y, horizontal[:, 1]]),
                              _contact_weights(weights, airborne), airborne,
-                             airborne_ranges(flights, cut_in_air, len(points)), "footfall",
+                             airborne_ranges(flights, cut_in_air, len(points), leading is not None), "footfall",
                              radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
                              likely_fps=likely_fps, grips=grips, toes_held=int(held[first:].sum()),
-                             gravity_ratio=gravity_ratio, gravity_flights=gravity_flights)
+                             gravity_ratio=gravity_ratio, gravity_flights=gravity_flights,
+                             starts_in_air=leading is not None, ends_in_air=cut_in_air)
     if warning:
         result.warnings.append(warning)
     return result, support

@@ -54,4 +54,6 @@ class GroundingResult:
     toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)
     gravity_ratio: float | None = None  # the gravity the long flights fall under, over the one assumed (flights.measured_gravity)
     gravity_flights: int = 0  # how many flights told it
+    starts_in_air: bool = False  # the take is cut in the air at its start: its first flight falls from frame `first`
+    ends_in_air: bool = False  # ... at its end: its last flight runs to the last frame
     footholds: list = field(default_factory=list)  # terrain.Foothold per support: foot, [start, stop), height, position
