@@ -828,3 +828,31 @@ def test_a_run_starting_in_its_stance_is_not_read_as_cut_in_the_air():
 
     run = variants.cut(bvh.load(RUN), 1, bvh.load(RUN).n_frames)
     assert not ground_motion(bvh.parse_bvh(strip_bytes(run))).grounding.starts_in_air
+
+
+def test_a_loop_cycle_is_grounded_as_one_of_three():
+    """One 0.74 s cycle of the bundled fast run (frames 31-120, its last pose its first's): as a
+    take its stride came out 2.44 m against the true 2.69 m, the flight across the join cut in
+    two; as the middle of three cycles laid end to end, the join is one flight, and the stride
+    is within 5 % (the take's own drift: 4.7 %). --no-loop grounds it as a take."""
+    import variants
+
+    cycle = variants.cut(bvh.load(RUN), 31, 121)
+    truth, _ = truth_from(cycle, Options(), flights=[])
+    true_stride = np.linalg.norm(truth.translation[-1, [0, 2]] - truth.translation[0, [0, 2]])
+    looped = ground_motion(bvh.parse_bvh(strip_bytes(cycle)))
+    assert looped.grounding.loop and looped.grounding.loop["period_frames"] == 89
+    assert abs(looped.grounding.loop["stride_m"] / true_stride - 1.0) < 0.05
+    assert looped.summary()["loop"]["speed_mps"] == pytest.approx(looped.grounding.loop["stride_m"] / (89 / 120), rel=1e-3)
+    take = ground_motion(bvh.parse_bvh(strip_bytes(cycle)), Options(loop=False))
+    assert take.grounding.loop is None
+    stride = np.linalg.norm(take.grounding.translation[-1, [0, 2]] - take.grounding.translation[0, [0, 2]])
+    assert abs(stride / true_stride - 1.0) > abs(looped.grounding.loop["stride_m"] / true_stride - 1.0)
+
+
+def test_a_take_is_no_loop():
+    """The bundled takes start with a reference pose, or stand still at both ends: no loop."""
+    from footfall.pipeline import loop_period
+
+    for path in BUNDLED:
+        assert loop_period(bvh.load(path)) is None, path.name

@@ -163,7 +163,8 @@ def _read(path: str, debug: bool = False) -> bvh.Motion:
 
 
 def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole: float = 0.0,
-             smooth: bool | None = None, hang: bool = True, hold_toes: bool = False, floor: str = "auto") -> Options:
+             smooth: bool | None = None, hang: bool = True, hold_toes: bool = False, floor: str = "auto",
+             loop: bool | None = None) -> Options:
     if method not in METHODS:
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
     if up is not None:
@@ -189,7 +190,7 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
         raise _fail(f"--hold-toes is footfall's own (the paper's methods pin one point as written), not {method}'s", 2)
     return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
                    ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang,
-                   hold_toes=hold_toes, floor=floor)
+                   hold_toes=hold_toes, floor=floor, loop=loop)
 
 
 def _describe(summary: dict, output: str) -> str:
@@ -223,6 +224,11 @@ def _describe(summary: dict, output: str) -> str:
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
            f"{', ...' if len(summary['flights']) > 6 else ''})" if summary["flights"] else ""),
     ]
+    if summary.get("loop"):
+        loop = summary["loop"]
+        lines.append(f"  loop        stride {loop['stride_m']:.2f} m, {loop['speed_mps']:.2f} m/s: the last pose meets the "
+                     f"first, so the clip was grounded as one cycle of {loop['period_frames']} frames between two "
+                     "more (--no-loop grounds it as a take)")
     if summary.get("starts_in_air") or summary.get("ends_in_air"):
         ends = [f"starts in the air, falling to its first landing at frame {summary['flights'][0][1]}"
                 if summary.get("starts_in_air") else None,
@@ -342,6 +348,7 @@ def ground(
     smooth: Optional[bool] = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so)."),
     hang: bool = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are over the head and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line). --no-hang keeps the feet's path."),
     hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 3.9 -> 4.2 % (walks 3.0 -> 3.9): their capture's own toes slide, which the default follows."),
+    loop: Optional[bool] = typer.Option(None, "--loop/--no-loop", help="Ground the clip as one cycle of a loop (a game's walk or run cycle): the phase across the join is one flight or one stance, the same speed on both sides, and the report gives the stride. Default: when the last pose meets the first."),
     floor: str = typer.Option("auto", "--floor", help="auto: where the feet stand at distinct heights (steps, boxes, a platform), each foothold is the floor under that foot (the report's terrain line); flat: one floor at --ground; terrain: footholds even where one floor explains the motion as well."),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
@@ -352,7 +359,8 @@ def ground(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Ground BVH files: fill in the carrier joint's translation so the body travels over the floor."""
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes, floor)
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes, floor,
+                       loop)
     if output is None and not in_place:
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))

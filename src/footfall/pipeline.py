@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import bvh
-from .body import (TYPICAL_HIP_HEIGHT_M, TYPICAL_LEG_LENGTH_M, UNIT_NAMES, UNITS_TO_M, BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
+from .body import (TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYPICAL_LEG_LENGTH_M, UNIT_NAMES, UNITS_TO_M, BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
                    knee_of, leg_root, positions_needed, rolling_joint, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
@@ -34,6 +34,7 @@ class Options:
     hang: bool = True  # the hands may hold a body hanging from them (footfall's method only)
     hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (footfall's method only)
     floor: str = "auto"  # "auto": terrain where the feet stand at distinct heights; "flat": one floor; "terrain"
+    loop: bool | None = None  # ground as one cycle of a loop; default: when the last pose meets the first
 
 
 @dataclass
@@ -109,6 +110,7 @@ class Result:
             "contact_phases": contacts,
             "flights": [[int(a), int(b)] for a, b in self.grounding.flights],
             "starts_in_air": self.grounding.starts_in_air,
+            "loop": self.grounding.loop,
             "ends_in_air": self.grounding.ends_in_air,
             "grips": [[int(a), int(b)] for a, b in self.grounding.grips],
             "toes_held_frames": self.grounding.toes_held,
@@ -216,6 +218,10 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
 def ground_motion(motion: Motion, options: Options = Options(), *, release: bool = False) -> Result:
     """Ground one motion. ``release``: drop the value table once the kinematics are done, as
     ``Result.release`` (for a caller that holds no other reference: less peak memory)."""
+    if options.loop is not False and motion.n_frames <= LOOP_MAX_FRAMES:
+        period = loop_period(motion, options)
+        if period is not None or options.loop:
+            return _ground_loop(motion, options, period or motion.n_frames)
     started = time.perf_counter()
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
     named_feet = feet_by_name(motion.skeleton, carrier.value)  # their rotations come with the one FK pass
@@ -357,6 +363,107 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
            f"({body.measure[1] * scale:.2f} m) and {others}; the long flights fall at {fits}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
+
+
+LOOP_MAX_FRAMES = 2400  # a loop cycle is short (a game's run: 0.5-1.6 s); longer takes are no cycle
+LOOP_MATCH = 0.05  # of the leg's length: how near a loop's last pose lies to its first (the chain ends' RMS gap;
+# a game's cycle: ~0; cycles cut from CMU's walks and runs at their most alike poses: 1-5 cm)
+
+
+def _pose_track(motion: Motion, carrier: int) -> np.ndarray:
+    """(frames, ends, 3) the chain ends' positions relative to the carrier (translation left out)."""
+    ends = [i for i, j in enumerate(motion.skeleton.joints)
+            if i != carrier and not motion.skeleton.children(i) and motion.skeleton.is_descendant(i, carrier)]
+    pose = forward_kinematics(motion, carrier, joints=ends, keep_positions=ends)
+    return pose.at_many(ends) if ends else np.zeros((motion.n_frames, 0, 3))
+
+
+def loop_period(motion: Motion, options: Options = Options()) -> int | None:
+    """The frames of one cycle when the clip is a loop, None when it is not. A loop's last pose
+    meets its first: the chain ends lie within LOOP_MATCH of the leg's length of where they were
+    (the cycle is its frames but the last), or nearer the first pose than the frame before the
+    last does by a typical frame's change (the last frame is the one before the first: the cycle
+    is all its frames); the body moves through the join as elsewhere (a take that stands still
+    at both ends is no loop). A reference pose before the motion makes it a take, not a loop."""
+    if motion.n_frames < 8:
+        return None
+    carrier = choose_carrier(motion.skeleton, motion.values, options.joint).value
+    if options.tpose is not False and (find_reference_frame(motion.skeleton, motion.values).value == 0
+                                       or find_lead_in(motion.skeleton, motion.values, motion.frame_time).value):
+        return None
+    track = _pose_track(motion, carrier)
+    if not track.shape[1]:
+        return None
+    steps = np.sqrt(np.mean(np.sum(np.diff(track, axis=0) ** 2, axis=2), axis=1))
+    typical = float(np.median(steps))
+    leg = float(np.max(np.linalg.norm(track, axis=2).mean(axis=0)))  # the farthest chain end: about a leg
+    if not typical > 0 or min(steps[0], steps[-1]) < 0.5 * typical:
+        return None
+
+    def gap(a: int) -> float:
+        return float(np.sqrt(np.mean(np.sum((track[a] - track[0]) ** 2, axis=1))))
+
+    if gap(-1) > LOOP_MATCH * leg + typical:
+        return None
+    # the last frame is the first's pose again, or the one just before it
+    return motion.n_frames - 1 if gap(-1) < 0.5 * typical or gap(-2) < gap(-1) else motion.n_frames
+
+
+def _ground_loop(motion: Motion, options: Options, period: int) -> Result:
+    """One cycle of a loop grounded as the middle of three, laid end to end: every phase then has
+    the motion on both sides of it, the one across the join as any other, one flight or one stance
+    and the same speed on both sides of it. The cycle's stride and velocity go in the report."""
+    started = time.perf_counter()
+    cycle = motion.values[:period]
+    tiled = np.vstack([cycle] * 3 + [motion.values[period:]])
+    three = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, tiled, motion.frame_time), path=motion.path)
+    middle = ground_motion(three, replace(options, loop=False))
+    frames = slice(period, period + motion.n_frames)
+    grounding = _sliced(middle.grounding, frames)
+    body = middle.body
+    world = grounding.translation
+    stride = middle.grounding.translation[2 * period, [0, 2]] - middle.grounding.translation[period, [0, 2]]
+    frame_time = middle.frame_time
+    grounding.loop = {"period_frames": period, "stride_m": round(float(np.linalg.norm(stride)), 4),
+                      "velocity_mps": [round(float(v), 4) for v in stride / (period * frame_time)],
+                      "speed_mps": round(float(np.linalg.norm(stride) / (period * frame_time)), 4)}
+    carrier = int(body.carrier.value)
+    parent = forward_kinematics(motion, carrier, joints=[carrier], keep_positions=[]).carrier_parent_rotation
+    world_file = world @ np.linalg.inv(body.canonical).T
+    local = np.einsum("fji,fj->fi", parent, world_file)
+    result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
+                    fps_how=middle.fps_how, warnings=[w for w in middle.warnings if "short clip" not in w],
+                    input_travel_m=_input_travel_m(motion, body, forward_kinematics(
+                        motion, carrier, joints=[carrier], keep_positions=[])), floor_how=middle.floor_how)
+    result.seconds = time.perf_counter() - started
+    return result
+
+
+def _sliced(grounding: GroundingResult, frames: slice) -> GroundingResult:
+    """The grounding of ``frames`` of a longer one: its arrays cut, its ranges shifted and clipped,
+    its horizontal path starting at the origin."""
+    start, stop = frames.start, frames.stop
+
+    def ranges(items, inclusive: bool = False):
+        out = []
+        for a, b in items:
+            a2, b2 = max(a, start), min(b, stop - 1 if inclusive else stop)
+            if b2 > a2 or (inclusive and b2 >= a2):
+                out.append((a2 - start, b2 - start))
+        return out
+
+    translation = grounding.translation[frames].copy()
+    translation[:, [0, 2]] -= translation[0, [0, 2]]
+    out = replace(grounding, translation=translation, contact=grounding.contact[frames],
+                  airborne=grounding.airborne[frames], flights=ranges(grounding.flights),
+                  grips=ranges(grounding.grips, inclusive=True),
+                  clearance=None if grounding.clearance is None else grounding.clearance[frames],
+                  warnings=list(grounding.warnings),
+                  footholds=[replace(h, start=max(h.start, start) - start, stop=min(h.stop, stop) - start)
+                             for h in grounding.footholds if h.stop > start and h.start < stop])
+    out.starts_in_air = bool(out.airborne[0]) if len(out.airborne) else False
+    out.ends_in_air = bool(out.airborne[-1]) if len(out.airborne) else False
+    return out
 
 
 SHORT_CLIP_SECONDS = 1.0  # a clip this short holds a step or two: little stance to read a flight's speed from
