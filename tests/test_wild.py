@@ -137,3 +137,18 @@ def test_given_units_that_make_no_human_are_warned_of():
     result = _ground(WALK, units="m")
     assert any("no human's" in w and "cmu" in w for w in result.warnings)
     assert not any("no human's" in w for w in _ground(WALK, units="cmu").warnings)
+
+
+def test_a_leg_that_ends_at_the_ankle_gets_a_foot():
+    """Toes and ball removed (Kinect-style rigs): the ankle was the only point, and the bundled
+    fast run drifted 42 %; a rigid foot is added where the body's forward puts the ball and the
+    toes' tip (CMU's proportions of the shank), and the run grounds as its own skeleton does."""
+    run = bvh.load(next(p for p in DATA.glob("cmu_09_06*.bvh")))
+    ankle = variants.ankle_only(run)
+    result = _ground(ankle)
+    assert [p.kind for p in result.body.contact_points] == ["ankle", "toe", "toe tip"] * 2
+    ball = result.body.contact_points[1]
+    assert ball.local_offset[2] > 0  # ahead of the ankle: CMU's toes point along +Z
+    scores = evaluate_motion(ankle, ["footfall"], Options(), name="ankle")["methods"]["footfall"]
+    own = evaluate_motion(run, ["footfall"], Options(), name="run")["methods"]["footfall"]
+    assert scores["drift_pct"] < 1.3 * own["drift_pct"]

@@ -484,6 +484,37 @@ def _missing_toes(skeleton: Skeleton, chain, rest_positions: np.ndarray, up_vect
     return TOE_LENGTH * length * forward / np.linalg.norm(forward)
 
 
+BALL_SHARE = 0.32  # the ball of the foot lies this share of the shank's length ahead of the ankle (CMU's skeleton) ...
+TIP_SHARE = 0.45  # ... the toes' tip this share ...
+ANKLE_HEIGHT_SHARE = 0.1  # ... and the ankle joint this share above the sole (CMU's ankle: 3-8 cm over a 43 cm shank)
+
+
+def _missing_foot(skeleton: Skeleton, chain, feet, rest: np.ndarray, up: np.ndarray):
+    """For a leg that ends at the ankle (no bone below it: its End Site at the joint, or none),
+    (ball, toes' tip) offsets in the ankle joint's frame, file units: ahead of the ankle along the
+    body's forward in the rest pose (the hips' left-to-right turned about up, as the toes point),
+    BALL_SHARE and TIP_SHARE of the shank ahead and ANKLE_HEIGHT_SHARE below it, flat; a rigid foot
+    turning with the ankle joint. None for a leg with a foot, or where left and right are not told."""
+    ankle = chain[0]
+    knee = skeleton.joints[ankle].parent
+    if knee < 0 or len(feet) < 2:
+        return None
+    shank = float(np.linalg.norm(rest[ankle] - rest[knee]))
+    reach = float(np.linalg.norm(rest[chain[-1]] - rest[ankle])) if len(chain) > 1 else 0.0
+    if not shank > 0 or reach > 0.05 * shank:
+        return None
+    sides = {_side(skeleton.joints[c[0]].name): c[0] for c in feet}
+    if "l" not in sides or "r" not in sides:
+        return None
+    lateral = rest[sides["r"]] - rest[sides["l"]]
+    forward = np.cross(up, lateral)
+    if not np.linalg.norm(forward) > 0:
+        return None
+    forward = forward / np.linalg.norm(forward)
+    down = -ANKLE_HEIGHT_SHARE * shank * up
+    return BALL_SHARE * shank * forward + down, TIP_SHARE * shank * forward + down
+
+
 LEG_HANGS = np.cos(np.deg2rad(30.0))  # a standing rest pose's leg (hips to ankle) within 30 degrees of up ...
 FOOT_REACHES = np.cos(np.deg2rad(45.0))  # ... and its foot (ankle to end) at least 45 degrees from it
 
@@ -536,6 +567,15 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
         if rest_is_standing or (toe_forward or {}).get(f) is not None:
             toes = _missing_toes(skeleton, chain, rest_positions, up_vector, (toe_forward or {}).get(f),
                                  (toe_bends or {}).get(f))
+        foot = _missing_foot(skeleton, chain, feet, rest_positions, up_vector) if rest_is_standing else None
+        if foot is not None:  # a leg that ends at the ankle: the ball and the toes' tip where a foot would put them
+            ball, tip = foot
+            chain = chain[:1]
+            points.append(ContactPoint(skeleton.joints[ankle].name, ankle, np.zeros(3), f, "ankle",
+                                       float(-(ball @ up_vector))))
+            points.append(ContactPoint(skeleton.joints[ankle].name + " (ball)", ankle, ball, f, "toe", 0.0))
+            points.append(ContactPoint(skeleton.joints[ankle].name + " (toes)", ankle, tip, f, "toe tip", 0.0))
+            continue
         for j, height in zip(chain, rest_heights):
             kind = "toe tip" if j == end and toes is None else ("ankle" if j == ankle else "toe")
             radius = float(height - lowest)  # the rest pose stands flat on its lowest foot point
