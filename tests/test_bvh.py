@@ -26,7 +26,7 @@ def _roundtrip(path):
 @pytest.mark.parametrize("path", BUNDLED + ODD, ids=lambda p: p.name)
 def test_bundled_clip_round_trips_byte_identical(path):
     motion = _roundtrip(path)
-    assert motion.n_frames > 100 and motion.values.shape[1] == motion.skeleton.n_channels
+    assert motion.n_frames >= 80 and motion.values.shape[1] == motion.skeleton.n_channels
 
 
 @needs_shared

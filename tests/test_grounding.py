@@ -361,11 +361,9 @@ def test_every_shared_clip_grounds(path):
     result = ground_motion(stripped(path))
     assert np.all(np.isfinite(result.translation))
     assert result.body.unit_name in ("cmu", "cm")
-    told = [w for w in result.warnings if "below the floor" in w]  # none of them kneels or crawls ...
-    if "01_14" in path.name:  # ... but 01_14 hangs with its feet on a platform above its hips
-        assert len(told) == 1 and told[0].startswith("the hips go"), told
-    else:
-        assert not told, told
+    told = [w for w in result.warnings if "below the floor" in w]
+    assert not told, told  # none of them kneels or crawls; 01_14's hips, on a platform above the floor, sit
+    assert result.contacts_how.startswith("feet, and") == ("01_14" in path.name), result.contacts_how
 
 
 def test_hands_through_the_floor_are_told():
@@ -379,8 +377,11 @@ def test_hands_through_the_floor_are_told():
     joints = tuple(replace(j, offset=j.offset * 5.0) if j.name in ("LeftHand", "RightHand") else j
                    for j in clip.skeleton.joints)
     long_armed = bvh.parse_bvh(bvh.format_bvh(replace(clip.skeleton, joints=joints), clip.values, clip.frame_time))
-    told = [w for w in ground_motion(long_armed).warnings if "below the floor" in w]
+    told = [w for w in ground_motion(long_armed, Options(contacts="feet")).warnings if "below the floor" in w]
     assert len(told) == 1 and told[0].startswith("the hands go") and "--contacts all" in told[0]
+    auto = ground_motion(long_armed)  # the default sees it and lets the hands carry the body there
+    assert auto.contacts_how.startswith("feet, and") and "hands" in auto.contacts_how, auto.contacts_how
+    assert not [w for w in auto.warnings if "below the floor" in w]
     carried = ground_motion(long_armed, Options(contacts="all"))
     assert not [w for w in carried.warnings if "below the floor" in w]
     assert carried.grounding.clearance[carried.body.motion_start:].min() > -0.02
@@ -660,8 +661,10 @@ def test_a_body_hanging_from_monkey_bars_holds_its_hands_still(monkeypatch):
     assert any(a <= 90 and b >= 280 for a, b in grips), grips  # the bars, found
     # its first 0.8 s it hangs with its feet on the platform, above its hips: on a floor under
     # the feet the hips go through it, and the report says so
-    told = [w for w in result.warnings if "below the floor" in w]
+    # the report says so on the feet alone; by default the seat carries the hips there instead
+    told = [w for w in ground_motion(stripped(MONKEY_BARS), Options(contacts="feet")).warnings if "below the floor" in w]
     assert len(told) == 1 and told[0].startswith("the hips go") and "(0-" in told[0], told
+    assert "seats 1-" in result.contacts_how and not [w for w in result.warnings if "below the floor" in w]
     assert result.summary()["grips"] == [list(g) for g in grips]
 
     def travel(translation, a=81, b=285):

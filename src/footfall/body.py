@@ -424,6 +424,8 @@ def rest_up(rest_positions: np.ndarray, carrier: int, feet) -> np.ndarray:
 
 BALL_REACH = 0.38  # ankle-to-end over knee-to-ankle: below it a toe-less foot ends at the ball (CMU: 0.32; its toe tip: 0.45)
 KNEE_PAD = 0.12  # the kneecap's front over the shank length (~5 cm before the joint centre of a 0.43 m shank)
+ELBOW_PAD = 0.1  # the elbow's point over the forearm length (~2.5 cm behind the joint centre of a 0.26 m forearm)
+SEAT_PAD = 0.25  # the sitting bones under the hip joints, tissue included, over the thigh length (~11 cm of 0.43 m)
 TOE_LENGTH = 0.5  # the toes (ball to tip) over the ankle-to-ball length (CMU's skeleton: 0.48)
 
 
@@ -538,7 +540,7 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
                    mode: str = "feet", rest_is_standing: bool = True,
                    toe_forward: dict | None = None, toe_bends: dict | None = None) -> tuple[ContactPoint, ...]:
     """Candidate contact points. ``mode``: 'feet' (toe tip, toes, ankle),
-    'ends' (every End Site, as the paper), or 'all' (feet plus knees and hands).
+    'ends' (every End Site, as the paper), or 'all' (feet plus knees, hands, elbows and the seat).
 
     Each point is the centre of a sphere whose radius (the sole, heel pad or toe pad below
     the joint) the grounding calibrates per kind; see grounding.calibrate_feet. The rest pose,
@@ -589,13 +591,45 @@ def contact_points(skeleton: Skeleton, feet, rest_positions: np.ndarray, up_vect
     if mode == "all":
         for f, chain in enumerate(feet):
             knee = knee_of(skeleton, chain)
-            if knee >= 0:  # kneeling rests on the kneecap, KNEE_PAD of the shank before the joint centre
+            if knee >= 0 and not _HAND_NAME.search(skeleton.joints[knee].name):  # (an arm standing as a leg
+                # has a wrist there) kneeling rests on the kneecap, KNEE_PAD of the shank before the joint centre
                 shank = float(np.linalg.norm(rest_positions[chain[0]] - rest_positions[knee]))
                 points.append(ContactPoint(skeleton.joints[knee].name, knee, np.zeros(3), -1, "knee",
                                            KNEE_PAD * shank))
-        for i in hand_end_sites(skeleton):
+        hands = [i for i in hand_end_sites(skeleton) if all(p.joint != i for p in points)]
+        for i in hands:
             points.append(ContactPoint(skeleton.joints[i].name, i, np.zeros(3), -1, "hand"))
+        for hand in hands:
+            elbow, wrist = elbow_of(skeleton, hand)
+            if elbow >= 0 and all(p.joint != elbow for p in points):
+                forearm = float(np.linalg.norm(rest_positions[wrist] - rest_positions[elbow]))
+                points.append(ContactPoint(skeleton.joints[elbow].name, elbow, np.zeros(3), -1, "elbow",
+                                           ELBOW_PAD * forearm))
+        seat = _seat(skeleton, feet[:2], rest_positions)
+        if seat is not None:
+            points.append(seat)
     return tuple(points)
+
+
+def elbow_of(skeleton: Skeleton, hand_end: int) -> tuple[int, int]:
+    """(the elbow, the wrist) above a hand's End Site: its first ancestor not named like a hand
+    part (CMU's and Mixamo's ForeArm joint, where the forearm starts) and that one's child on the
+    way to the hand; (-1, -1) for none."""
+    wrist, joint = hand_end, skeleton.joints[hand_end].parent
+    while joint >= 0 and _HAND_NAME.search(skeleton.joints[joint].name):
+        wrist, joint = joint, skeleton.joints[joint].parent
+    return (joint, wrist) if joint >= 0 and wrist != hand_end else (-1, -1)
+
+
+def _seat(skeleton: Skeleton, legs, rest: np.ndarray) -> ContactPoint | None:
+    """The sitting bones: a pad SEAT_PAD of the thigh under the joint where the legs meet (the
+    hips), for a body sitting or lying on the floor; None without two legs with knees."""
+    knees = [knee_of(skeleton, chain) for chain in legs]
+    if len(legs) < 2 or min(knees) < 0 or min(skeleton.joints[k].parent for k in knees) < 0:
+        return None
+    root = leg_root(skeleton, 0, legs)
+    thigh = float(np.mean([np.linalg.norm(rest[k] - rest[skeleton.joints[k].parent]) for k in knees]))
+    return ContactPoint(skeleton.joints[root].name + " (seat)", root, np.zeros(3), -1, "seat", SEAT_PAD * thigh)
 
 
 def _end_kind(skeleton: Skeleton, end: int, chain, rest: np.ndarray, up: np.ndarray, standing: bool) -> str:
@@ -818,6 +852,7 @@ def positions_needed(skeleton: Skeleton, carrier: int) -> list[int]:
         needed.update(chain)
         needed.add(knee_of(skeleton, chain))
     needed.add(leg_root(skeleton, carrier, chains))
+    needed.update(elbow_of(skeleton, hand)[0] for hand in hand_end_sites(skeleton))  # floor work's contacts
     return sorted(j for j in needed if j >= 0)
 
 
@@ -965,7 +1000,8 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
                  if any(_null_end(skeleton, j) for j in skeleton.children(chain[-1]))}
     points = contact_points(skeleton, feet, rest, up_in_rest, "ends" if not feet else contacts, standing, toe_forward,
                             toe_bends)
-    points = tuple(p for p in points if skeleton.is_descendant(p.joint, carrier.value) and p.joint != carrier.value)
+    points = tuple(p for p in points if skeleton.is_descendant(p.joint, carrier.value)
+                   and (p.joint != carrier.value or p.kind == "seat"))  # the hips carry a seated body
     if not points:
         raise BvhError(f"nothing below '{skeleton.joints[carrier.value].name}' can touch the floor: "
                        "the skeleton has no End Site or joint under the joint that carries the translation")

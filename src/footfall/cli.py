@@ -172,8 +172,8 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
             up = up_axis_name(up)
         except ValueError as error:
             raise _fail(str(error).replace("unknown up axis", "unknown --up"), 2)
-    if contacts not in (None, "feet", "ends", "all"):
-        raise _fail(f"unknown --contacts {contacts!r}; use feet, ends or all", 2)
+    if contacts not in (None, "auto", "feet", "ends", "all"):
+        raise _fail(f"unknown --contacts {contacts!r}; use auto, feet, ends or all", 2)
     if units is not None and units != "auto" and units not in UNITS_TO_M:
         try:
             if float(units) <= 0:
@@ -189,7 +189,7 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
     if hold_toes and method != "footfall":
         raise _fail(f"--hold-toes is footfall's own (the paper's methods pin one point as written), not {method}'s", 2)
     return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
-                   ground=ground_height, contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang,
+                   ground=ground_height, contacts=None if contacts == "auto" else contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang,
                    hold_toes=hold_toes, floor=floor, loop=loop)
 
 
@@ -219,6 +219,8 @@ def _describe(summary: dict, output: str) -> str:
     ]
     if summary.get("heel_pad_how") and summary.get("heel_pad_m") is not None:
         lines.append(f"  heel pads   {100 * summary['heel_pad_m']:.1f} cm under the ankles: {summary['heel_pad_how']}")
+    if summary.get("contacts_how", "").startswith("feet, and"):
+        lines.append(f"  floor work  {summary['contacts_how'][len('feet, and '):]}")
     lines += [
         f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
@@ -342,7 +344,7 @@ def ground(
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length."),
     fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong (ground warns, naming a likely rate, when the motion looks played too fast: the supported body falls faster than gravity)."),
     ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres. It meets 1.5 cm of plantar tissue under the lowest foot joint (--ground -0.015 puts the joint itself on the floor at 0)."),
-    contacts: Optional[str] = typer.Option(None, "--contacts", help="Contact points: feet (ankle, toe and toe tip pads), ends (every End Site: the paper's default), all (feet, knees, hands). Default: feet; ends for the paper methods."),
+    contacts: Optional[str] = typer.Option(None, "--contacts", help="Contact points. auto: the feet, and the knees, hands, elbows and seat too where the feet alone leave the body under the floor (kneeling, crawling, sitting); feet: the ankle, ball and toe tip pads only; ends: every End Site (the paper's default); all: feet, knees, hands, elbows and seat throughout. Default: auto; ends for the paper methods."),
     tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame)."),
     sole: float = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: 1.5 cm of plantar tissue under the lowest foot joint touches the floor (--ground -0.015 puts the joint itself there)."),
     smooth: Optional[bool] = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so)."),

@@ -50,6 +50,8 @@ class Result:
     carrier_values: np.ndarray | None = field(default=None, repr=False)  # kept by release()
     input_travel_m: float = 0.0  # horizontal path of the carrier's own translation in the input
     floor_how: str = ""  # what meets the floor, and where it is
+    contacts_how: str = ""  # which parts were contact points, and for floor work where they carried
+    sinking: np.ndarray | None = field(default=None, repr=False)  # (frames,) some joint BELOW_FLOOR under the floor
 
     @property
     def carrier(self) -> int:
@@ -121,6 +123,7 @@ class Result:
             "input_travel_m": round(self.input_travel_m, 4),
             "net_displacement_m": round(float(np.linalg.norm(world[-1, [0, 2]] - world[int(first), [0, 2]])), 4),
             "floor_how": self.floor_how,
+            "contacts_how": self.contacts_how,
             "pad_radii_m": pads,
             "heel_pad_m": max((pads[p.name] for p in self.body.contact_points if p.kind == "ankle"), default=None)
                           if pads else None,
@@ -222,13 +225,57 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
         period = loop_period(motion, options)
         if period is not None or options.loop:
             return _ground_loop(motion, options, period or motion.n_frames)
+    contacts = options.contacts or ("ends" if options.method.startswith("paper") else "auto")
+    if contacts != "auto":
+        return _ground(motion, options, contacts, release=release)
+    started = time.perf_counter()
+    result = _ground(motion, options, "feet")
+    if result.sinking.sum() * result.frame_time >= BELOW_FLOOR_SECONDS:  # floor work: the knees, hands,
+        # elbows and seat may carry the body too
+        floor = _ground(motion, options, "all")
+        if floor.sinking.sum() < result.sinking.sum():
+            floor.contacts_how = _floor_work(floor, result.sinking)
+            result = floor
+    result.seconds = time.perf_counter() - started
+    if release:
+        result.release()
+    return result
+
+
+def _floor_work(result: Result, sinking: np.ndarray) -> str:
+    """The report's word on contacts chosen for floor work: which parts carried the body, when."""
+    carried = []
+    for kind in ("knee", "hand", "elbow", "seat"):
+        columns = [k for k, p in enumerate(result.body.contact_points) if p.kind == kind]
+        if columns:
+            down = (result.grounding.contact[:, columns].max(axis=1) > 0.5) & ~result.grounding.airborne
+            if down.any():
+                runs = _runs(down)
+                carried.append(f"{kind}s {_ranges(runs)}")
+    where = _ranges(_runs(sinking))
+    return ("feet, and where the feet alone left the body under the floor (frames " + where + "): "
+            + ("; ".join(carried) if carried else "no other part"))
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
+    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
+
+
+def _ranges(runs: list[tuple[int, int]], most: int = 4) -> str:
+    """[start, stop) runs as the report writes every frame range: a-b, from frame a up to b."""
+    text = ", ".join(f"{a}-{b}" for a, b in runs[:most])
+    return text + (f" and {len(runs) - most} more" if len(runs) > most else "")
+
+
+def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = False) -> Result:
+    """ground_motion with the contact points of ``contacts`` (feet, ends or all)."""
     started = time.perf_counter()
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
     named_feet = feet_by_name(motion.skeleton, carrier.value)  # their rotations come with the one FK pass
     masses = segment_masses(motion.skeleton, carrier.value)
     pose = forward_kinematics(motion, carrier.value, keep_rotations=tuple(j for chain in named_feet for j in chain),
                               keep_positions=positions_needed(motion.skeleton, carrier.value), segments=masses)
-    contacts = options.contacts or ("ends" if options.method.startswith("paper") else "feet")
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units,
                       contacts=contacts, tpose=options.tpose, pose=pose)
     if options.fps is not None:
@@ -253,6 +300,7 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
     hands, head_height = (_grip_parts(motion, body, pose, grip) if options.method == "footfall" and options.hang
                           else (None, None))
     com = pose.com @ body.canonical.T
+    lowest = (pose.at_many(sorted(pose.kept)) @ body.canonical[1]).min(axis=1)  # any joint's height, carrier left out
     rotations = None
     pose.kept.clear()  # every position needed is in `points` now
     input_travel = _input_travel_m(motion, body, pose)
@@ -278,7 +326,9 @@ def ground_motion(motion: Motion, options: Options = Options(), *, release: bool
         warnings += _parts_below_floor(others, grounding.translation[:, 1] - options.ground, frame_time, first)
     result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
                     fps_how=fps_how, warnings=warnings, carrier_values=carrier_values,
-                    input_travel_m=input_travel, floor_how=_floor_how(options))
+                    input_travel_m=input_travel, floor_how=_floor_how(options), contacts_how=contacts,
+                    sinking=lowest + grounding.translation[:, 1] - options.ground < -SINK_DEPTH)
+    result.sinking[:first] = False
     result.seconds = time.perf_counter() - started
     return result
 
@@ -516,6 +566,8 @@ def _grip_parts(motion: Motion, body: BodyModel, pose, grip) -> tuple[np.ndarray
 
 
 BELOW_FLOOR = 0.03  # m: a knee or hand joint centre this far under the floor is in it, pad or not
+SINK_DEPTH = 0.02  # m: any joint centre this far under the floor, for BELOW_FLOOR_SECONDS in all, asks for
+# floor work's contacts (the evaluation's penetration depth: a pad is 1-2 cm of tissue under a joint)
 BELOW_FLOOR_SECONDS = 0.1  # ... for this long (a glitch is shorter)
 
 
