@@ -17,6 +17,8 @@ import numpy as np
 from footfall import bvh, evaluate
 from footfall.pipeline import Options
 
+sys.path.insert(0, str(Path(__file__).parent))
+
 METHODS = ["footfall", "paper-pin", "paper-inertia", "oracle"]
 
 
@@ -51,6 +53,26 @@ def evaluate_variant(files: list[Path], info: dict, step: int, methods: list[str
             clip["flights"] = [((a + step - 1) // step, b // step) for a, b in clip.get("flights") or []]
             rows.append(evaluate.evaluate_file(target, methods, Options(), clip))
     return rows, evaluate.summarise(rows, methods)
+
+
+def generalisation(folder: Path) -> str:
+    """The generalisation suite's section (benchmarks/suite.py): the shared clips cut, looped,
+    re-skeletoned, turned and scaled as users bring them, the terrain takes, the bundled crawl."""
+    import suite
+    terrain = folder.parent / "terrain"
+    methods = ["footfall", "paper-pin"]
+    rows = suite.run(folder, terrain, methods)
+    rows += [suite.score_case(case, methods) for case in suite.floor_cases(Path("data"))]
+    Path("out").mkdir(exist_ok=True)
+    Path("out/suite.json").write_text(json.dumps(rows, indent=1, default=float))
+    return ("\n## Generalisation: clips as users bring them\n\n"
+            "`benchmarks/suite.py` (every case in out/suite.json): each shared clip as a whole take, cut to "
+            "start mid-flight (or mid-stance) and to end mid-flight (3 s), one pose-matched loop cycle of each "
+            "walk and run, in a toe-less skeleton (the End Site at the ball) and an ankle-only one, Y-down "
+            "(mirrored and turned), Z-up, child-sized (0.55 x, in inches, time x 0.74) and 2x-sized, with five "
+            "toes, on four legs; the terrain takes; the bundled crawl (floor work). Each cell: footfall's median "
+            "drift % (a loop's: stride error %) / vertical RMSE cm (clips), vs paper-pin's median drift. Targets "
+            "(issue 24): walk 3.5, run 5, jump 6, dance and other 5 %.\n\n" + suite.markdown(rows, methods))
 
 
 def main() -> int:
@@ -102,6 +124,7 @@ def main() -> int:
             cells = [f"{noisy[label]['footfall']['drift_pct']:.1f} / {noisy[label]['paper-pin']['drift_pct']:.1f}"
                      for label in labels]
             text += f"| {rate} | {degrees:g} deg | " + " | ".join(cells) + " |\n"
+    text += generalisation(folder)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text)
     compact = ["| class | " + " | ".join(METHODS) + " |", "|---|" + "---|" * len(METHODS)]

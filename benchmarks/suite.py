@@ -233,3 +233,59 @@ def medians(rows: list[dict], method: str, key: str, **where) -> tuple[float | N
     return (float(np.median(values)) if values else None), len(values)
 
 
+
+
+FAMILY_ORDER = ("whole", "cut-start", "cut-end", "loop", "toeless", "ankle", "floor") + WILD + ("terrain",)
+CLASSES = ("walk", "run", "jump", "dance", "other", "terrain")
+TARGETS = {"walk": 3.5, "run": 5.0, "jump": 6.0, "dance": 5.0, "other": 5.0}  # issue 24's, per class
+
+
+def floor_cases(data: Path) -> list[Case]:
+    """The floor-work family: the repository's bundled clips of a body on its hands, knees or seat."""
+    return [Case("floor", p.stem, "other", _fps(m), m) for p in sorted(data.glob("*crawl*.bvh"))
+            for m in [bvh.load(p)]]
+
+
+def markdown(rows: list[dict], methods: list[str]) -> str:
+    """The suite's tables: per family and rate, each class's median drift % (a loop's stride
+    error %) / vertical RMSE cm, and the frames with a joint over 2 cm under footfall's floor."""
+    lead = methods[0]
+    lines = ["| family | fps | " + " | ".join(CLASSES) + " | all | under the floor (frames) |",
+             "|---|---|" + "---|" * (len(CLASSES) + 2)]
+    families = sorted({r["family"] for r in rows}, key=lambda f: FAMILY_ORDER.index(f) if f in FAMILY_ORDER else 99)
+    for family in families:
+        for rate in sorted({r["rate"] for r in rows if r["family"] == family}, reverse=True):
+            key = "net_err_pct" if family == "loop" else "drift_pct"
+            cells = []
+            for cls in CLASSES + (None,):
+                where = dict(family=family, rate=rate) | ({"class": cls} if cls else {})
+                drift, n = medians(rows, lead, key, **where)
+                vertical, _ = medians(rows, lead, "v_rmse_m", **where)
+                others = [medians(rows, m, key, **where)[0] for m in methods[1:]]
+                if not n:
+                    cells.append("")
+                    continue
+                cell = f"{drift:.1f} / {100 * vertical:.1f} ({n})"
+                if others and others[0] is not None:
+                    cell += f" vs {others[0]:.1f}"
+                cells.append(cell)
+            under = sum(r["methods"].get(lead, {}).get("below_floor_frames") or 0 for r in rows
+                        if r["family"] == family and r["rate"] == rate)
+            lines.append(f"| {family} | {rate} | " + " | ".join(cells) + f" | {under} |")
+    errors = [r for r in rows if "error" in r]
+    wild_rows = [r for r in rows if "units_right" in r["methods"].get(lead, {})]
+    notes = []
+    for family in sorted({r["family"] for r in wild_rows}, key=FAMILY_ORDER.index):
+        found = [r["methods"][lead] for r in wild_rows if r["family"] == family]
+        notes.append(f"{family}: units right {sum(s['units_right'] for s in found)}/{len(found)}, "
+                     f"up right {sum(s['up_right'] for s in found)}/{len(found)}")
+    loops = [r for r in rows if r["family"] == "loop" and "error" not in r]
+    runs_over = [r["file"] for r in loops if r["class"] == "run" and r["methods"][lead]["net_err_pct"] > 4.0]
+    text = "\n".join(lines) + "\n\n"
+    if notes:
+        text += "Units and up axis inferred right: " + "; ".join(notes) + ".\n\n"
+    text += (f"Loop cycles: stride error median {medians(rows, lead, 'net_err_pct', family='loop')[0]:.1f} % "
+             f"(target 2 %); runs over 4 %: {', '.join(runs_over) or 'none'}.\n\n" if loops else "")
+    if errors:
+        text += "Cases that failed: " + "; ".join(f"{r['file']}: {r['error'][:80]}" for r in errors) + ".\n"
+    return text

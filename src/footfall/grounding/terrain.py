@@ -176,7 +176,10 @@ def _anchored(levels: list[float], chains: list[int], durations: list[float]) ->
             if durations[near].sum() >= FLOOR_SECONDS:
                 floor = float(np.median(levels[near]))
                 break
-        out[members] = levels[members] - floor
+        relative = levels[members] - floor
+        # nothing stands under the floor: a level found below it within LEVEL_TOLERANCE is the floor,
+        # read through the feet's own disagreement (as a step that small counts 0)
+        out[members] = np.where((relative < 0) & (relative >= -LEVEL_TOLERANCE), 0.0, relative)
     return out
 
 
