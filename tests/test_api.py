@@ -71,7 +71,7 @@ def test_the_viewer_marks_where_the_body_hangs_from_its_hands():
     frames = np.array(data["frames"])
     expected = np.zeros(len(frames), bool)
     for a, b in result.grounding.grips:
-        expected |= (frames >= a) & (frames <= b)
+        expected |= (frames >= a) & (frames < b)
     assert hanging.any() and np.array_equal(hanging, expected)
     walk = bvh.load(DATA / "cmu_02_01_walk.bvh")
     plain = ground_motion(walk)

@@ -731,10 +731,10 @@ def test_a_grip_replaces_a_path_only_beyond_friction():
         horizontal = swing.copy()
         grips = hang_from_grips(horizontal, com_h, hands, head, dt, 0)
         if taken:
-            assert grips and grips[0][0] == 0 and grips[0][1] >= 290
+            assert grips and grips[0][0] == 0 and grips[0][1] >= 291  # [start, stop)
             a, b = grips[0]
-            assert np.allclose(horizontal[a:b + 1], body_world[a:b + 1], atol=1e-9)
-            assert np.allclose(np.diff(horizontal[b:], axis=0), np.diff(swing[b:], axis=0))  # shifted, kept
+            assert np.allclose(horizontal[a:b], body_world[a:b], atol=1e-9)
+            assert np.allclose(np.diff(horizontal[b - 1:], axis=0), np.diff(swing[b - 1:], axis=0))  # shifted, kept
         else:
             assert grips == [] and np.array_equal(horizontal, swing)
 

@@ -1,13 +1,14 @@
 """footfall: put the missing ground translation back into BVH motion.
 
-    motion = footfall.load("walk_in_place.bvh")
-    result = footfall.ground(motion)          # translation, contacts, flights, diagnostics
+    result = footfall.ground("walk_in_place.bvh")    # or a footfall.load()ed Motion
+    result.translation, result.planted, result.phases, result.grounding.flights
     footfall.save(result, "walk.bvh")
 """
 
 from __future__ import annotations
 
 import os
+from dataclasses import replace
 
 from .bvh import BvhError, Motion, load, parse_bvh
 from .interop import from_bvhio, to_bvhio
@@ -17,10 +18,17 @@ __all__ = ["BvhError", "Motion", "Options", "Result", "from_bvhio", "ground", "l
 __version__ = "0.1.0"
 
 
-def ground(motion: Motion, **options) -> Result:
-    """Ground a loaded motion. Options: see ``footfall.Options`` (method, joint, up, units,
-    fps, ground, contacts, tpose, sole, smooth, hang, hold_toes)."""
-    return ground_motion(motion, Options(**options))
+def ground(motion: Motion | str | os.PathLike, options: Options | None = None, **overrides) -> Result:
+    """Ground a motion: a loaded ``Motion`` or a BVH file's path. ``options``: a
+    ``footfall.Options``; keyword ``overrides`` set its fields (method, joint, up, units, fps,
+    ground, contacts, tpose, sole, smooth, hang, hold_toes, floor, loop)."""
+    if isinstance(motion, (str, os.PathLike)):
+        motion = load(motion)
+    elif not isinstance(motion, Motion):
+        raise TypeError(f"ground takes a Motion (footfall.load) or a BVH file's path, not {type(motion).__name__}")
+    if options is not None and not isinstance(options, Options):
+        raise TypeError(f"options must be a footfall.Options, not {type(options).__name__}")
+    return ground_motion(motion, replace(options or Options(), **overrides))
 
 
 def save(what: Result | Motion, path: str | os.PathLike) -> None:

@@ -139,8 +139,25 @@ class Motion:
     def n_frames(self) -> int:
         return int(self.values.shape[0])
 
+    @property
+    def fps(self) -> float:
+        """Frames per second, as the header's Frame Time says."""
+        return 1.0 / self.frame_time
+
     def with_values(self, values: np.ndarray) -> "Motion":
         return replace(self, values=values)
+
+    def joint_positions(self, joints: list[str] | None = None) -> np.ndarray:
+        """(frames, joints, 3) world positions of every joint (End Sites included, in skeleton
+        order) or of the named ``joints``: the file's axes and units, its own translation applied."""
+        from .kinematics import world_positions
+
+        indices = None if joints is None else [self.skeleton.index(name) for name in joints]
+        return world_positions(self, indices)
+
+    def __repr__(self) -> str:
+        return (f"Motion({self.path or '<bytes>'!s}: {self.n_frames} frames at {self.fps:g} fps, "
+                f"{len(self.skeleton.joints)} joints, {self.values.shape[1]} channels)")
 
 
 # ----------------------------------------------------------------------------- parsing
@@ -311,8 +328,13 @@ _FRAMES_RE = re.compile(rb"^\s*Frames\s*:\s*(\S+)\s*(?:#.*)?$", re.IGNORECASE)
 _FRAME_TIME_RE = re.compile(rb"^\s*Frame\s+Time\s*:\s*(\S+)\s*(?:#.*)?$", re.IGNORECASE)
 
 
-def parse_bvh(data: bytes, path: str | None = None) -> Motion:
-    """Parse the bytes of a BVH file. Raises BvhError with a line number."""
+def parse_bvh(data: bytes | str, path: str | None = None) -> Motion:
+    """Parse a BVH file's bytes (or its text, as a str). Raises BvhError with a line number."""
+    if isinstance(data, str):
+        data = data.encode("utf-8")
+    elif not isinstance(data, (bytes, bytearray, memoryview, mmap.mmap)):
+        raise TypeError(f"parse_bvh takes a BVH file's bytes or text, not {type(data).__name__} "
+                        "(footfall.load reads a file by its path)")
     try:
         return _parse(data, path)
     except BvhError as error:

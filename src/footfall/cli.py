@@ -197,7 +197,8 @@ def _describe(summary: dict, output: str) -> str:
     phases = sum(len(v) for v in summary["contact_phases"].values())
     lines = [
         f"{summary['file']} -> {output}",
-        f"  frames      {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s; {summary['fps_how']})",
+        f"  frames      {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s; {summary['fps_how']});"
+        " 0-based, a range a-b from frame a up to b",
         f"  units       {UNIT_NAMES.get(summary['units'], summary['units'])}: {summary['units_how']}",
         f"  up axis     {_signed(summary['up'])}: {summary['up_how']}",
         f"  carrier     {summary['carrier']}: {summary['carrier_how']}",
@@ -333,7 +334,9 @@ def _expand(inputs: list[str]) -> list[tuple[str, str]]:
 @app.command(epilog="Examples:\n\n  footfall ground walk_in_place.bvh -o walk.bvh\n\n"
                     "  footfall ground captures/ -o grounded/ --jobs 4 --report report.jsonl\n\n"
                     "  cat a.bvh | footfall ground - -o - > b.bvh\n\n"
-                    "  footfall ground take.bvh -o out.bvh --units cm --up z --fps 30")
+                    "  footfall ground take.bvh -o out.bvh --units cm --up z --fps 30\n\n"
+                    "Frames are 0-based; every range (flights, contact phases, grips, footholds), in the "
+                    "report as in the JSON, is [start, stop): 'frames 11-44' is 11 up to 43.")
 def ground(
     ctx: typer.Context,
     inputs: List[str] = typer.Argument(..., help="BVH files, folders (searched recursively), globs, or - for stdin."),

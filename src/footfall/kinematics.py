@@ -231,3 +231,11 @@ def _forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None =
     parent_rotation = (np.broadcast_to(np.eye(3), (n_frames, 3, 3)) if carrier_parent_rotation is None
                        else _stacked(carrier_parent_rotation, n_frames, out_parent))
     return Pose(kept=kept_positions, carrier_parent_rotation=parent_rotation, rotations=kept, com=com)
+
+
+def world_positions(motion: Motion, joints: list[int] | None = None) -> np.ndarray:
+    """(frames, joints, 3) every joint's (or ``joints``') world position, End Sites included, in
+    the file's axes and units, the motion's own translation applied (carrier -1: none left out)."""
+    wanted = list(range(len(motion.skeleton.joints))) if joints is None else list(joints)
+    pose = forward_kinematics(motion, -1, joints=wanted, keep_positions=wanted)
+    return pose.at_many(wanted)

@@ -39,6 +39,9 @@ class Options:
 
 @dataclass
 class Result:
+    """One grounded motion. Units: ``translation`` and ``joint_positions()`` in the file's units
+    and axes (``metres_per_unit`` converts); ``grounding`` (its translation, radii, clearance,
+    footholds) in metres on canonical axes (+Y up); frames 0-based, every range [start, stop)."""
     source: Motion
     body: BodyModel
     grounding: GroundingResult
@@ -56,6 +59,53 @@ class Result:
     @property
     def carrier(self) -> int:
         return int(self.body.carrier.value)
+
+    @property
+    def fps(self) -> float:
+        return 1.0 / self.frame_time
+
+    @property
+    def metres_per_unit(self) -> float:
+        return float(self.body.units.value)
+
+    @property
+    def contact_weights(self) -> dict[str, np.ndarray]:
+        """Per contact point (by name, e.g. 'LeftToeBase'), its (frames,) weight in [0, 1]: how
+        much it bears the body."""
+        return {p.name: self.grounding.contact[:, k] for k, p in enumerate(self.body.contact_points)}
+
+    @property
+    def planted(self) -> dict[str, np.ndarray]:
+        """Per foot (by its ankle's name) and per other contact point (knee, hand, seat), a
+        (frames,) bool: planted (weight over 0.5, not in the air), as ``phases`` counts it."""
+        out = {}
+        for k, point in enumerate(self.body.contact_points):
+            name = (self.source.skeleton.joints[self.body.feet[point.foot][0]].name if point.foot >= 0
+                    else point.name)
+            down = (self.grounding.contact[:, k] > 0.5) & ~self.grounding.airborne
+            out[name] = out[name] | down if name in out else down
+        return out
+
+    @property
+    def phases(self) -> dict[str, list[list[int]]]:
+        """Per foot, its planted [start, stop) frame ranges (the report's and JSON's contact phases)."""
+        return _contact_phases(self.grounding, self.body, self.frame_time)
+
+    def joint_positions(self, *, grounded: bool = True, metres: bool = False) -> np.ndarray:
+        """(frames, joints, 3) world positions of every joint, End Sites included, in skeleton
+        order (``source.skeleton.joints``): of the grounded motion, or with ``grounded=False`` of
+        the input; the file's axes, in its units or, with ``metres``, in metres."""
+        motion = self.motion if grounded else self.source
+        if not grounded and self.carrier_values is not None:
+            raise ValueError("the input's values were released (Result.release); load the file again")
+        positions = motion.joint_positions()
+        return positions * self.metres_per_unit if metres else positions
+
+    def __repr__(self) -> str:
+        g = self.grounding
+        return (f"Result({self.source.path or '<bytes>'!s}: {self.source.n_frames} frames at {self.fps:g} fps, "
+                f"{g.method}, units {self.body.unit_name}, up {self.body.up.value}, "
+                f"{len(g.flights)} flights, {len(self.body.contact_points)} contact points)")
 
     def to_bytes(self) -> bytes:
         return bvh.render(self.source, self.carrier, self.translation)
@@ -80,7 +130,7 @@ class Result:
         world = self.grounding.translation
         first = self.body.motion_start
         steps = np.linalg.norm(np.diff(world[int(first):, [0, 2]], axis=0), axis=1)
-        contacts = _contact_phases(self.grounding, self.body)
+        contacts = _contact_phases(self.grounding, self.body, self.frame_time)
         pads = (None if self.grounding.radii is None else
                 {p.name: round(float(r), 4) for p, r in zip(self.body.contact_points, self.grounding.radii)})
         return {
@@ -153,8 +203,12 @@ def _released(motion: Motion, carrier: int) -> tuple[np.ndarray, Motion]:
     return motion.values[:, columns].copy(), motion.with_values(np.empty((motion.n_frames, 0)))
 
 
-def _contact_phases(grounding: GroundingResult, body: BodyModel) -> dict[str, list[list[int]]]:
-    """Per foot, the [start, end) frame ranges in which it is planted."""
+PHASE_GAP_SECONDS = 0.02  # a foot's weight dipping under 0.5 this briefly (its roll from heel to toe) stays planted
+
+
+def _contact_phases(grounding: GroundingResult, body: BodyModel, frame_time: float = 1 / 120) -> dict[str, list[list[int]]]:
+    """Per foot, the [start, stop) frame ranges in which it is planted."""
+    gap = max(1, int(round(PHASE_GAP_SECONDS / frame_time)))
     out = {}
     for f, chain in enumerate(body.feet):
         columns = [k for k, p in enumerate(body.contact_points) if p.foot == f]
@@ -162,10 +216,15 @@ def _contact_phases(grounding: GroundingResult, body: BodyModel) -> dict[str, li
             continue
         planted = grounding.contact[:, columns].max(axis=1) > 0.5
         planted &= ~grounding.airborne
-        edges = np.diff(np.concatenate(([0], planted.astype(np.int8), [0])))
-        starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+        runs = _runs(planted)
+        merged = []  # a weight flickering across 0.5 for a frame or so (heel to toe) is one phase
+        for a, b in runs:
+            if merged and a - merged[-1][1] <= gap and not grounding.airborne[merged[-1][1]:a].any():
+                merged[-1][1] = b
+            else:
+                merged.append([a, b])
         name = body.contact_points[columns[0]].name
-        out[name] = [[int(a), int(b)] for a, b in zip(starts, ends) if b - a >= 2]
+        out[name] = [[int(a), int(b)] for a, b in merged if b - a >= 2]
     return out
 
 
@@ -494,11 +553,11 @@ def _sliced(grounding: GroundingResult, frames: slice) -> GroundingResult:
     its horizontal path starting at the origin."""
     start, stop = frames.start, frames.stop
 
-    def ranges(items, inclusive: bool = False):
+    def ranges(items):
         out = []
         for a, b in items:
-            a2, b2 = max(a, start), min(b, stop - 1 if inclusive else stop)
-            if b2 > a2 or (inclusive and b2 >= a2):
+            a2, b2 = max(a, start), min(b, stop)
+            if b2 > a2:
                 out.append((a2 - start, b2 - start))
         return out
 
@@ -506,7 +565,7 @@ def _sliced(grounding: GroundingResult, frames: slice) -> GroundingResult:
     translation[:, [0, 2]] -= translation[0, [0, 2]]
     out = replace(grounding, translation=translation, contact=grounding.contact[frames],
                   airborne=grounding.airborne[frames], flights=ranges(grounding.flights),
-                  grips=ranges(grounding.grips, inclusive=True),
+                  grips=ranges(grounding.grips),
                   clearance=None if grounding.clearance is None else grounding.clearance[frames],
                   warnings=list(grounding.warnings),
                   footholds=[replace(h, start=max(h.start, start) - start, stop=min(h.stop, stop) - start)
@@ -603,7 +662,7 @@ def _parts_below_floor(heights: dict[str, np.ndarray], carrier_height: np.ndarra
         below = np.flatnonzero(world < -BELOW_FLOOR)
         if len(below) * frame_time >= BELOW_FLOOR_SECONDS:
             where = (f"the {name} go {100 * -world.min():.0f} cm below the floor in {len(below)} frames "
-                     f"({first + below[0]}-{first + below[-1]})")
+                     f"({first + below[0]}-{first + below[-1] + 1})")
             if name in ("knees", "hands"):
                 out.append(f"{where}: kneeling or crawling? --contacts all lets knees and hands carry the body")
             else:

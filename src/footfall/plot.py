@@ -54,7 +54,7 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
         top.plot(world[a:b, 0], world[a:b, 2], color="#c62828", lw=3, solid_capstyle="round")
     top.plot([], [], color="#c62828", lw=3, label="flight")
     for a, b in grounding.grips:
-        top.plot(world[a:b + 1, 0], world[a:b + 1, 2], color="#6a1b9a", lw=3, solid_capstyle="round")
+        top.plot(world[a:b, 0], world[a:b, 2], color="#6a1b9a", lw=3, solid_capstyle="round")
     if grounding.grips:
         top.plot([], [], color="#6a1b9a", lw=3, label="hanging from the hands")
     top.plot(world[first, 0], world[first, 2], "o", color="#263238", label="start")

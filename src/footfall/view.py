@@ -61,10 +61,10 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
 
 
 def _in_phases(frames: np.ndarray, phases) -> list[int]:
-    """1 for each shown frame inside one of the [first, last] phases, else 0."""
+    """1 for each shown frame inside one of the [start, stop) phases, else 0."""
     inside = np.zeros(len(frames), bool)
     for a, b in phases:
-        inside |= (frames >= a) & (frames <= b)
+        inside |= (frames >= a) & (frames < b)
     return inside.astype(int).tolist()
 
 

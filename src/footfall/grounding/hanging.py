@@ -3,7 +3,7 @@ hands hold still, not the feet.
 
 Input: the pinned horizontal path (F, 2), the body-relative COM, the two hands (F, 2, 3) and the
 head's top height (F,); output: the path with the grips' frames replaced and the grips taken,
-each [first, last] frame (both held). Metres, seconds, +Y up; frames 0-based.
+each [start, stop) of frames held. Metres, seconds, +Y up; frames 0-based.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ GRIP_MIN_FRAMES = 5  # a grip shorter than this is too short to measure an accel
 
 
 def grip_candidates(hands: np.ndarray, head_height: np.ndarray, dt: float, first: int) -> list[tuple[int, int]]:
-    """[a, b] frame ranges in which the body may hang from its hands: both hands above the head's
+    """Transition ranges [a, b) (frames a..b held) in which the body may hang from its hands: both hands above the head's
     top, keeping their distance (GRIP_RIGIDITY over GRIP_SECONDS), for at least GRIP_SECONDS."""
     left, right = hands[:, 0], hands[:, 1]
     overhead = np.minimum(left[:, 1], right[:, 1]) > head_height
@@ -44,7 +44,7 @@ def hang_from_grips(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray
     still replaces the feet's when the feet's would push the centre of mass harder than friction
     allows (RMS horizontal acceleration over FRICTION * g: it follows a swinging leg as if it
     stood) and the grip's accelerates it less. ``horizontal`` (frames, 2) is changed in place,
-    later frames shifted to stay continuous. Returns the grips taken, as [first, last] frames."""
+    later frames shifted to stay continuous. Returns the grips taken, as [start, stop) frames."""
     taken = []
     middle = hands[:, :, [0, 2]].mean(axis=1)
     for a, b in grip_candidates(hands, head_height, dt, first):  # transitions a..b-1: frames a..b
@@ -57,7 +57,7 @@ def hang_from_grips(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray
             shift = held[-1] - horizontal[b]
             horizontal[a:b + 1] = held
             horizontal[b + 1:] += shift
-            taken.append((a, b))
+            taken.append((a, b + 1))  # frames a..b held
     return taken
 
 

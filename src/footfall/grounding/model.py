@@ -2,8 +2,9 @@
 world translation out.
 
 Canonical frame throughout: metres, seconds, +Y up, X and Z horizontal; frames are 0-based
-rows. A flight is reported as the half-open range [first airborne frame, first frame back on
-the floor); the grips as [first, last] frames held, both ends included (README "Frame ranges").
+rows. Every range is half-open, [start, stop): a flight from its first airborne frame to the
+first frame back on the floor, a grip from its first frame held to the first let go (README
+"Frame ranges").
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ class GroundingResult:
     input_jitter: float | None = None  # m: the input's frame-to-frame noise, when it was filtered out
     smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
     likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
-    grips: list[tuple[int, int]] = field(default_factory=list)  # [first, last] frames hanging from the hands
+    grips: list[tuple[int, int]] = field(default_factory=list)  # [start, stop) frames hanging from the hands
     toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)
     gravity_ratio: float | None = None  # the gravity the long flights fall under, over the one assumed (flights.measured_gravity)
     gravity_flights: int = 0  # how many flights told it
@@ -58,3 +59,7 @@ class GroundingResult:
     ends_in_air: bool = False  # ... at its end: its last flight runs to the last frame
     loop: dict | None = None  # one cycle of a loop: period_frames, stride_m, velocity_mps (x, z), speed_mps
     footholds: list = field(default_factory=list)  # terrain.Foothold per support: foot, [start, stop), height, position
+
+    def __repr__(self) -> str:
+        return (f"GroundingResult({self.method}: {len(self.translation)} frames, {self.contact.shape[1]} points, "
+                f"{len(self.flights)} flights, {len(self.grips)} grips, {len(self.footholds)} footholds)")
