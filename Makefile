@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 SHARED ?= ../shared/data
 
-.PHONY: demo test fuzz eval bench clean setup browser-deps
+.PHONY: demo test fuzz eval bench clean setup browser-deps blender-addon test-blender
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -40,3 +40,15 @@ browser-deps:
 
 clean:
 	rm -rf $(VENV) out .pytest_cache
+
+# The Blender extension: dist/footfall_blender.zip (footfall's core vendored, numpy only)
+blender-addon:
+	$(PYTHON) blender/build.py dist/footfall_blender.zip
+
+# The extension's tests, headless in bpy 4.5 (Blender as a Python module: Python 3.11, ~1 GB) in
+# its own venv; says why and stops cleanly where bpy cannot be installed here.
+BLENDER_VENV ?= .venv-blender
+test-blender: blender-addon
+	@if [ ! -x $(BLENDER_VENV)/bin/python ]; then python3.11 -m venv $(BLENDER_VENV) || { echo "test-blender skipped: no python3.11 for bpy 4.5"; exit 0; }; fi
+	@$(BLENDER_VENV)/bin/python -c "import bpy" 2>/dev/null || $(BLENDER_VENV)/bin/python -m pip install --quiet --disable-pip-version-check 'bpy==4.5.*' pytest numpy || { echo "test-blender skipped: bpy 4.5 could not be installed (PyPI unreachable?)"; exit 0; }
+	$(BLENDER_VENV)/bin/python -m pytest -q -p no:cacheprovider tests_blender
