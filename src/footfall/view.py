@@ -57,7 +57,34 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
         "flights": [[int(a), int(b)] for a, b in result.grounding.flights],
         "hanging": _in_phases(frames, result.grounding.grips),
         "carrier": int(result.carrier),
+        # the input's own floor: its feet's level (an in-place input hangs its hips at the origin)
+        "floor_before": round(float(np.percentile(world_before[..., 1].min(axis=1), 2)), 3),
+        "footprints": _footprints(result, body, frames, contacts, planted),
+        "footholds": [[round(h.position[0], 3), round(h.height, 3), round(h.position[1], 3),
+                       int(np.searchsorted(frames, h.start)), int(np.searchsorted(frames, h.stop))]
+                      for h in result.grounding.footholds],
     }
+
+
+def _footprints(result: Result, body, frames: np.ndarray, contacts: np.ndarray, planted: np.ndarray) -> list:
+    """[x, y, z, first shown frame, foot] where each foot stood in each contact phase
+    (Result.phases): its planted pads' median world position, metres, on the pads' soles (the
+    viewer draws each once it is stepped on)."""
+    radii = result.grounding.radii if result.grounding.radii is not None else np.zeros(len(body.contact_points))
+    names = {p.name: p.foot for p in body.contact_points if p.foot >= 0}
+    out = []
+    for name, phases in result.phases.items():
+        foot = names.get(name, -1)
+        columns = [k for k, p in enumerate(body.contact_points) if p.foot == foot]
+        for start, stop in phases:
+            a, b = np.searchsorted(frames, start), np.searchsorted(frames, stop)
+            down = planted[a:b][:, columns]
+            pads = contacts[a:b][:, columns][down]
+            if len(pads):
+                soles = pads[:, 1] - np.broadcast_to(radii[columns], down.shape)[down]
+                x, _, z = np.median(pads, axis=0)
+                out.append([round(float(x), 3), round(float(np.median(soles)), 3), round(float(z), 3), int(a), foot])
+    return out
 
 
 def _in_phases(frames: np.ndarray, phases) -> list[int]:
@@ -98,12 +125,15 @@ _TEMPLATE = r"""<!doctype html>
  #slider{flex:1;min-width:200px}
  #timeline{display:block;width:100%;height:14px}
  button,select{font:inherit}
+ #help{padding:4px 12px 8px;color:#555;font-size:12px}
  .legend span{display:inline-block;width:10px;height:10px;margin:0 4px 0 10px;vertical-align:middle}
 </style></head>
 <body>
 <header><b>footfall</b> &mdash; __TITLE__ <span class="legend"><span style="background:#607d8b"></span>input
 <span style="background:#1565c0"></span>grounded <span style="background:#ef6c00"></span>planted contact
-<span style="background:#ffcdd2"></span>flight <span style="background:#ce93d8"></span>hanging from the hands</span></header>
+<span style="background:#ffcdd2"></span>flight <span style="background:#ce93d8"></span>hanging from the hands
+<span style="background:rgba(21,101,192,0.5);border-radius:50%"></span>footprint
+<span style="background:rgba(141,110,99,0.4);border:1px solid #8d6e63"></span>raised foothold</span></header>
 <div id="views">
  <div class="view" id="viewA"><canvas id="canvasA"></canvas><div class="label">input</div><div class="air" id="airA">airborne</div></div>
  <div class="view" id="viewB"><canvas id="canvasB"></canvas><div class="label" id="labelB">grounded</div><div class="air" id="airB">airborne</div></div>
@@ -115,18 +145,22 @@ _TEMPLATE = r"""<!doctype html>
  <label>speed <select id="speed"><option>0.25</option><option>0.5</option><option selected>1</option><option>2</option></select></label>
  <label>layout <select id="layout"><option value="side">side by side</option><option value="overlay">overlay</option></select></label>
  <label><input type="checkbox" id="follow" checked> camera follows</label>
+ <button id="reset">Reset view</button>
 </div>
-<div style="padding:0 12px 8px"><canvas id="timeline"></canvas></div>
+<div style="padding:0 12px"><canvas id="timeline" title="click or drag to seek"></canvas></div>
+<div id="help">Space play/pause &middot; &larr; &rarr; step a frame &middot; drag: orbit &middot; right-drag or
+Shift-drag: pan &middot; wheel: zoom &middot; R reset view &middot; F camera follows &middot; O overlay &middot;
+click the timeline to seek &middot; footprints: where each planted foot stood</div>
 <script>
 "use strict";
 const D = __DATA__;
 const N = D.frames.length;
-const state = {frame: 0, playing: false, speed: 1, follow: true, layout: "side", yaw: 0.6, pitch: 0.35, last: null, acc: 0};
+const VIEW = {yaw: 0.6, pitch: 0.35, zoom: 1, panX: 0, panY: 0};
+const state = Object.assign({frame: 0, playing: false, speed: 1, follow: true, layout: "side", last: null, acc: 0}, VIEW);
 const $ = id => document.getElementById(id);
 const slider = $("slider");
 slider.max = N - 1;
-const children = D.parents.map(() => []);
-D.parents.forEach((p, i) => { if (p >= 0) children[p].push(i); });
+const NEAR = -2.0;  // depth (m, towards the camera) past which nothing is drawn: the camera sits at -4.5
 
 function bounds(frames) {
   let lo = [1e9, 1e9, 1e9], hi = [-1e9, -1e9, -1e9];
@@ -141,27 +175,26 @@ function project(p, target, w, h, scale) {
   const cy = Math.cos(state.yaw), sy = Math.sin(state.yaw), cp = Math.cos(state.pitch), sp = Math.sin(state.pitch);
   const xr = cy * x - sy * z, zr = sy * x + cy * z;
   const yr = cp * y - sp * zr, depth = sp * y + cp * zr;
-  const persp = 4.5 / (4.5 + depth);
-  return [w / 2 + xr * scale * persp, h * 0.5 - yr * scale * persp, depth];
+  const persp = 4.5 / (4.5 + Math.max(depth, NEAR));
+  return [w / 2 + state.panX + xr * scale * persp, h * 0.5 + state.panY - yr * scale * persp, depth];
+}
+
+function segment(ctx, a, b, target, w, h, scale) {  // a line in the world, the part in front of the camera
+  const p = project(a, target, w, h, scale), q = project(b, target, w, h, scale);
+  if (p[2] <= NEAR || q[2] <= NEAR) return;
+  ctx.moveTo(p[0], p[1]); ctx.lineTo(q[0], q[1]);
 }
 
 function drawFigure(ctx, pts, colour, target, w, h, scale, f, marks) {
   ctx.strokeStyle = colour; ctx.lineWidth = 2.5; ctx.lineCap = "round";
   ctx.beginPath();
-  D.parents.forEach((p, i) => {
-    if (p < 0) return;
-    const a = project(pts[p], target, w, h, scale), b = project(pts[i], target, w, h, scale);
-    ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]);
-  });
+  D.parents.forEach((p, i) => { if (p >= 0) segment(ctx, pts[p], pts[i], target, w, h, scale); });
   ctx.stroke();
   const c = project(pts[D.carrier], target, w, h, scale);
   ctx.fillStyle = colour; ctx.beginPath(); ctx.arc(c[0], c[1], 4, 0, 7); ctx.fill();
   if (!marks) return;
   ctx.lineWidth = 1.5; ctx.setLineDash([3, 3]); ctx.beginPath();
-  D.virtual.forEach(k => {  // a toe-less foot's toes: from its ball to their tip
-    const a = project(pts[D.contact_joints[k]], target, w, h, scale), b = project(D.contacts[f][k], target, w, h, scale);
-    ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]);
-  });
+  D.virtual.forEach(k => segment(ctx, pts[D.contact_joints[k]], D.contacts[f][k], target, w, h, scale));  // toe-less toes
   ctx.stroke(); ctx.setLineDash([]);
   D.contact_joints.forEach((j, k) => {
     if (!D.planted[f][k]) return;
@@ -170,40 +203,76 @@ function drawFigure(ctx, pts, colour, target, w, h, scale, f, marks) {
   });
 }
 
-function drawFloor(ctx, target, w, h, scale) {
+function drawFloor(ctx, target, w, h, scale, level) {
   ctx.strokeStyle = "#d0d7de"; ctx.lineWidth = 1;
-  const step = 0.5, reach = 6;
+  const step = 0.5, reach = 5, pieces = 20;
   const gx = Math.round(target[0] / step) * step, gz = Math.round(target[2] / step) * step;
   ctx.beginPath();
   for (let i = -reach; i <= reach; i += step) {
-    for (const [a, b] of [[[gx + i, 0, gz - reach], [gx + i, 0, gz + reach]], [[gx - reach, 0, gz + i], [gx + reach, 0, gz + i]]]) {
-      const p = project(a, target, w, h, scale), q = project(b, target, w, h, scale);
-      ctx.moveTo(p[0], p[1]); ctx.lineTo(q[0], q[1]);
+    for (let s = 0; s < pieces; s++) {  // in pieces, so a line reaching behind the camera stops before it
+      const u = -reach + 2 * reach * s / pieces, v = -reach + 2 * reach * (s + 1) / pieces;
+      segment(ctx, [gx + i, level, gz + u], [gx + i, level, gz + v], target, w, h, scale);
+      segment(ctx, [gx + u, level, gz + i], [gx + v, level, gz + i], target, w, h, scale);
     }
   }
   ctx.stroke();
+}
+
+function drawTrail(ctx, frames, level, f, target, w, h, scale, colour) {  // the carrier's path on the floor
+  ctx.strokeStyle = colour; ctx.lineWidth = 1.5; ctx.globalAlpha = 0.55; ctx.beginPath();
+  for (let i = 1; i <= f; i++) {
+    const a = frames[i - 1][D.carrier], b = frames[i][D.carrier];
+    segment(ctx, [a[0], level, a[2]], [b[0], level, b[2]], target, w, h, scale);
+  }
+  ctx.stroke(); ctx.globalAlpha = 1;
+}
+
+function drawFootprints(ctx, f, target, w, h, scale) {
+  for (const [x, y, z, first, foot] of D.footprints) {
+    if (first > f) continue;
+    const p = project([x, y, z], target, w, h, scale);
+    if (p[2] <= NEAR) continue;
+    ctx.fillStyle = foot % 2 ? "rgba(239,108,0,0.55)" : "rgba(21,101,192,0.5)";
+    ctx.beginPath(); ctx.ellipse(p[0], p[1], 9, 4, 0, 0, 7); ctx.fill();
+  }
+  for (const [x, y, z, a] of D.footholds) {  // terrain: a block under the foot, at its height
+    if (a > f || y <= 0) continue;
+    ctx.strokeStyle = "#8d6e63"; ctx.fillStyle = "rgba(141,110,99,0.25)"; ctx.beginPath();
+    const corners = [[-0.15, -0.12], [0.15, -0.12], [0.15, 0.12], [-0.15, 0.12]].map(([u, v]) => project([x + u, y, z + v], target, w, h, scale));
+    corners.forEach((c, i) => i ? ctx.lineTo(c[0], c[1]) : ctx.moveTo(c[0], c[1]));
+    ctx.closePath(); ctx.fill(); ctx.stroke();
+    ctx.beginPath(); segment(ctx, [x, y, z], [x, 0, z], target, w, h, scale); ctx.stroke();
+  }
 }
 
 function drawView(canvas, which, f) {
   const ctx = canvas.getContext("2d");
   const rect = canvas.getBoundingClientRect();
   const w = canvas.width = Math.max(50, Math.round(rect.width)), h = canvas.height = Math.max(50, Math.round(rect.height));
-  const airborne = D.airborne[f];
-  ctx.fillStyle = airborne ? "#fff0f0" : "#ffffff"; ctx.fillRect(0, 0, w, h);
-  const scale = h / 2.6;
+  ctx.fillStyle = which !== "before" && D.airborne[f] ? "#fff0f0" : "#ffffff"; ctx.fillRect(0, 0, w, h);
   const main = which === "before" ? D.before : D.after;
   const anchor = main[f][D.carrier];
   let low = 1e9, high = -1e9;
   for (const p of main[f]) { low = Math.min(low, p[1]); high = Math.max(high, p[1]); }
   const middle = (low + high) / 2;  // the figure's own middle: an input without translation hangs at the origin
-  const target = state.follow ? [anchor[0], middle, anchor[2]] : [sceneCentre[0], middle, sceneCentre[2]];
-  drawFloor(ctx, target, w, h, scale);
-  if (which === "overlay") {
-    drawFigure(ctx, D.before[f], "#90a4ae", target, w, h, scale, f, false);
-    drawFigure(ctx, D.after[f], "#1565c0", target, w, h, scale, f, true);
-  } else {
-    drawFigure(ctx, main[f], which === "before" ? "#607d8b" : "#1565c0", target, w, h, scale, f, which === "after");
+  let scale = h / 2.6;
+  if (!state.follow) {  // the whole scene in view
+    const extent = Math.max(sceneBox[1][0] - sceneBox[0][0], sceneBox[1][2] - sceneBox[0][2], 1);
+    scale = Math.min(scale, 0.8 * w / extent);
   }
+  scale *= state.zoom;
+  const target = state.follow ? [anchor[0], middle, anchor[2]] : [sceneCentre[0], middle, sceneCentre[2]];
+  const level = which === "before" ? D.floor_before : 0;
+  drawFloor(ctx, target, w, h, scale, level);
+  if (which === "before") {
+    drawTrail(ctx, D.before, level, f, target, w, h, scale, "#607d8b");
+    drawFigure(ctx, D.before[f], "#607d8b", target, w, h, scale, f, false);
+    return;
+  }
+  drawFootprints(ctx, f, target, w, h, scale);
+  drawTrail(ctx, D.after, 0, f, target, w, h, scale, "#1565c0");
+  if (which === "overlay") drawFigure(ctx, D.before[f], "#90a4ae", target, w, h, scale, f, false);
+  drawFigure(ctx, D.after[f], "#1565c0", target, w, h, scale, f, true);
 }
 
 function drawTimeline() {
@@ -217,6 +286,12 @@ function drawTimeline() {
   ctx.fillStyle = "#263238"; ctx.fillRect(state.frame / Math.max(1, N - 1) * (w - 2), 0, 2, h);
 }
 
+function layout() {  // the views fill the window above the controls
+  const used = document.querySelector("header").offsetHeight + $("controls").offsetHeight + $("timeline").offsetHeight
+             + $("help").offsetHeight + 24;
+  $("views").style.height = Math.max(200, window.innerHeight - used) + "px";
+}
+
 function draw() {
   const f = state.frame;
   const side = state.layout === "side";
@@ -224,12 +299,17 @@ function draw() {
   $("labelB").textContent = side ? "grounded" : "overlay: input (grey), grounded (blue)";
   if (side) drawView($("canvasA"), "before", f);
   drawView($("canvasB"), side ? "after" : "overlay", f);
-  $("airA").style.display = $("airB").style.display = D.airborne[f] ? "block" : "none";
+  $("airA").style.display = "none";  // the input has no flights of its own: footfall found them
+  $("airB").style.display = D.airborne[f] ? "block" : "none";
   const t = D.frames[f] / (D.fps * D.stride);
   $("counter").textContent = `frame ${D.frames[f]} / ${D.frames[N - 1]}  ·  ${t.toFixed(2)} s`;
   slider.value = f;
+  $("follow").checked = state.follow;
+  $("layout").value = state.layout;
   drawTimeline();
-  window.footfallViewer = {frame: D.frames[f], index: f, frames: N, playing: state.playing};
+  window.footfallViewer = {frame: D.frames[f], index: f, frames: N, playing: state.playing, zoom: state.zoom,
+                           pan: [state.panX, state.panY], yaw: state.yaw, pitch: state.pitch, follow: state.follow,
+                           layout: state.layout, viewHeight: $("views").offsetHeight};
 }
 
 function tick(now) {
@@ -248,29 +328,54 @@ function setPlaying(on) {
   $("play").textContent = on ? "Pause" : "Play";
   if (on) requestAnimationFrame(tick);
 }
+function resetView() { Object.assign(state, VIEW); draw(); }
+function seek(e) {
+  const r = $("timeline").getBoundingClientRect();
+  state.frame = Math.max(0, Math.min(N - 1, Math.round((e.clientX - r.left) / r.width * (N - 1)))); draw();
+}
 $("play").onclick = () => setPlaying(!state.playing);
+$("reset").onclick = resetView;
 slider.oninput = () => { state.frame = +slider.value; draw(); };
 $("speed").onchange = e => { state.speed = +e.target.value; };
 $("layout").onchange = e => { state.layout = e.target.value; draw(); };
 $("follow").onchange = e => { state.follow = e.target.checked; draw(); };
+let seeking = false;
+$("timeline").addEventListener("pointerdown", e => { seeking = true; seek(e); });
 document.addEventListener("keydown", e => {
+  if (e.target.tagName === "SELECT") return;
   if (e.key === " ") { e.preventDefault(); setPlaying(!state.playing); }
   if (e.key === "ArrowRight") { state.frame = Math.min(N - 1, state.frame + 1); draw(); }
   if (e.key === "ArrowLeft") { state.frame = Math.max(0, state.frame - 1); draw(); }
+  if (e.key === "r" || e.key === "R") resetView();
+  if (e.key === "f" || e.key === "F") { state.follow = !state.follow; draw(); }
+  if (e.key === "o" || e.key === "O") { state.layout = state.layout === "side" ? "overlay" : "side"; draw(); }
 });
 let drag = null;
 for (const id of ["canvasA", "canvasB"]) {
-  $(id).addEventListener("pointerdown", e => { drag = [e.clientX, e.clientY, state.yaw, state.pitch]; });
+  const canvas = $(id);
+  canvas.addEventListener("contextmenu", e => e.preventDefault());
+  canvas.addEventListener("pointerdown", e => {
+    drag = {x: e.clientX, y: e.clientY, pan: e.button === 2 || e.shiftKey, yaw: state.yaw, pitch: state.pitch,
+            panX: state.panX, panY: state.panY};
+  });
+  canvas.addEventListener("wheel", e => {
+    e.preventDefault();
+    state.zoom = Math.max(0.1, Math.min(20, state.zoom * Math.exp(-e.deltaY * 0.0015))); draw();
+  }, {passive: false});
 }
 window.addEventListener("pointermove", e => {
+  if (seeking) { seek(e); return; }
   if (!drag) return;
-  state.yaw = drag[2] + (e.clientX - drag[0]) * 0.01;
-  state.pitch = Math.max(-0.2, Math.min(1.4, drag[3] + (e.clientY - drag[1]) * 0.01));
+  if (drag.pan) { state.panX = drag.panX + e.clientX - drag.x; state.panY = drag.panY + e.clientY - drag.y; }
+  else {
+    state.yaw = drag.yaw + (e.clientX - drag.x) * 0.01;
+    state.pitch = Math.max(-0.2, Math.min(1.4, drag.pitch + (e.clientY - drag.y) * 0.01));
+  }
   draw();
 });
-window.addEventListener("pointerup", () => { drag = null; });
-window.addEventListener("resize", draw);
-document.getElementById("views").style.height = Math.round(window.innerHeight * 0.7) + "px";
+window.addEventListener("pointerup", () => { drag = null; seeking = false; });
+window.addEventListener("resize", () => { layout(); draw(); });
+layout();
 const start = new URLSearchParams(location.hash.slice(1)).get("frame");
 if (start) state.frame = Math.max(0, Math.min(N - 1, +start));
 draw();
