@@ -246,9 +246,9 @@ def test_config_file_takes_the_flags_names_and_refuses_a_typo(tmp_path):
     typo = run("ground", SAMPLE, "-o", tmp_path / "p.bvh", cwd=tmp_path)
     assert typo.returncode == 2 and not (tmp_path / "p.bvh").exists()
     assert b"unknown option 'smoth'" in typo.stderr and b"did you mean 'smooth'" in typo.stderr
-    config.write_text("[plot]\nunits = 'cm'\n")
+    config.write_text("[bench]\nunits = 'cm'\n")  # a table for no command (plot and view take ground's)
     table = run("ground", SAMPLE, "-o", tmp_path / "p.bvh", cwd=tmp_path)
-    assert table.returncode == 2 and b"no table [plot]" in table.stderr
+    assert table.returncode == 2 and b"no table [bench]" in table.stderr
 
 
 def test_the_report_says_what_meets_the_floor(tmp_path):

@@ -17,7 +17,7 @@ from typing import List, Optional
 import typer
 
 from . import __version__, bvh
-from .body import UNIT_NAMES, UNITS_TO_M, _signed, up_axis_name
+from .body import UNIT_NAMES, UNITS_TO_M, _signed, choose_carrier, up_axis_name
 from .bvh import BvhError
 from .grounding import METHODS
 from .pipeline import Options, ground_motion, strip_parts
@@ -33,7 +33,7 @@ app = typer.Typer(
          "Example: [bold]footfall ground walk_in_place.bvh -o walk.bvh[/bold]",
 )
 
-UNITS_HELP = f"File units: {'|'.join(UNITS_TO_M)}|auto, or metres per file unit (e.g. 0.01)."
+UNITS_HELP = f"File units: {'|'.join(UNITS_TO_M)}|auto (any case), or metres per file unit (e.g. 0.01)."
 UP_HELP = ("The file's up axis: y, -y, z, -z, x or -x (a minus sign for a file whose up points along the axis's "
            "negative side, as Y-down exports do). Default: inferred from the legs, checked against the head.")
 
@@ -47,7 +47,23 @@ def _fail(message: str, code: int = 1) -> "typer.Exit":
     return typer.Exit(code)
 
 
-CONFIG_COMMANDS = ("ground", "eval", "info", "strip")  # the commands a configuration file sets options of
+# the grounding's options, shared by ground, plot and view (so each draws what ground writes)
+_METHOD = typer.Option("footfall", "--method", "-m", help=f"Grounding method: {', '.join(METHODS)} (the paper's two are references).")
+_JOINT = typer.Option(None, "--joint", help="Joint that carries the translation (default: the ROOT, or the child below a static ROOT).")
+_UP = typer.Option(None, "--up", help=UP_HELP)
+_UNITS = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length.")
+_FPS = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong (ground warns, naming a likely rate, when the motion looks played too fast: the supported body falls faster than gravity).")
+_GROUND_HEIGHT = typer.Option(0.0, "--ground", help="Floor height in metres. It meets 1.5 cm of plantar tissue under the lowest foot joint (--ground -0.015 puts the joint itself on the floor at 0).")
+_CONTACTS = typer.Option(None, "--contacts", help="Contact points. auto: the feet, and the knees, hands, elbows and seat too where the feet alone leave the body under the floor (kneeling, crawling, sitting); feet: the ankle, ball and toe tip pads only; ends: every End Site (the paper's default); all: feet, knees, hands, elbows and seat throughout. Default: auto; ends for the paper methods.")
+_TPOSE = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame).")
+_SOLE = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: 1.5 cm of plantar tissue under the lowest foot joint touches the floor (--ground -0.015 puts the joint itself there).")
+_SMOOTH = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so).")
+_HANG = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are over the head and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line). --no-hang keeps the feet's path.")
+_HOLD_TOES = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 3.9 -> 4.2 % (walks 3.0 -> 3.9): their capture's own toes slide, which the default follows.")
+_LOOP = typer.Option(None, "--loop/--no-loop", help="Ground the clip as one cycle of a loop (a game's walk or run cycle): the phase across the join is one flight or one stance, the same speed on both sides, and the report gives the stride. Default: when the last pose meets the first.")
+_FLOOR = typer.Option("auto", "--floor", help="auto: where the feet stand at distinct heights (steps, boxes, a platform), each foothold is the floor under that foot (the report's terrain line); flat: one floor at --ground; terrain: footholds even where one floor explains the motion as well.")
+
+CONFIG_COMMANDS = ("ground", "plot", "view", "eval", "info", "strip")  # the commands a configuration file sets options of
 
 
 def _config_defaults(group) -> tuple[dict, str | None]:
@@ -128,8 +144,43 @@ def main(ctx: typer.Context,
         typer.echo(ctx.get_help())
         raise typer.Exit(0)
     defaults, where = _config_defaults(ctx.command)
+    if where:
+        _validate_config(defaults, where)
     ctx.default_map = {**defaults, **(ctx.default_map or {})}
     ctx.meta["footfall.config"] = where
+    used = defaults.get(ctx.invoked_subcommand) or {}
+    if used and ctx.invoked_subcommand == "eval":  # scores under options nobody typed: say so
+        _err(f"footfall: options from {where}: " + ", ".join(f"{k.replace('_', '-')} = {v!r}" for k, v in used.items()))
+
+
+def _validate_config(defaults: dict, where: str) -> None:
+    """A configured value the flag would refuse is refused naming the file (a typo in
+    footfall.toml must not read as one on the command line)."""
+    for command, values in defaults.items():
+        for key, value in values.items():
+            problem = None
+            if key == "method" and value not in METHODS:
+                problem = f"use one of: {', '.join(METHODS)}"
+            elif key == "contacts" and value not in ("auto", "feet", "ends", "all"):
+                problem = "use auto, feet, ends or all"
+            elif key == "floor" and value not in ("auto", "flat", "terrain"):
+                problem = "use auto, flat or terrain"
+            elif key == "up":
+                try:
+                    up_axis_name(str(value))
+                except ValueError as error:
+                    problem = str(error)
+            elif key == "units" and not (isinstance(value, (int, float)) and value > 0) and \
+                    str(value).lower() not in tuple(UNITS_TO_M) + ("auto",):
+                try:
+                    if float(value) <= 0:
+                        raise ValueError
+                except (TypeError, ValueError):
+                    problem = f"use {'|'.join(UNITS_TO_M)}|auto or metres per unit"
+            elif key == "fps" and not (isinstance(value, (int, float)) and value > 0):
+                problem = "a frame rate is a positive number"
+            if problem:
+                raise _fail(f"{where}: {key.replace('_', '-')} = {value!r} ({command}): {problem}", 2)
 
 
 def _credit_config(ctx: typer.Context, summary: dict) -> dict:
@@ -174,6 +225,8 @@ def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole
             raise _fail(str(error).replace("unknown up axis", "unknown --up"), 2)
     if contacts not in (None, "auto", "feet", "ends", "all"):
         raise _fail(f"unknown --contacts {contacts!r}; use auto, feet, ends or all", 2)
+    if isinstance(units, str) and units.lower() in tuple(UNITS_TO_M) + ("auto",):
+        units = units.lower()  # --units CM is cm
     if units is not None and units != "auto" and units not in UNITS_TO_M:
         try:
             if float(units) <= 0:
@@ -341,20 +394,20 @@ def ground(
     ctx: typer.Context,
     inputs: List[str] = typer.Argument(..., help="BVH files, folders (searched recursively), globs, or - for stdin."),
     output: Optional[str] = typer.Option(None, "-o", "--output", help="Output file (one input), folder (several), or - for stdout."),
-    method: str = typer.Option("footfall", "--method", "-m", help=f"Grounding method: {', '.join(METHODS)} (the paper's two are references)."),
-    joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation (default: the ROOT, or the child below a static ROOT)."),
-    up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
-    units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length."),
-    fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong (ground warns, naming a likely rate, when the motion looks played too fast: the supported body falls faster than gravity)."),
-    ground_height: float = typer.Option(0.0, "--ground", help="Floor height in metres. It meets 1.5 cm of plantar tissue under the lowest foot joint (--ground -0.015 puts the joint itself on the floor at 0)."),
-    contacts: Optional[str] = typer.Option(None, "--contacts", help="Contact points. auto: the feet, and the knees, hands, elbows and seat too where the feet alone leave the body under the floor (kneeling, crawling, sitting); feet: the ankle, ball and toe tip pads only; ends: every End Site (the paper's default); all: feet, knees, hands, elbows and seat throughout. Default: auto; ends for the paper methods."),
-    tpose: Optional[bool] = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame)."),
-    sole: float = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: 1.5 cm of plantar tissue under the lowest foot joint touches the floor (--ground -0.015 puts the joint itself there)."),
-    smooth: Optional[bool] = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so)."),
-    hang: bool = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are over the head and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line). --no-hang keeps the feet's path."),
-    hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 3.9 -> 4.2 % (walks 3.0 -> 3.9): their capture's own toes slide, which the default follows."),
-    loop: Optional[bool] = typer.Option(None, "--loop/--no-loop", help="Ground the clip as one cycle of a loop (a game's walk or run cycle): the phase across the join is one flight or one stance, the same speed on both sides, and the report gives the stride. Default: when the last pose meets the first."),
-    floor: str = typer.Option("auto", "--floor", help="auto: where the feet stand at distinct heights (steps, boxes, a platform), each foothold is the floor under that foot (the report's terrain line); flat: one floor at --ground; terrain: footholds even where one floor explains the motion as well."),
+    method: str = _METHOD,
+    joint: Optional[str] = _JOINT,
+    up: Optional[str] = _UP,
+    units: Optional[str] = _UNITS,
+    fps: Optional[float] = _FPS,
+    ground_height: float = _GROUND_HEIGHT,
+    contacts: Optional[str] = _CONTACTS,
+    tpose: Optional[bool] = _TPOSE,
+    sole: float = _SOLE,
+    smooth: Optional[bool] = _SMOOTH,
+    hang: bool = _HANG,
+    hold_toes: bool = _HOLD_TOES,
+    loop: Optional[bool] = _LOOP,
+    floor: str = _FLOOR,
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
     jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
@@ -368,7 +421,15 @@ def ground(
                        loop)
     if output is None and not in_place:
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
+    if output is not None and output.startswith("-") and output != "-":
+        _check_output(output, force)
+    for extra, flag in ((report, "--report"), (plot, "--plot")):
+        if extra is not None:
+            _check_output(str(extra), force, flag)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))
+    if plot is not None and not (single and inputs[0] != "-"):
+        raise _fail("--plot draws one input file; for stdin or several files, plot an output: "
+                    "footfall plot OUT.bvh -o OUT.png", 2)
     if single:
         source = inputs[0]
         target = source if in_place and output is None else output
@@ -389,6 +450,8 @@ def ground(
         return
     if output is None or output == "-":
         raise _fail("several inputs need an output folder: -o OUTDIR", 2)
+    if output.lower().endswith(".bvh") and not os.path.isdir(output):
+        raise _fail(f"several inputs need an output folder, and {output!r} names a .bvh file: -o OUTDIR", 2)
     files = _expand(inputs)
     if not files:
         raise _fail("no .bvh files found in the inputs", 1)
@@ -410,23 +473,30 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
                   TimeRemainingColumn(), console=console, transient=True) as progress:
         bar = progress.add_task("ground", total=len(tasks), failed=0)
         results = []
-        if jobs > 1 and len(tasks) > 1:
-            from concurrent.futures import ProcessPoolExecutor, as_completed  # only for --jobs
 
-            with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
-                futures = [pool.submit(_batch_job, task) for task in tasks]
-                for future in as_completed(futures):
-                    results.append(future.result())
-                    failed += results[-1][2] is not None
-                    progress.update(bar, advance=1, failed=failed)
-        else:
-            for task in tasks:
-                results.append(_batch_job(task))
-                failed += results[-1][2] is not None
-                progress.update(bar, advance=1, failed=failed)
+        def finished(result) -> None:
+            nonlocal failed
+            results.append(result)
+            failed += result[2] is not None
+            progress.update(bar, advance=1, failed=failed)
+
+        interrupted = False
+        try:
+            if jobs > 1 and len(tasks) > 1:
+                _parallel(tasks, min(jobs, len(tasks)), finished)
+            else:
+                for task in tasks:
+                    finished(_batch_job(task))
+        except KeyboardInterrupt:  # one Ctrl-C: stop now, and report what finished
+            interrupted = True
+    if interrupted:
+        _remove_partial(outdir)
+        _err(f"footfall: interrupted: {len(results)} of {len(tasks)} files done, the others not written "
+             "(none half-written)" + (f"; {report} has the finished ones" if report else ""))
     order = {source: k for k, (source, _) in enumerate(files)}
     results.sort(key=lambda r: order[r[0]])
-    table = Table(title=f"footfall: {len(tasks)} files, {failed} failed, {time.perf_counter() - started:.1f} s")
+    done = f"{len(results)} of {len(tasks)} files (interrupted)" if interrupted else f"{len(tasks)} files"
+    table = Table(title=f"footfall: {done}, {failed} failed, {time.perf_counter() - started:.1f} s")
     for column in ("file", "frames", "units", "flights", "distance m", "status"):
         table.add_column(column)
     for source, summary, error in results:
@@ -441,8 +511,45 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
     console.print(table)
     if report:
         _write_report(report, rows)
+    if interrupted:
+        raise typer.Exit(130)
     if failed:
         raise typer.Exit(1)
+
+
+def _ignore_interrupts() -> None:  # in each worker: Ctrl-C is the parent's to handle, once
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _parallel(tasks: list, workers: int, finished) -> None:
+    """Run _batch_job over ``tasks`` in a process pool, calling ``finished`` as each completes; on
+    Ctrl-C the pending ones are cancelled and the running ones stopped at once."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed  # only for --jobs
+
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
+    try:
+        for future in as_completed([pool.submit(_batch_job, task) for task in tasks]):
+            finished(future.result())
+    except KeyboardInterrupt:
+        processes = list(getattr(pool, "_processes", {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            process.terminate()
+        for process in processes:
+            process.join(timeout=1)
+        raise
+    pool.shutdown()
+
+
+def _remove_partial(folder: Path) -> None:
+    """The temporary files of outputs stopped mid-write (bvh.write_atomic's, '.NAME.*.tmp')."""
+    for path in folder.rglob(".*.tmp") if folder.is_dir() else ():
+        try:
+            path.unlink()
+        except OSError:
+            pass
 
 
 def _write_report(path: Path, rows: list[dict]) -> None:
@@ -450,74 +557,117 @@ def _write_report(path: Path, rows: list[dict]) -> None:
     bvh.write_atomic(text.encode(), path)
 
 
-def _plot(source: str | None, truth: str | None, png: Path, options: Options = Options()) -> None:
+def _plot(source: str | None, truth: str | None, png: Path, options: Options = Options(),
+          recompute: bool = False) -> str:
     try:
         import matplotlib  # noqa: F401
     except ImportError:
         raise _fail("plots need matplotlib: pip install 'footfall[plot]'", 1)
     from .plot import plot_files
 
-    if source:
-        plot_files(source, truth, png, options)
+    return plot_files(source, truth, png, options, recompute) if source else ""
+
+
+def _check_output(output: str, force: bool, what: str = "output") -> None:
+    """An output name that reads as a flag (-o -q) is refused; an existing file needs --force."""
+    if output.startswith("-") and output != "-":
+        raise _fail(f"{what} {output!r} starts with '-', as a flag does; to mean a file of that name write ./{output}", 2)
+    if output != "-" and os.path.isfile(output) and not force:
+        raise _fail(f"{output} exists; add --force to replace it", 1)
 
 
 @app.command(epilog="Examples:\n\n  footfall plot grounded.bvh -o grounded.png\n\n"
-                    "  footfall plot in_place.bvh capture_with_translation.bvh -o check.png")
+                    "  footfall plot in_place.bvh capture_with_translation.bvh -o check.png\n\n"
+                    "A file with a translation of its own (one footfall wrote) is drawn with it; its contacts and "
+                    "flights are footfall's on it, with the same options and footfall.toml as ground.")
 def plot(
-    path: str = typer.Argument(..., help="A BVH file (its translation is recomputed; the file is not changed)."),
+    ctx: typer.Context,
+    path: str = typer.Argument(..., help="A BVH file: as footfall wrote it, or in place (then grounded now)."),
     truth: Optional[str] = typer.Argument(None, help="Optional: the same take with its true translation."),
     output: Path = typer.Option(..., "-o", "--output", help="PNG file to write."),
-    units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
-    up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
-    fps: Optional[float] = typer.Option(None, "--fps", help="Frame rate, when the header is wrong."),
+    method: str = _METHOD,
+    joint: Optional[str] = _JOINT,
+    up: Optional[str] = _UP,
+    units: Optional[str] = _UNITS,
+    fps: Optional[float] = _FPS,
+    ground_height: float = _GROUND_HEIGHT,
+    contacts: Optional[str] = _CONTACTS,
+    tpose: Optional[bool] = _TPOSE,
+    sole: float = _SOLE,
+    smooth: Optional[bool] = _SMOOTH,
+    hang: bool = _HANG,
+    hold_toes: bool = _HOLD_TOES,
+    loop: Optional[bool] = _LOOP,
+    floor: str = _FLOOR,
+    recompute: bool = typer.Option(False, "--recompute", help="Draw footfall's path even where the file has its own translation."),
+    force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Draw a grounding: the path from above, the height with contact and flight phases, contacts per point."""
-    options = _options("footfall", None, up, units, fps, 0.0, None, None)
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes,
+                       floor, loop)
+    _check_output(str(output), force)
     try:
-        _plot(path, truth, output, options)
+        drawn = _plot(path, truth, output, options, recompute)
     except typer.Exit:
         raise
     except Exception as error:  # noqa: BLE001
         if debug:
             raise
         raise _fail(_one_line(error, path), 1)
-    _err(f"plot written to {output}")
+    _err(f"plot written to {output} (the path: {drawn}"
+         + ("; --recompute draws footfall's)" if drawn.startswith("the file") else ")"))
 
 
 @app.command(epilog="Examples:\n\n  footfall view in_place.bvh grounded.bvh -o view.html\n\n"
-                    "  footfall view in_place.bvh -o view.html   (grounds it on the fly)")
+                    "  footfall view in_place.bvh -o view.html   (grounds it now, with ground's options)\n\n"
+                    "  footfall view grounded.bvh -o view.html   (a file with its own translation is shown with it)")
 def view(
-    before: str = typer.Argument(..., help="The input BVH (as captured, e.g. without translation)."),
-    after: Optional[str] = typer.Argument(None, help="Its grounded version (default: ground BEFORE now)."),
+    ctx: typer.Context,
+    before: str = typer.Argument(..., help="The input BVH (as captured, e.g. without translation), or a grounded file."),
+    after: Optional[str] = typer.Argument(None, help="Its grounded version (default: BEFORE itself where it has its own translation, else BEFORE grounded now)."),
     output: Path = typer.Option(..., "-o", "--output", help="HTML file to write (self-contained, works offline)."),
-    units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
-    up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
+    method: str = _METHOD,
+    joint: Optional[str] = _JOINT,
+    up: Optional[str] = _UP,
+    units: Optional[str] = _UNITS,
+    fps: Optional[float] = _FPS,
+    ground_height: float = _GROUND_HEIGHT,
+    contacts: Optional[str] = _CONTACTS,
+    tpose: Optional[bool] = _TPOSE,
+    sole: float = _SOLE,
+    smooth: Optional[bool] = _SMOOTH,
+    hang: bool = _HANG,
+    hold_toes: bool = _HOLD_TOES,
+    loop: Optional[bool] = _LOOP,
+    floor: str = _FLOOR,
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """A before/after player in one HTML file: stick figures on a floor, contacts and flights marked."""
     from .view import build_viewer
 
-    options = _options("footfall", None, up, units, None, 0.0, None, None)
+    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes,
+                       floor, loop)
+    _check_output(str(output), force)
     try:
-        if output.exists() and not force:
-            raise ValueError(f"{output} exists; add --force to replace it")
         first = bvh.load(before)
         second = bvh.load(after) if after else None
         if second is not None and second.n_frames != first.n_frames:
             raise ValueError(f"{after} has {second.n_frames} frames, {before} has {first.n_frames}")
-        bvh.write_atomic(build_viewer(first, second, options).encode(), output)
+        html, shown = build_viewer(first, second, options, own=after is None)
+        bvh.write_atomic(html.encode(), output)
     except Exception as error:  # noqa: BLE001
         if debug:
             raise
         raise _fail(_one_line(error, before), 1)
-    _err(f"viewer written to {output} (open it in a browser; it needs no network)")
+    _err(f"viewer written to {output} (right pane: {shown}; open it in a browser, it needs no network)")
 
 
-@app.command(epilog="Example:\n\n  footfall info take.bvh")
+@app.command(epilog="Examples:\n\n  footfall info take.bvh\n\n  footfall info takes/*.bvh --json")
 def info(
-    path: str = typer.Argument(..., help="A BVH file, or - for stdin."),
+    ctx: typer.Context,
+    paths: List[str] = typer.Argument(..., help="BVH files, folders, globs, or - for stdin."),
     joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation."),
     up: Optional[str] = typer.Option(None, "--up", help=UP_HELP),
     units: Optional[str] = typer.Option(None, "--units", help=UNITS_HELP),
@@ -525,15 +675,37 @@ def info(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """What footfall sees in a file: joints, channels, frames, units, up axis, carrier, contacts."""
+    files = [p for p, _ in _expand(paths)] if not (len(paths) == 1 and paths[0] == "-") else ["-"]
+    options = _options("footfall", joint, up, units, None, 0.0, None, None)
+    rows, failed = [], 0
+    for path in files:
+        try:
+            rows.append(_credit_config(ctx, _info_one(path, options)))
+        except Exception as error:  # noqa: BLE001
+            if debug:
+                raise
+            failed += 1
+            _err(f"footfall: {_one_line(error, path)}")
+    if as_json:
+        typer.echo(json.dumps(rows[0] if len(files) == 1 and rows else rows, indent=2, default=float))
+    else:
+        for k, data in enumerate(rows):
+            if k:
+                typer.echo("")
+            width = max(len(key) for key in data)
+            for key, value in data.items():
+                if isinstance(value, list):
+                    value = ", ".join(map(str, value)) or "-"
+                typer.echo(f"{key.replace('_', ' '):<{width}}  {value}")
+    if failed:
+        raise typer.Exit(1)
+
+
+def _info_one(path: str, options: Options) -> dict:
     from .body import infer_body
 
-    try:
-        motion = _read(path)
-        body = infer_body(motion, joint=joint, up=up, units=None if units == "auto" else units)
-    except Exception as error:  # noqa: BLE001
-        if debug:
-            raise
-        raise _fail(_one_line(error, path), 1)
+    motion = _read(path)
+    body = infer_body(motion, joint=options.joint, up=options.up, units=options.units)
     skeleton = motion.skeleton
     joints = [j for j in skeleton.joints if not j.is_end_site]
     orders = sorted({"".join(c[0] for c in j.channels if c.endswith("rotation")) for j in joints} - {""})
@@ -558,45 +730,68 @@ def info(
         "rest_pose_stands": body.rest_pose.value, "rest_pose_how": body.rest_pose.how,
         "warnings": list(body.warnings),
     }
-    if as_json:
-        typer.echo(json.dumps(data, indent=2, default=float))
-        return
-    width = max(len(k) for k in data)
-    for key, value in data.items():
-        if isinstance(value, list):
-            value = ", ".join(map(str, value)) or "-"
-        typer.echo(f"{key.replace('_', ' '):<{width}}  {value}")
+    return data
 
 
 @app.command(epilog="Examples:\n\n  footfall strip capture.bvh -o in_place.bvh\n\n"
+                    "  footfall strip truth/*.bvh -o stripped/\n\n"
                     "  footfall strip capture.bvh -o rotations_only.bvh --drop-channels")
 def strip(
-    path: str = typer.Argument(..., help="A BVH file with translation, or - for stdin."),
-    output: str = typer.Option(..., "-o", "--output", help="Output file, or - for stdout."),
+    inputs: List[str] = typer.Argument(..., help="BVH files with translation, folders, globs, or - for stdin."),
+    output: str = typer.Option(..., "-o", "--output", help="Output file (one input), folder (several), or - for stdout."),
     keep_height: bool = typer.Option(False, "--keep-height", help="Keep the vertical channel, zero the horizontal ones."),
     drop_channels: bool = typer.Option(False, "--drop-channels", help="Remove the ROOT's position channels (a 3-channel ROOT)."),
     joint: Optional[str] = typer.Option(None, "--joint", help="Joint that carries the translation."),
     up: Optional[str] = typer.Option(None, "--up", help="For --keep-height: " + UP_HELP),
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Remove the carrier's translation (everything else byte-identical): test inputs for footfall."""
-    try:
-        motion = _read(path)
-        parts = strip_parts(motion, keep_height=keep_height, drop_channels=drop_channels, joint=joint, up=up)
-        if output == "-":
-            for part in parts:
-                sys.stdout.buffer.write(part)
-            return
-        if path != "-" and os.path.exists(output) and os.path.samefile(path, output):
-            raise ValueError(f"{output}: the output is the input; footfall never overwrites its input")
-        if os.path.exists(output) and not force:
-            raise ValueError(f"{output} exists; add --force to replace it")
-        bvh.write_atomic(parts, output)
-    except Exception as error:  # noqa: BLE001
-        if debug:
-            raise
-        raise _fail(_one_line(error, path), 1)
+    _check_output(output, True)
+    single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))
+    if single:
+        target = output
+        if output != "-" and os.path.isdir(output):
+            target = os.path.join(output, "stdin.bvh" if inputs[0] == "-" else os.path.basename(inputs[0]))
+        jobs = [(inputs[0], target)]
+    else:
+        if output == "-" or (output.lower().endswith(".bvh") and not os.path.isdir(output)):
+            raise _fail(f"several inputs need an output folder, not {output!r}: -o OUTDIR", 2)
+        jobs = [(source, os.path.join(output, relative)) for source, relative in _expand(inputs)]
+    failed = 0
+    for source, target in jobs:
+        try:
+            line = _strip_one(source, target, keep_height, drop_channels, joint, up, force)
+        except Exception as error:  # noqa: BLE001
+            if debug:
+                raise
+            failed += 1
+            _err(f"footfall: {_one_line(error, source)}")
+            continue
+        if not quiet and target != "-":
+            _err(line)
+    if failed:
+        raise typer.Exit(1)
+
+
+def _strip_one(path: str, output: str, keep_height: bool, drop_channels: bool, joint, up, force: bool) -> str:
+    motion = _read(path)
+    parts = strip_parts(motion, keep_height=keep_height, drop_channels=drop_channels, joint=joint, up=up)
+    if output == "-":
+        for part in parts:
+            sys.stdout.buffer.write(part)
+        return ""
+    if path != "-" and os.path.exists(output) and os.path.samefile(path, output):
+        raise ValueError(f"{output}: the output is the input; footfall never overwrites its input")
+    if os.path.exists(output) and not force:
+        raise ValueError(f"{output} exists; add --force to replace it")
+    Path(output).parent.mkdir(parents=True, exist_ok=True)
+    bvh.write_atomic(parts, output)
+    carrier = choose_carrier(motion.skeleton, motion.values, joint).value
+    what = ("position channels dropped" if drop_channels else
+            "horizontal translation zeroed, height kept" if keep_height else "translation zeroed")
+    return f"{path} -> {output}: the translation of {motion.skeleton.joints[carrier].name}: {what} ({motion.n_frames} frames)"
 
 
 @app.command(name="eval", epilog="Examples:\n\n  footfall eval captures/ --json scores.json\n\n"

@@ -16,9 +16,15 @@ from .grounding import mask_runs
 from .pipeline import Options, ground_motion
 
 
-def plot_files(path: str, truth_path: str | None, png: str | Path, options: Options = Options()) -> Path:
-    """Ground ``path`` (its own translation is ignored) and draw the result, beside the truth
-    of ``truth_path`` (a capture with real translation) when given."""
+OWN_TRAVEL_M = 0.1  # a file whose carrier travels this far has a translation of its own to show
+
+
+def plot_files(path: str, truth_path: str | None, png: str | Path, options: Options = Options(),
+               recompute: bool = False) -> str:
+    """Draw ``path``'s grounding: its path and height are the file's own translation where it
+    has one (a file footfall wrote), else footfall's, or footfall's with ``recompute``; the
+    contacts and flights are footfall's on it. Beside the truth of ``truth_path`` (a capture with
+    real translation) when given. Returns which path was drawn."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -30,10 +36,13 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     first = body.motion_start
     seconds = np.arange(motion.n_frames) * result.frame_time
     own = truth_from(motion, options)[0]  # body-relative carrier and hips, canonical metres
-    world = grounding.translation + own.carrier
+    mine = not recompute and result.input_travel_m > OWN_TRAVEL_M
+    drawn = own.translation if mine else grounding.translation
+    label = "the file's translation" if mine else "footfall"
+    world = drawn + own.carrier
     # the height drawn is the hips' (where the legs meet): a ROOT on the floor above them carries
     # the translation but not the body's rise and fall, which the hips' own channels hold
-    hips_height = grounding.translation[:, 1] + own.hips[:, 1]
+    hips_height = drawn[:, 1] + own.hips[:, 1]
     truth = None
     if truth_path:
         reference = bvh.load(truth_path)
@@ -47,7 +56,7 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     figure = plt.figure(figsize=(12, 8.5), constrained_layout=True)
     grid = figure.add_gridspec(3, 2, height_ratios=[2.2, 1.3, 1.2])
     top = figure.add_subplot(grid[0, 0])
-    top.plot(world[first:, 0], world[first:, 2], color="#1565c0", lw=2, label="footfall")
+    top.plot(world[first:, 0], world[first:, 2], color="#1565c0", lw=2, label=label)
     if truth is not None:
         top.plot(truth[first:, 0], truth[first:, 2], color="#2e7d32", lw=1.5, ls="--", label="truth")
     for a, b in grounding.flights:
@@ -81,7 +90,7 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     info.text(0.0, 1.0, "\n".join(lines), va="top", fontsize=11, family="monospace")
 
     height = figure.add_subplot(grid[1, :])
-    height.plot(seconds, hips_height, color="#1565c0", lw=1.5, label=f"footfall: {own.hips_name} height")
+    height.plot(seconds, hips_height, color="#1565c0", lw=1.5, label=f"{label}: {own.hips_name} height")
     if truth is not None:
         height.plot(seconds, truth_hips_height, color="#2e7d32", lw=1, ls="--", label="truth")
     planted = grounding.contact.max(axis=1) > 0.5
@@ -108,9 +117,10 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     timeline.set_yticks(range(len(names)), names, fontsize=8)
     timeline.set_xlabel("time (s)")
     timeline.set_title("contact weight per point (dark: planted)", fontsize=10)
-    figure.suptitle(f"footfall: {Path(path).name}" + (f" vs {Path(truth_path).name}" if truth_path else ""))
+    figure.suptitle(f"footfall: {Path(path).name}" + (f" vs {Path(truth_path).name}" if truth_path else "")
+                    + (" (the file's own translation; contacts and flights footfall's)" if mine else ""))
     out = Path(png)
     out.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(out, dpi=90)
     plt.close(figure)
-    return out
+    return "the file's own translation" if mine else "footfall's grounding"

@@ -101,12 +101,29 @@ def render_html(data: dict) -> str:
     return _TEMPLATE.replace("__TITLE__", title).replace("__DATA__", payload)
 
 
-def build_viewer(before: Motion, after: Motion | None = None, options: Options = Options()) -> str:
-    """The viewer page for ``before`` and its grounded version (computed when not given)."""
+OWN_TRAVEL_M = 0.1  # a file whose carrier travels this far has a translation of its own to show
+
+
+def build_viewer(before: Motion, after: Motion | None = None, options: Options = Options(), own: bool = False):
+    """The viewer page for ``before`` and its grounded version (computed when not given). With
+    ``own``, a ``before`` that has a translation of its own (a file footfall wrote) is shown with
+    it, beside itself in place, and the page and what its right pane shows are returned."""
     result = ground_motion(before, options)
-    if after is None:
+    labels, shown = ["input", "grounded"], "footfall's grounding"
+    if after is None and own and result.input_travel_m > OWN_TRAVEL_M:
+        from .pipeline import strip_bytes
+        from .bvh import parse_bvh
+
+        after, before = before, parse_bvh(strip_bytes(before), path=before.path)
+        labels, shown = ["in place", "the file's own translation"], "the file's own translation"
+    elif after is None:
         after = result.motion
-    return render_html(viewer_data(before, after, result))
+    else:
+        shown = Path(after.path).name if after.path else "the given file"
+    data = viewer_data(before, after, result)
+    data["labels"] = labels
+    html = render_html(data)
+    return (html, shown) if own else html
 
 
 _TEMPLATE = r"""<!doctype html>
@@ -296,7 +313,9 @@ function draw() {
   const f = state.frame;
   const side = state.layout === "side";
   $("viewA").style.display = side ? "" : "none";
-  $("labelB").textContent = side ? "grounded" : "overlay: input (grey), grounded (blue)";
+  const labels = D.labels || ["input", "grounded"];
+  document.querySelector("#viewA .label").textContent = labels[0];
+  $("labelB").textContent = side ? labels[1] : `overlay: ${labels[0]} (grey), ${labels[1]} (blue)`;
   if (side) drawView($("canvasA"), "before", f);
   drawView($("canvasB"), side ? "after" : "overlay", f);
   $("airA").style.display = "none";  // the input has no flights of its own: footfall found them

@@ -1,0 +1,140 @@
+"""The command line as a new user met it (issue 27): plot and view draw what ground wrote, with
+its options and footfall.toml; output names that would surprise are refused; strip and info take
+several files; the configuration is credited and checked by name; one Ctrl-C stops a batch."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import signal
+import subprocess
+import time
+
+import pytest
+
+from conftest import DATA
+from test_cli import FOOTFALL, SAMPLE, run
+
+WALK = DATA / "cmu_02_01_walk.bvh"
+
+
+def _viewer_data(html_path) -> dict:
+    text = html_path.read_text()
+    return json.loads(re.search(r"const D = (\{.*?\});\n", text, re.S).group(1))
+
+
+def test_view_and_plot_take_grounds_options_and_configuration(tmp_path):
+    """--contacts all on view gives the page the knees', hands', elbows' and seat's points; the
+    same from footfall.toml in the working folder, as ground would use it."""
+    feet = tmp_path / "feet.html"
+    assert run("view", SAMPLE, "-o", feet).returncode == 0
+    every = tmp_path / "all.html"
+    assert run("view", SAMPLE, "-o", every, "--contacts", "all").returncode == 0
+    assert len(_viewer_data(every)["contact_joints"]) > len(_viewer_data(feet)["contact_joints"]) == 6
+    (tmp_path / "footfall.toml").write_text('contacts = "all"\n')
+    configured = tmp_path / "configured.html"
+    done = run("view", SAMPLE, "-o", configured, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert _viewer_data(configured)["contact_joints"] == _viewer_data(every)["contact_joints"]
+    done = run("plot", SAMPLE, "-o", tmp_path / "p.png", "--contacts", "feet", "--hold-toes", "--floor", "flat")
+    assert done.returncode == 0, done.stderr
+
+
+def test_plot_and_view_show_a_grounded_files_own_translation(tmp_path):
+    grounded = tmp_path / "walk.bvh"
+    assert run("ground", SAMPLE, "-o", grounded).returncode == 0
+    done = run("plot", grounded, "-o", tmp_path / "own.png")
+    assert done.returncode == 0 and "the path: the file's own translation" in done.stderr.decode()
+    done = run("plot", grounded, "-o", tmp_path / "again.png", "--recompute")
+    assert "the path: footfall's grounding" in done.stderr.decode()
+    done = run("plot", SAMPLE, "-o", tmp_path / "in_place.png")  # nothing of its own: grounded now
+    assert "the path: footfall's grounding" in done.stderr.decode()
+    done = run("view", grounded, "-o", tmp_path / "own.html")
+    assert done.returncode == 0 and "right pane: the file's own translation" in done.stderr.decode()
+    data = _viewer_data(tmp_path / "own.html")
+    assert data["labels"] == ["in place", "the file's own translation"]
+    travelled = abs(data["after"][-1][data["carrier"]][2] - data["after"][1][data["carrier"]][2])
+    assert travelled > 2.0  # the file's 3.2 m walk, not its in-place input
+
+
+def test_output_names_that_would_surprise_are_refused(tmp_path):
+    two = [SAMPLE, WALK]
+    done = run("ground", *two, "-o", tmp_path / "two.bvh")
+    assert done.returncode == 2 and "names a .bvh file" in done.stderr.decode()
+    assert not (tmp_path / "two.bvh").exists()
+    done = run("ground", SAMPLE, "-o", "-q", cwd=tmp_path)
+    assert done.returncode == 2 and "starts with '-'" in done.stderr.decode() and not (tmp_path / "-q").exists()
+    existing = tmp_path / "existing.png"
+    existing.write_bytes(b"mine")
+    done = run("plot", SAMPLE, "-o", existing)
+    assert done.returncode == 1 and "add --force" in done.stderr.decode() and existing.read_bytes() == b"mine"
+    report = tmp_path / "report.jsonl"
+    report.write_text("mine\n")
+    done = run("ground", SAMPLE, "-o", tmp_path / "w.bvh", "--report", report)
+    assert done.returncode == 1 and report.read_text() == "mine\n"
+    done = run("ground", *two, "-o", tmp_path / "out", "--plot", tmp_path / "x.png")
+    assert done.returncode == 2 and "--plot draws one input file" in done.stderr.decode()
+    done = run("ground", "-", "-o", "-", "--plot", tmp_path / "x.png", stdin=SAMPLE.read_bytes())
+    assert done.returncode == 2 and not (tmp_path / "x.png").exists()
+
+
+def test_strip_and_info_take_several_files(tmp_path):
+    done = run("strip", WALK, DATA / "cmu_09_06_run.bvh", "-o", tmp_path / "stripped")
+    assert done.returncode == 0, done.stderr
+    lines = done.stderr.decode().splitlines()
+    assert len(lines) == 2 and all("translation of Hips: translation zeroed" in l for l in lines), lines
+    assert sorted(p.name for p in (tmp_path / "stripped").iterdir()) == ["cmu_02_01_walk.bvh", "cmu_09_06_run.bvh"]
+    done = run("strip", WALK, SAMPLE, "-o", tmp_path / "one.bvh")
+    assert done.returncode == 2
+    done = run("info", WALK, DATA / "cmu_09_06_run.bvh", "--json")
+    rows = json.loads(done.stdout)
+    assert [r["frames"] for r in rows] == [344, 142]
+    text = run("info", WALK, SAMPLE).stdout.decode()
+    assert text.count("\nframes ") == 2
+
+
+def test_the_configuration_is_credited_and_checked_by_name(tmp_path):
+    (tmp_path / "footfall.toml").write_text('units = "cm"\n')
+    text = run("info", SAMPLE, cwd=tmp_path).stdout.decode()
+    assert "given (units in footfall.toml)" in text and "given (--units)" not in text
+    done = run("eval", WALK, "-m", "footfall", cwd=tmp_path)
+    assert "options from footfall.toml: units = 'cm'" in done.stderr.decode()
+    (tmp_path / "footfall.toml").write_text('units = "nonsense"\n')
+    done = run("ground", SAMPLE, "-o", tmp_path / "w.bvh", cwd=tmp_path)
+    assert done.returncode == 2 and "footfall.toml: units = 'nonsense'" in done.stderr.decode()
+
+
+def test_units_are_read_in_any_case_and_checked_against_the_body(tmp_path):
+    done = run("ground", SAMPLE, "-o", tmp_path / "cm.bvh", "--units", "CMU")
+    assert done.returncode == 0 and "CMU-ASF units" in done.stderr.decode()
+    done = run("ground", SAMPLE, "-o", tmp_path / "m.bvh", "--units", "m")
+    assert "hip height is 16.3 m, no human's" in done.stderr.decode()
+
+
+@pytest.mark.skipif(not hasattr(signal, "SIGINT"), reason="no SIGINT here")
+def test_one_ctrl_c_stops_a_batch_and_reports_what_finished(tmp_path):
+    """150 long takes on the default pool: one SIGINT after 3 s stops it within 2 s, exit 130,
+    one line saying so, the report holding exactly the files written, no temporary file left,
+    no traceback from the workers."""
+    folder = tmp_path / "takes"
+    folder.mkdir()
+    source = DATA / "cmu_03_01_walk_uneven_terrain.bvh"
+    for k in range(150):
+        shutil.copy(source, folder / f"t{k:03d}.bvh")
+    out, report = tmp_path / "out", tmp_path / "report.jsonl"
+    process = subprocess.Popen([FOOTFALL, "ground", str(folder), "-o", str(out), "--report", str(report)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    time.sleep(3.0)
+    process.send_signal(signal.SIGINT)
+    sent = time.monotonic()
+    _, err = process.communicate(timeout=30)
+    stopped = time.monotonic() - sent
+    text = err.decode()
+    assert process.returncode == 130 and stopped < 2.0, (process.returncode, stopped)
+    assert "footfall: interrupted:" in text and "Traceback" not in text
+    written = sorted(p.name for p in out.rglob("*.bvh"))
+    rows = [json.loads(line) for line in report.read_text().splitlines()]
+    assert 0 < len(written) < 150 and len(rows) == len(written)
+    assert sorted(row["output"].rsplit("/", 1)[-1] for row in rows) == written
+    assert not list(out.rglob(".*.tmp"))
