@@ -14,7 +14,7 @@ from conftest import DATA, ROOT
 
 def test_readme_example_runs(tmp_path, monkeypatch):
     readme = (ROOT / "README.md").read_text()
-    example = re.search(r"## Library\n.*?```python\n(.*?)```", readme, re.S).group(1)
+    example = re.search(r"## Python\n.*?```python\n(.*?)```", readme, re.S).group(1)
     monkeypatch.chdir(ROOT)
     example = example.replace('"out/walk.bvh"', repr(str(tmp_path / "walk.bvh")))
     namespace: dict = {}

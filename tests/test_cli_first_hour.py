@@ -114,7 +114,7 @@ def test_units_are_read_in_any_case_and_checked_against_the_body(tmp_path):
 
 @pytest.mark.skipif(not hasattr(signal, "SIGINT"), reason="no SIGINT here")
 def test_one_ctrl_c_stops_a_batch_and_reports_what_finished(tmp_path):
-    """150 long takes on the default pool: one SIGINT after 3 s stops it within 2 s, exit 130,
+    """150 takes on the default pool: one SIGINT once a few are written stops it within 2 s, exit 130,
     one line saying so, the report holding exactly the files written, no temporary file left,
     no traceback from the workers."""
     folder = tmp_path / "takes"
@@ -125,7 +125,9 @@ def test_one_ctrl_c_stops_a_batch_and_reports_what_finished(tmp_path):
     out, report = tmp_path / "out", tmp_path / "report.jsonl"
     process = subprocess.Popen([FOOTFALL, "ground", str(folder), "-o", str(out), "--report", str(report)],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    time.sleep(3.0)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (out.is_dir() and len(list(out.glob("*.bvh"))) >= 4):
+        time.sleep(0.05)  # under way: some files written, most not
     process.send_signal(signal.SIGINT)
     sent = time.monotonic()
     _, err = process.communicate(timeout=30)
