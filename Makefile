@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 SHARED ?= ../shared/data
 
-.PHONY: demo test fuzz eval bench clean setup browser-deps blender-addon test-blender
+.PHONY: demo test fuzz eval bench clean setup browser-deps blender-addon test-blender mutate
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -40,6 +40,10 @@ browser-deps:
 
 clean:
 	rm -rf $(VENV) out .pytest_cache
+
+# Planted mutants against the contract suite (benchmarks/mutants.py): each must be caught; ~10 min
+mutate: $(VENV)/.installed
+	$(BIN)/python benchmarks/mutants.py
 
 # The Blender extension: dist/footfall_blender.zip (footfall's core vendored, numpy only)
 blender-addon:

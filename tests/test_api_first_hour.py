@@ -81,3 +81,12 @@ def test_reprs_are_short():
     for thing in (result, result.source, result.grounding):
         assert len(repr(thing)) < 300, repr(thing)
     assert "344 frames at 120 fps" in repr(result)
+
+
+def test_a_stance_is_one_phase():
+    """A foot's weight flickers across 0.5 as it rolls heel to toe; a phase is the stance, so
+    between two phases of one foot lies a swing (0.3 s or more in a walk), never a flicker."""
+    result = footfall.ground(stripped(WALK))
+    for foot, phases in result.phases.items():
+        gaps = [b2 - a1 for (_, a1), (b2, _) in zip(phases, phases[1:])]
+        assert gaps and min(gaps) * result.frame_time > 0.3, (foot, phases)

@@ -180,7 +180,8 @@ def test_eval_scores_a_bundled_clip(tmp_path):
     data = json.loads(scores.read_text())
     clip = data["clips"][0]
     assert clip["class"] == "walk" and set(clip["methods"]) == {"footfall", "paper-pin"}
-    assert 0 <= clip["methods"]["footfall"]["drift_pct"] < 100
+    footfall, pin = clip["methods"]["footfall"]["drift_pct"], clip["methods"]["paper-pin"]["drift_pct"]
+    assert 2.0 < footfall < 5.7 and 5.0 < pin < 11.5, (footfall, pin)  # main: 3.80 and 7.63 (test_contracts)
 
 
 def test_eval_takes_methods_comma_separated(tmp_path):

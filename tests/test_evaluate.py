@@ -85,7 +85,9 @@ def test_penetration_counts_frames_below_the_floor(truth):
 
 def test_oracle_is_close_but_not_the_truth(truth):
     s = score(truth, oracle_translation(truth), 0)
-    assert s["v_rmse_m"] == 0.0 and 0 < s["h_rmse_m"] < 0.2
+    assert 0 < s["h_rmse_m"] < 0.2  # its heights are the truth's; its path is pinned, so off
+    lifted = score(truth, oracle_translation(truth) + [0.0, 0.03, 0.0], 0)
+    assert lifted["v_rmse_m"] == pytest.approx(0.03) and lifted["h_rmse_m"] == pytest.approx(s["h_rmse_m"])
 
 
 def test_empty_and_out_of_range_flights_are_ignored(truth):

@@ -71,3 +71,23 @@ def test_a_given_contacts_is_used_as_given(contacts):
     result = ground_motion(stripped(CRAWL), Options(contacts=contacts))
     assert result.contacts_how == contacts
     assert np.all(np.isfinite(result.translation))
+
+
+def test_the_floor_work_line_gives_the_hands_planted_runs():
+    """The report's ranges are the hands' planted runs, [start, stop) as everywhere."""
+    from footfall.pipeline import _runs
+
+    result = ground_motion(stripped(CRAWL))
+    hands = [k for k, p in enumerate(result.body.contact_points) if p.kind == "hand"]
+    down = (result.grounding.contact[:, hands].max(axis=1) > 0.5) & ~result.grounding.airborne
+    expected = ", ".join(f"{a}-{b}" for a, b in _runs(down)[:4])
+    assert f"hands {expected}" in result.contacts_how, (expected, result.contacts_how)
+
+
+def test_an_arm_standing_as_a_leg_has_no_knee():
+    """The crawl's left arm is down a quarter of the time: it stands as a leg (its hand a foot),
+    but its wrist is no kneecap."""
+    points = ground_motion(stripped(CRAWL), Options(contacts="all")).body.contact_points
+    from footfall.body import _HAND_NAME
+    assert not [p.name for p in points if p.kind == "knee" and _HAND_NAME.search(p.name)]
+    assert sum(p.kind == "knee" for p in points) == 2

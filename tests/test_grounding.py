@@ -10,7 +10,7 @@ import pytest
 from footfall import bvh
 from footfall.evaluate import score, truth_from
 from footfall import grounding
-from footfall.grounding import GRAVITY, METHODS, feet, flights, hanging, momentum, pinning
+from footfall.grounding import PLANTAR_TISSUE, GRAVITY, METHODS, feet, flights, hanging, momentum, pinning
 from footfall.grounding.feet import HEEL_FLAT_SOLE, HEEL_REST_POSE, calibrate_feet
 from footfall.grounding.flights import JITTER, _fall_after_landing
 from footfall.grounding.hanging import hang_from_grips
@@ -545,7 +545,8 @@ def test_the_floor_meets_the_tissue_under_the_joints(path):
     truth, _ = truth_from(bvh.load(path), Options())
     result = ground_motion(stripped(path))
     scores = score(truth, result.grounding.translation, 0.0)
-    assert scores["v_rmse_m"] < 0.028
+    on_joints = score(truth, ground_motion(stripped(path), Options(ground=-PLANTAR_TISSUE)).grounding.translation, 0.0)
+    assert scores["v_rmse_m"] < on_joints["v_rmse_m"] - 0.003, (scores["v_rmse_m"], on_joints["v_rmse_m"])
     assert abs(scores["floor_offset_m"]) < 0.016
     assert result.grounding.clearance[truth.first:].min() > -1e-9
 

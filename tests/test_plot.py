@@ -44,7 +44,11 @@ def test_plot_writes_a_picture_of_the_jump_beside_its_truth(tmp_path):
     result = CliRunner().invoke(app, ["plot", str(stripped), str(JUMP), "-o", str(png)])
     assert result.exit_code == 0, result.output
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert png.stat().st_size > 20_000  # three panels, not an empty canvas
+    from matplotlib.image import imread
+    image = imread(png)[..., :3]
+    ink = image.mean(axis=2) < 0.9  # not white
+    rows = np.array_split(ink, 3, axis=0)  # the path and height panels, then the contact timeline
+    assert all(part.mean() > 0.02 for part in rows), [round(float(part.mean()), 3) for part in rows]
 
 
 def test_the_height_drawn_is_the_hips_even_below_a_root_on_the_floor(tmp_path, monkeypatch):
@@ -66,3 +70,26 @@ def test_the_height_drawn_is_the_hips_even_below_a_root_on_the_floor(tmp_path, m
     standing = np.median(truth_height)
     assert truth_height[flight].max() > standing + 0.15  # the truth's hips rise ~0.3 m in the jump
     assert abs(footfall_height[flight].max() - truth_height[flight].max()) < 0.05
+
+
+def test_the_plot_draws_footholds_in_the_path_and_under_the_height(tmp_path, monkeypatch):
+    """Terrain (#26): the raised footholds as squares where they stand, and each foothold's level
+    as a line under the height curve, at the heights the grounding found."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.axes
+
+    walk = DATA / "cmu_03_01_walk_uneven_terrain.bvh"
+    flat = tmp_path / "in_place.bvh"
+    flat.write_bytes(strip_bytes(bvh.load(walk)))
+    levels, squares = [], []
+    hlines, scatter = matplotlib.axes.Axes.hlines, matplotlib.axes.Axes.scatter
+    monkeypatch.setattr(matplotlib.axes.Axes, "hlines", lambda self, y, *a, **k: levels.append(float(y)) or hlines(self, y, *a, **k))
+    monkeypatch.setattr(matplotlib.axes.Axes, "scatter", lambda self, x, y, *a, **k: squares.append(len(x)) or scatter(self, x, y, *a, **k))
+    from footfall.plot import plot_files
+    from footfall.pipeline import ground_motion
+    plot_files(str(flat), None, tmp_path / "t.png", Options())
+    holds = ground_motion(bvh.load(flat)).grounding.footholds
+    assert sorted(levels) == sorted(h.height for h in holds) and max(levels) > 0.15
+    assert squares == [sum(h.height > 0 for h in holds)]

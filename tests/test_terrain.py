@@ -4,6 +4,7 @@ a take on one floor comes out as it did."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from footfall import bvh
 from footfall.evaluate import score, truth_from
@@ -41,3 +42,20 @@ def test_a_take_on_one_floor_finds_no_terrain():
         auto = ground_motion(clip)
         assert not auto.grounding.footholds, path.name
         assert auto.to_bytes() == ground_motion(clip, Options(floor="flat")).to_bytes()
+
+
+SHARED_TERRAIN = DATA.parent.parent / "shared" / "terrain"
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_06_playground.bvh").exists(), reason="../shared/terrain is not here")
+def test_nothing_stands_under_the_floor():
+    """The playground take 01_06 stands 1.8 s on a level its chain read 6.4 cm under its floor:
+    that is the floor, read through the feet's disagreement. No foothold under 0, and no joint 2 cm
+    under the floor (its toes went 5 cm through when the level was kept)."""
+    from footfall.evaluate import evaluate_motion
+
+    path = SHARED_TERRAIN / "cmu_01_06_playground.bvh"
+    result = ground_motion(stripped(path))
+    assert result.grounding.footholds and min(h.height for h in result.grounding.footholds) >= 0.0
+    row = evaluate_motion(bvh.load(path), ["footfall"], Options(), None, path.name)
+    assert row["methods"]["footfall"]["below_floor_frames"] == 0

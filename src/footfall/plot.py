@@ -19,6 +19,32 @@ from .pipeline import Options, ground_motion
 OWN_TRAVEL_M = 0.1  # a file whose carrier travels this far has a translation of its own to show
 
 
+def _path_panel(top, world: np.ndarray, truth: np.ndarray | None, grounding, first: int, label: str) -> None:
+    """The path from above: flights and grips marked, terrain footholds as squares where they stand."""
+    top.plot(world[first:, 0], world[first:, 2], color="#1565c0", lw=2, label=label)
+    if truth is not None:
+        top.plot(truth[first:, 0], truth[first:, 2], color="#2e7d32", lw=1.5, ls="--", label="truth")
+    for a, b in grounding.flights:
+        top.plot(world[a:b, 0], world[a:b, 2], color="#c62828", lw=3, solid_capstyle="round")
+    top.plot([], [], color="#c62828", lw=3, label="flight")
+    for a, b in grounding.grips:
+        top.plot(world[a:b, 0], world[a:b, 2], color="#6a1b9a", lw=3, solid_capstyle="round")
+    if grounding.grips:
+        top.plot([], [], color="#6a1b9a", lw=3, label="hanging from the hands")
+    raised = [h for h in grounding.footholds if h.height > 0]
+    if raised:
+        top.scatter([h.position[0] for h in raised], [h.position[1] for h in raised], marker="s", s=60,
+                    c=[h.height for h in raised], cmap="copper_r", edgecolors="#5d4037", zorder=3,
+                    label="raised foothold (darker: higher)")
+    top.plot(world[first, 0], world[first, 2], "o", color="#263238", label="start")
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_xlabel("x (m)")
+    top.set_ylabel("z (m)")
+    top.set_title("path seen from above")
+    top.legend(loc="best", fontsize=9)
+    top.grid(alpha=0.3)
+
+
 def plot_files(path: str, truth_path: str | None, png: str | Path, options: Options = Options(),
                recompute: bool = False) -> str:
     """Draw ``path``'s grounding: its path and height are the file's own translation where it
@@ -55,24 +81,7 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
 
     figure = plt.figure(figsize=(12, 8.5), constrained_layout=True)
     grid = figure.add_gridspec(3, 2, height_ratios=[2.2, 1.3, 1.2])
-    top = figure.add_subplot(grid[0, 0])
-    top.plot(world[first:, 0], world[first:, 2], color="#1565c0", lw=2, label=label)
-    if truth is not None:
-        top.plot(truth[first:, 0], truth[first:, 2], color="#2e7d32", lw=1.5, ls="--", label="truth")
-    for a, b in grounding.flights:
-        top.plot(world[a:b, 0], world[a:b, 2], color="#c62828", lw=3, solid_capstyle="round")
-    top.plot([], [], color="#c62828", lw=3, label="flight")
-    for a, b in grounding.grips:
-        top.plot(world[a:b, 0], world[a:b, 2], color="#6a1b9a", lw=3, solid_capstyle="round")
-    if grounding.grips:
-        top.plot([], [], color="#6a1b9a", lw=3, label="hanging from the hands")
-    top.plot(world[first, 0], world[first, 2], "o", color="#263238", label="start")
-    top.set_aspect("equal", adjustable="datalim")
-    top.set_xlabel("x (m)")
-    top.set_ylabel("z (m)")
-    top.set_title("path seen from above")
-    top.legend(loc="best", fontsize=9)
-    top.grid(alpha=0.3)
+    _path_panel(figure.add_subplot(grid[0, 0]), world, truth, grounding, first, label)
 
     info = figure.add_subplot(grid[0, 1])
     info.axis("off")
@@ -101,6 +110,10 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     for a, b in grounding.grips:
         height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], ymin=0.9, ymax=1.0, color="#6a1b9a",
                        alpha=0.8, lw=0)
+    for hold in grounding.footholds:  # terrain: each foothold's level under the height curve
+        height.hlines(hold.height, seconds[hold.start], seconds[min(hold.stop, len(seconds) - 1)], color="#795548", lw=3)
+    if grounding.footholds:
+        height.plot([], [], color="#795548", lw=3, label="foothold level")
     height.axvspan(0, 0, color="#ffe0b2", label="a foot planted")
     height.axvspan(0, 0, color="#ef9a9a", label="flight")
     if grounding.grips:

@@ -1,0 +1,257 @@
+"""Contracts: each promise the code makes, checked where a plausible bug would break it (issue 29's
+planted mutants: paper-pin's sign, flights against the airborne mask, x-up files, --up and numeric
+--units honoured, the output's mode, a median of one sample; and the flags no test exercised)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import BUNDLED, DATA, stripped
+from footfall import bvh
+from footfall.evaluate import score, truth_from
+from footfall.grounding import GRAVITY, GroundingInput
+from footfall.grounding.momentum import window_medians
+from footfall.grounding.paper import paper_inertia, paper_pin
+from footfall.grounding.signal import mask_runs
+from footfall.pipeline import Options, ground_motion, strip_bytes
+from test_cli import FOOTFALL, SAMPLE, run
+
+WALK = DATA / "cmu_02_01_walk.bvh"
+RUN = DATA / "cmu_09_06_run.bvh"
+JUMP = DATA / "cmu_02_04_jump_vertical_balance.bvh"
+
+
+def _input(points: np.ndarray, dt: float = 0.01, first: int = 0) -> GroundingInput:
+    return GroundingInput(points=points, com=points.mean(axis=1), frame_time=dt, first=first, ground=0.0,
+                          gravity=GRAVITY)
+
+
+def test_paper_pin_is_equation_2_by_hand():
+    """Two end parts; the lowest is the pivot. Eq. 2: the body moves opposite to the pivot's
+    body-relative motion, y = ground - pivot height. Frame 0 -> 1: the pivot (part 0) slides back
+    by 0.1 in x, so the body goes +0.1; 1 -> 2: part 1 is lowest and moves -0.2 in z: body +0.2."""
+    points = np.array([
+        [[0.0, 0.05, 0.0], [0.3, 0.20, 0.0]],
+        [[-0.1, 0.04, 0.0], [0.3, 0.10, 0.0]],
+        [[-0.1, 0.30, 0.0], [0.3, 0.02, -0.2]],
+    ])
+    points[2, 1] = [0.3, 0.02, -0.2]
+    points[1, 1] = [0.3, 0.10, 0.0]
+    result = paper_pin(_input(points))
+    np.testing.assert_allclose(result.translation[:, 1], [-0.05, -0.04, -0.02])
+    np.testing.assert_allclose(result.translation[:, [0, 2]], [[0, 0], [0.1, 0], [0.1, 0.2]], atol=1e-12)
+    assert result.contact.argmax(axis=1).tolist() == [0, 0, 1]
+
+
+def test_paper_inertia_keeps_the_take_off_velocity_under_gravity_by_hand():
+    """One point, pinned while it touches the floor (y 0), then lifted by the body (its body-
+    relative height rises out of reach of gravity's fall): eqs. 4-6 keep the last supported
+    per-frame velocity (v = +0.01 m/frame up, h = the pivot's last step reversed) and subtract
+    g dt^2 per frame accumulated: y(k + c) = y(k) + v c - g dt^2 c (c + 1) / 2 per eq. 4."""
+    dt = 0.01
+    n = 8
+    points = np.zeros((n, 1, 3))
+    points[:, 0, 0] = -0.02 * np.arange(n)  # the foot slides back 2 cm a frame: the body moves +2 cm
+    points[:3, 0, 1] = [0.0, -0.01, -0.02]  # supported: the body rises 1 cm a frame
+    points[3:, 0, 1] = 0.5  # then the foot tucks up under the body: out of the floor's reach from frame 3
+    result = paper_inertia(_input(points, dt))
+    g = GRAVITY * dt * dt
+    y2 = 0.02
+    expected = [y2 + 0.01 * c - g * c * (c + 1) / 2 for c in range(1, n - 2)]
+    np.testing.assert_allclose(result.translation[3:, 1], expected, atol=1e-12)
+    np.testing.assert_allclose(np.diff(result.translation[2:, 0]), 0.02, atol=1e-12)  # h kept
+    assert result.flights == [(3, n)] and result.airborne[3:].all() and not result.airborne[:3].any()
+
+
+@pytest.mark.parametrize("path", [RUN, JUMP], ids=lambda p: p.name)
+@pytest.mark.parametrize("method", ["footfall", "paper-inertia"])
+def test_flights_are_the_runs_of_airborne_half_open(path, method):
+    grounding = ground_motion(stripped(path), Options(method=method)).grounding
+    assert grounding.flights, "a run and a jump have flights"
+    assert [tuple(f) for f in grounding.flights] == mask_runs(grounding.airborne)
+    for a, b in grounding.flights:
+        assert grounding.airborne[a:b].all() and not grounding.airborne[a - 1] and (b == len(grounding.airborne)
+                                                                                       or not grounding.airborne[b])
+
+
+def test_a_median_needs_two_samples():
+    velocity = np.arange(20, dtype=float).reshape(10, 2)
+    usable = np.zeros(9, bool)
+    usable[4] = True
+    medians, counts = window_medians(velocity, usable, np.array([0]), np.array([9]), 0)
+    assert counts.tolist() == [1] and np.isnan(medians).all()
+    usable[5] = True
+    medians, counts = window_medians(velocity, usable, np.array([0]), np.array([9]), 0)
+    assert counts.tolist() == [2] and medians[0].tolist() == [9.0, 10.0]
+
+
+def _turned(motion: bvh.Motion, matrix: np.ndarray) -> bvh.Motion:
+    import sys
+    sys.path.insert(0, str(DATA.parent / "benchmarks"))
+    import variants
+    return variants.turned_axes(motion, matrix)
+
+
+@pytest.mark.parametrize("up, matrix", [
+    ("x", np.array([[0.0, 1, 0], [-1, 0, 0], [0, 0, 1]])),    # +Y -> +X, a proper rotation (no mirror)
+    ("-x", np.array([[0.0, -1, 0], [1, 0, 0], [0, 0, 1]])),   # +Y -> -X
+])
+def test_x_up_files_ground_as_the_y_up_original_unmirrored(up, matrix):
+    """The walk turned so its up is +X or -X (a rotation, not a reflection): inferred right, and the
+    grounded path is the Y-up one turned the same way (a mirror would flip one horizontal axis)."""
+    motion = stripped(WALK)
+    turned = _turned(motion, matrix)
+    base, result = ground_motion(motion), ground_motion(turned)
+    assert result.body.up.value == up
+    np.testing.assert_allclose(result.translation, base.translation @ matrix.T, atol=0.05)  # file units
+
+
+def test_a_given_up_axis_is_used_and_said_to_be_given(tmp_path):
+    motion = stripped(WALK)
+    z_up = _turned(motion, np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]]))
+    given = ground_motion(z_up, Options(up="z"))
+    assert given.body.up.value == "z" and given.body.up.how.startswith("given")
+    path = tmp_path / "z_up.bvh"
+    path.write_bytes(bvh.format_bvh(z_up.skeleton, z_up.values, z_up.frame_time))
+    done = run("ground", path, "-o", tmp_path / "out.bvh", "--up", "-z")  # flipped, given: the head ends under the feet
+    assert done.returncode != 0 and b"--up" in done.stderr and not (tmp_path / "out.bvh").exists()
+
+
+def test_numeric_units_are_metres_per_file_unit():
+    """--units 0.056444 is the CMU unit (metres per unit, not units per metre): the same answer as
+    --units cmu; its inverse, 17.7, is a body 300 m tall, and warned."""
+    clip = stripped(WALK)
+    named = ground_motion(clip, Options(units="cmu"))
+    numeric = ground_motion(clip, Options(units=0.0254 / 0.45))
+    np.testing.assert_allclose(numeric.translation, named.translation, atol=1e-9)
+    inverse = ground_motion(clip, Options(units=0.45 / 0.0254))
+    assert any("no human" in w for w in inverse.warnings)
+
+
+def test_a_new_output_takes_the_umask(tmp_path):
+    out = tmp_path / "walk.bvh"
+    done = subprocess.run(f"umask 027 && {FOOTFALL} ground {SAMPLE} -o {out}", shell=True, capture_output=True)
+    assert done.returncode == 0, done.stderr
+    assert os.stat(out).st_mode & 0o777 == 0o640
+    kept = tmp_path / "kept.bvh"
+    kept.write_bytes(b"x")
+    os.chmod(kept, 0o604)
+    subprocess.run(f"umask 077 && {FOOTFALL} ground {SAMPLE} -o {kept} --force", shell=True, check=True,
+                   capture_output=True)
+    assert os.stat(kept).st_mode & 0o777 == 0o604  # a replaced file keeps its own mode
+
+
+def test_tpose_flags_choose_the_first_frame(tmp_path):
+    """The sample's frame 0 is a T-pose: detected and left out; --no-tpose grounds it too (the
+    report's reference line goes), --tpose on a clip without one leaves frame 0 out anyway."""
+    auto = ground_motion(stripped(WALK))
+    kept = ground_motion(stripped(WALK), Options(tpose=False))
+    assert auto.body.motion_start == 1 and kept.body.motion_start == 0
+    done = run("ground", SAMPLE, "-o", tmp_path / "a.bvh", "--no-tpose")
+    assert done.returncode == 0 and b"reference pose" not in done.stderr
+    cut = bvh.parse_bvh(bvh.format_bvh(stripped(WALK).skeleton, stripped(WALK).values[1:], 1 / 120))
+    assert ground_motion(cut).body.motion_start == 0
+    assert ground_motion(cut, Options(tpose=True)).body.motion_start == 1
+
+
+def test_the_joint_flag_chooses_the_carrier(tmp_path):
+    done = run("ground", SAMPLE, "-o", tmp_path / "a.bvh", "--joint", "Hips", "--report", tmp_path / "r.jsonl")
+    assert done.returncode == 0 and json.loads((tmp_path / "r.jsonl").read_text())["carrier"] == "Hips"
+    done = run("ground", SAMPLE, "-o", tmp_path / "b.bvh", "--joint", "Nope")
+    assert done.returncode == 1 and b"no joint named 'Nope'" in done.stderr
+
+
+def test_eval_writes_markdown_and_takes_classes(tmp_path):
+    classes = tmp_path / "classes.csv"
+    classes.write_text("cmu_02_01_walk.bvh,dance\n")  # a class given wins over the name's
+    md = tmp_path / "t.md"
+    done = run("eval", WALK, "-m", "footfall", "--markdown", md, "--classes", classes, "--json", tmp_path / "s.json")
+    assert done.returncode == 0, done.stderr
+    assert "| dance (1) |" in md.read_text()
+    assert json.loads((tmp_path / "s.json").read_text())["clips"][0]["class"] == "dance"
+
+
+# measured on main (drift %, vertical RMSE m) per bundled clip and method; each bound is 1.5x that,
+# and at least 1 point / 1 cm above it: room for a harmless change, none for a broken stage
+MEASURED = {
+    "cmu_02_01_walk.bvh": {"footfall": (3.80, 0.022), "paper-pin": (7.63, 0.044), "paper-inertia": (10.89, 0.043)},
+    "cmu_02_04_jump_vertical_balance.bvh": {"footfall": (7.18, 0.018), "paper-pin": (17.78, 0.130),
+                                            "paper-inertia": (121.8, 0.074)},
+    "cmu_09_01_run__daz_release.bvh": {"footfall": (2.00, 0.019), "paper-pin": (44.80, 0.083),
+                                       "paper-inertia": (34.31, 0.069)},
+    "cmu_09_06_run.bvh": {"footfall": (4.67, 0.027), "paper-pin": (35.99, 0.066), "paper-inertia": (44.80, 0.192)},
+}
+
+
+@pytest.mark.parametrize("method", ["footfall", "paper-pin", "paper-inertia"])
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: p.name)
+def test_every_bundled_clip_has_an_accuracy_bound_per_method(path, method):
+    """Each method's drift and vertical RMSE on each bundled clip within its bound (MEASURED): a
+    paper method broken (eq. 2's sign, eq. 4's gravity) fails here, not only footfall."""
+    drift, vertical = MEASURED[path.name][method]
+    motion = bvh.load(path)
+    truth, _ = truth_from(motion, Options())
+    result = ground_motion(stripped(path), Options(method=method))
+    assert np.all(np.isfinite(result.translation))
+    scores = score(truth, result.grounding.translation, 0.0)
+    assert scores["drift_pct"] < max(1.5 * drift, drift + 1.0), scores["drift_pct"]
+    assert scores["v_rmse_m"] < max(1.5 * vertical, vertical + 0.01), scores["v_rmse_m"]
+
+
+def test_the_large_take_paths_give_the_small_take_answers(monkeypatch, tmp_path):
+    """Parallel kinematics, parallel parsing, the memory-mapped load with its 'input changed' check
+    and the calibration's trimming are for takes of 20,000 frames and 8-16 MB; with their thresholds
+    lowered to the bundled walk they must give the same bytes as the plain paths (a cheap test of
+    code no shared clip reaches)."""
+    from footfall import kinematics
+    from footfall.grounding import feet
+
+    whole = ground_motion(stripped(WALK))
+    plain, radii = whole.to_bytes(), whole.grounding.radii
+    monkeypatch.setattr(kinematics, "PARALLEL_ABOVE", 50)
+    monkeypatch.setattr(bvh, "_PARALLEL_BYTES", 1 << 10)
+    assert ground_motion(stripped(WALK)).to_bytes() == plain
+    monkeypatch.setattr(bvh, "_MAP_ABOVE", 1 << 10)
+    copy = tmp_path / "walk.bvh"
+    copy.write_bytes(strip_bytes(bvh.load(WALK)))
+    mapped = bvh.load(copy)
+    assert ground_motion(mapped).to_bytes() == plain
+    result = ground_motion(bvh.load(copy))
+    copy.write_bytes(copy.read_bytes().replace(b"Frame Time", b"Frame Time", 1) + b" ")  # changed underneath
+    with pytest.raises(bvh.BvhError, match="changed while footfall was working"):
+        result.to_bytes()
+    monkeypatch.setattr(feet, "_CALIBRATION_FRAMES", 200)  # the middle 200 frames calibrate the pads
+    trimmed = ground_motion(stripped(WALK)).grounding.radii
+    assert np.abs(trimmed - radii).max() < 0.01  # the walk's pads, read from its middle 1.7 s
+
+
+def test_an_x_up_ankle_only_foot_keeps_its_toes_ahead():
+    """Which way is forward comes from the hips' left-to-right turned about up: in a mirrored
+    frame it turns the other way, and an ankle-only foot's virtual ball and toes land behind the
+    heel. The x-up walk in an ankle-only skeleton grounds as the y-up one does."""
+    import sys
+    sys.path.insert(0, str(DATA.parent / "benchmarks"))
+    import variants
+
+    ankle = variants.ankle_only(stripped(WALK))
+    matrix = np.array([[0.0, 1, 0], [-1, 0, 0], [0, 0, 1]])
+    base, turned = ground_motion(ankle), ground_motion(variants.turned_axes(ankle, matrix))
+    assert turned.body.up.value == "x"
+    np.testing.assert_allclose(turned.translation, base.translation @ matrix.T, atol=0.05)
+
+
+def test_every_up_axis_turns_the_file_into_the_canonical_frame_without_a_mirror():
+    """The canonical frame (metres, +Y up) is a turn of the file's axes for every up axis, never a
+    reflection: a mirrored frame swaps left and right in everything reported in it (the
+    grounding's translation, the footholds, the viewer), though the file written would not show it."""
+    from footfall.body import UP_AXES, _axes_to_canonical, up_vector
+
+    for up in UP_AXES:
+        turn = _axes_to_canonical(up)
+        assert np.linalg.det(turn) == pytest.approx(1.0), up
+        np.testing.assert_allclose(turn @ up_vector(up), [0.0, 1.0, 0.0])  # the file's up is canonical +Y
