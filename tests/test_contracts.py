@@ -255,3 +255,85 @@ def test_every_up_axis_turns_the_file_into_the_canonical_frame_without_a_mirror(
         turn = _axes_to_canonical(up)
         assert np.linalg.det(turn) == pytest.approx(1.0), up
         np.testing.assert_allclose(turn @ up_vector(up), [0.0, 1.0, 0.0])  # the file's up is canonical +Y
+
+
+def test_the_paper_pivot_is_each_frames_lowest_and_the_one_staying_down():
+    """Section 2: the pivot is the frame's lowest end part; with two down (within 1 cm of that
+    frame's lowest, wherever the body is), the one still lowest in the next frame."""
+    from footfall.grounding.paper import pivots
+
+    heights = np.array([[0.000, 0.005], [0.020, 0.000], [0.500, 0.505], [0.600, 0.500], [0.3, 0.1]])
+    assert pivots(heights).tolist() == [1, 1, 1, 1, 1]
+    heights[1] = [0.0, 0.02]
+    assert pivots(heights).tolist()[:2] == [0, 0]
+    assert pivots(np.array([[0.0, 0.3], [0.0, 0.3]])).tolist() == [0, 0]  # one down: it
+
+
+def test_the_paper_methods_contact_is_one_pivot_a_frame():
+    """paper-pin marks its pivot in every frame, paper-inertia at every supported frame: a weight
+    of exactly 1 there and 0 elsewhere."""
+    motion = stripped(WALK)
+    for method in ("paper-pin", "paper-inertia"):
+        grounding = ground_motion(motion, Options(method=method)).grounding
+        assert set(np.unique(grounding.contact).tolist()) <= {0.0, 1.0}, method
+        supported = grounding.contact.sum(axis=1)[1:]
+        assert supported.tolist() == (~grounding.airborne[1:]).astype(float).tolist(), method
+
+
+def test_paper_inertia_lands_where_the_body_would_enter_the_floor():
+    """After its flight the point's body-relative height drops back: the body lands the frame its
+    prediction would put the point under the floor, pinned there (contact 1) with the new pivot's
+    height, and its horizontal step is the pivot's reversed again."""
+    dt = 0.01
+    points = np.zeros((12, 1, 3))
+    points[:, 0, 0] = -0.02 * np.arange(12)
+    points[:3, 0, 1] = [0.0, -0.01, -0.02]
+    points[3:8, 0, 1] = 0.5
+    points[8:, 0, 1] = -0.2  # the leg reaches down: the floor is met at once
+    result = paper_inertia(_input(points, dt))
+    assert result.flights[0] == (3, 8)  # (its landing's rise then carries it up again: eq. 4's v)
+    assert result.contact[8, 0] == 1 and result.contact[3:8].sum() == 0
+    assert result.translation[8, 1] == pytest.approx(0.2)  # ground - the pivot's height
+    assert result.translation[8, 0] - result.translation[7, 0] == pytest.approx(0.02)
+
+
+def test_window_medians_count_each_window_and_a_window_needs_frames():
+    velocity = np.arange(18, dtype=float).reshape(9, 2)  # transitions of a 10-frame clip
+    usable = np.ones(9, bool)
+    medians, counts = window_medians(velocity, usable, np.array([-3, 2, 7]), np.array([2, 5, 12]), 1)
+    assert counts.tolist() == [1, 3, 2] and counts.dtype.kind == "i"  # clipped to [first, len)
+    assert np.isnan(medians[0]).all() and medians[1].tolist() == [6.0, 7.0] and medians[2].tolist() == [15.0, 16.0]
+    empty, none = window_medians(velocity, usable, np.zeros(0, int), np.zeros(0, int), 0)
+    assert empty.shape == (0, 2) and none.shape == (0,) and none.dtype.kind == "i"
+
+
+def test_a_flight_carries_its_velocity_and_shifts_what_follows_by_hand():
+    """carry_through_flights on a standing path with one flight (frames 10-20) at 1 m/s in x: the
+    COM moves on a straight line from its take-off, the frames after keep their steps, shifted by
+    what the flight changed (1 m/s x 0.1 s, less the stance's own motion there: none)."""
+    from footfall.grounding.momentum import carry_through_flights
+
+    dt, n = 0.01, 40
+    horizontal = np.zeros((n, 2))
+    horizontal[25:, 1] = np.linspace(0.0, 0.15, n - 25)  # a later stance moving in z
+    com_h = np.zeros((n, 2))
+    vertical_velocity = np.zeros(n)
+    out = carry_through_flights(horizontal.copy(), com_h, [(10, 20)], np.array([[1.0, 0.0]]), vertical_velocity,
+                                allowance=10.0, dt=dt)
+    np.testing.assert_allclose(out[:11], 0.0, atol=1e-12)
+    np.testing.assert_allclose(out[10:21, 0], np.arange(11) * dt * 1.0, atol=1e-12)
+    assert out[-1, 0] == pytest.approx(out[23, 0]) and out[-1, 0] == pytest.approx(0.1, abs=1e-9)
+    np.testing.assert_allclose(np.diff(out[25:, 1]), np.diff(horizontal[25:, 1]), atol=1e-12)
+
+
+def test_the_flight_allowance_is_three_sigmas_of_the_velocity_noise():
+    """White noise of sigma on a pinned path is sigma * sqrt(2) / dt of velocity noise: the bound
+    on its changes allows three of those."""
+    from footfall.grounding.momentum import flight_allowance
+
+    rng = np.random.default_rng(1)
+    sigma, dt = 0.002, 1 / 120
+    path = np.cumsum(np.full((4000, 2), 0.01), axis=0) + rng.normal(0, sigma, (4000, 2))
+    step = np.diff(path, axis=0)
+    allowance = flight_allowance(step, np.zeros((4000, 2)), dt)
+    assert allowance == pytest.approx(3 * np.sqrt(2) * sigma / dt, rel=0.1)
