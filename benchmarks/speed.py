@@ -93,7 +93,7 @@ def main() -> int:
         rows = results.get((tool, label))
         return statistics.median(r[index] for r in rows) if rows else None
 
-    lines = [f"| tool | file | runs | median s | MB/s | peak RSS MB | RSS / file size |", "|---|---|---|---|---|---|---|"]
+    lines = ["| tool | file | runs | median s | MB/s | peak RSS MB | RSS / file size |", "|---|---|---|---|---|---|---|"]
     for (tool, label), rows in sorted(results.items(), key=lambda kv: (kv[0][1], kv[0][0])):
         size = files[label].stat().st_size / 1e6
         seconds, rss = median(tool, label), median(tool, label, 1)

@@ -8,7 +8,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import footfall
 from footfall import bvh
 from footfall.pipeline import strip_bytes
 

@@ -9,12 +9,10 @@ import pytest
 
 from footfall import bvh
 from footfall.evaluate import score, truth_from
-from footfall import grounding
-from footfall.grounding import PLANTAR_TISSUE, GRAVITY, METHODS, feet, flights, hanging, momentum, pinning
+from footfall.grounding import PLANTAR_TISSUE, GRAVITY, feet, hanging, momentum, pinning
 from footfall.grounding.feet import HEEL_FLAT_SOLE, HEEL_REST_POSE, calibrate_feet
 from footfall.grounding.flights import JITTER, _fall_after_landing
 from footfall.grounding.hanging import hang_from_grips
-from footfall.grounding.signal import jitters
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
 from conftest import BUNDLED, DATA, ODD, SHARED, SHARED_CLIPS, flights_of, manifest, needs_shared, stripped

@@ -3,7 +3,6 @@ a take on one floor comes out as it did."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from footfall import bvh

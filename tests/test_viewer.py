@@ -4,7 +4,6 @@ no console errors, no network, two frames drawn differently, the slider moves th
 from __future__ import annotations
 
 import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -12,7 +12,7 @@ stand (``rest_stands``: joint axes along the bones), in which case nothing is re
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
