@@ -59,7 +59,7 @@ _TPOSE = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference p
 _SOLE = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: 1.5 cm of plantar tissue under the lowest foot joint touches the floor (--ground -0.015 puts the joint itself there).")
 _SMOOTH = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so).")
 _HANG = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are over the head and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line). --no-hang keeps the feet's path.")
-_HOLD_TOES = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows. On the 23 CMU clips planted skating goes 0.042 -> 0.025 m/s, the paths' drift 3.9 -> 4.2 % (walks 3.0 -> 3.9): their capture's own toes slide, which the default follows.")
+_HOLD_TOES = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows: less skating for a little more drift, since a capture's own toes slide and the default follows them (docs/decisions.md, 'Skating against drift', measures both).")
 _LOOP = typer.Option(None, "--loop/--no-loop", help="Ground the clip as one cycle of a loop (a game's walk or run cycle): the phase across the join is one flight or one stance, the same speed on both sides, and the report gives the stride. Default: when the last pose meets the first.")
 _FLOOR = typer.Option("auto", "--floor", help="auto: where the feet stand at distinct heights (steps, boxes, a platform), each foothold is the floor under that foot (the report's terrain line); flat: one floor at --ground; terrain: footholds even where one floor explains the motion as well.")
 
@@ -213,9 +213,11 @@ def _read(path: str, debug: bool = False) -> bvh.Motion:
     return bvh.load(path)
 
 
-def _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole: float = 0.0,
-             smooth: bool | None = None, hang: bool = True, hold_toes: bool = False, floor: str = "auto",
-             loop: bool | None = None) -> Options:
+def _options(*, method: str = "footfall", joint: str | None = None, up: str | None = None, units: str | None = None,
+             fps: float | None = None, ground_height: float = 0.0, contacts: str | None = None,
+             tpose: bool | None = None, sole: float = 0.0, smooth: bool | None = None, hang: bool = True,
+             hold_toes: bool = False, floor: str = "auto", loop: bool | None = None) -> Options:
+    """The grounding options of one command, each checked: a wrong value exits 2 with what is accepted."""
     if method not in METHODS:
         raise _fail(f"unknown --method {method!r}; use one of: {', '.join(METHODS)}", 2)
     if up is not None:
@@ -365,6 +367,13 @@ def _one_line(error: BaseException, source: str) -> str:
     return text if text.startswith(source) else f"{source}: {text}"
 
 
+def _file_failure(error: BaseException, source: str, debug: bool) -> str:
+    """The one line a failed file gets; with --debug, the traceback instead (the error is raised on)."""
+    if debug:
+        raise error
+    return _one_line(error, source)
+
+
 def _expand(inputs: list[str]) -> list[tuple[str, str]]:
     """(file, path relative to its input root) for files, folders (recursive) and globs."""
     import glob
@@ -417,8 +426,9 @@ def ground(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Ground BVH files: fill in the carrier joint's translation so the body travels over the floor."""
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes, floor,
-                       loop)
+    options = _options(method=method, joint=joint, up=up, units=units, fps=fps, ground_height=ground_height,
+                       contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
+                       floor=floor, loop=loop)
     if output is None and not in_place:
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
     if output is not None and output.startswith("-") and output != "-":
@@ -438,9 +448,7 @@ def ground(
         try:
             summary = _credit_config(ctx, _ground_one(source, target, options, force, in_place))
         except Exception as error:  # noqa: BLE001 - one line, never a traceback (unless --debug)
-            if debug:
-                raise
-            raise _fail(_one_line(error, source), 1)
+            raise _fail(_file_failure(error, source, debug), 1)
         if plot:
             _plot(source if source != "-" else None, None, plot, options)
         if not quiet:
@@ -604,17 +612,16 @@ def plot(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """Draw a grounding: the path from above, the height with contact and flight phases, contacts per point."""
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes,
-                       floor, loop)
+    options = _options(method=method, joint=joint, up=up, units=units, fps=fps, ground_height=ground_height,
+                       contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
+                       floor=floor, loop=loop)
     _check_output(str(output), force)
     try:
         drawn = _plot(path, truth, output, options, recompute)
     except typer.Exit:
         raise
     except Exception as error:  # noqa: BLE001
-        if debug:
-            raise
-        raise _fail(_one_line(error, path), 1)
+        raise _fail(_file_failure(error, path, debug), 1)
     _err(f"plot written to {output} (the path: {drawn}"
          + ("; --recompute draws footfall's)" if drawn.startswith("the file") else ")"))
 
@@ -647,8 +654,9 @@ def view(
     """A before/after player in one HTML file: stick figures on a floor, contacts and flights marked."""
     from .view import build_viewer
 
-    options = _options(method, joint, up, units, fps, ground_height, contacts, tpose, sole, smooth, hang, hold_toes,
-                       floor, loop)
+    options = _options(method=method, joint=joint, up=up, units=units, fps=fps, ground_height=ground_height,
+                       contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
+                       floor=floor, loop=loop)
     _check_output(str(output), force)
     try:
         first = bvh.load(before)
@@ -658,9 +666,7 @@ def view(
         html, shown = build_viewer(first, second, options, own=after is None)
         bvh.write_atomic(html.encode(), output)
     except Exception as error:  # noqa: BLE001
-        if debug:
-            raise
-        raise _fail(_one_line(error, before), 1)
+        raise _fail(_file_failure(error, before, debug), 1)
     _err(f"viewer written to {output} (right pane: {shown}; open it in a browser, it needs no network)")
 
 
@@ -676,16 +682,14 @@ def info(
 ) -> None:
     """What footfall sees in a file: joints, channels, frames, units, up axis, carrier, contacts."""
     files = [p for p, _ in _expand(paths)] if not (len(paths) == 1 and paths[0] == "-") else ["-"]
-    options = _options("footfall", joint, up, units, None, 0.0, None, None)
+    options = _options(joint=joint, up=up, units=units)
     rows, failed = [], 0
     for path in files:
         try:
             rows.append(_credit_config(ctx, _info_one(path, options)))
         except Exception as error:  # noqa: BLE001
-            if debug:
-                raise
             failed += 1
-            _err(f"footfall: {_one_line(error, path)}")
+            _err(f"footfall: {_file_failure(error, path, debug)}")
     if as_json:
         typer.echo(json.dumps(rows[0] if len(files) == 1 and rows else rows, indent=2, default=float))
     else:
@@ -764,10 +768,8 @@ def strip(
         try:
             line = _strip_one(source, target, keep_height, drop_channels, joint, up, force)
         except Exception as error:  # noqa: BLE001
-            if debug:
-                raise
             failed += 1
-            _err(f"footfall: {_one_line(error, source)}")
+            _err(f"footfall: {_file_failure(error, source, debug)}")
             continue
         if not quiet and target != "-":
             _err(line)
@@ -824,7 +826,7 @@ def eval_command(
     if not files:
         raise _fail("no .bvh files found", 1)
     info_rows = evaluate.manifest_for(files, str(classes) if classes else None)
-    options = _options("footfall", None, up, units, fps, 0.0, None, None, hold_toes=hold_toes)
+    options = _options(up=up, units=units, fps=fps, hold_toes=hold_toes)
     rows, failures, skipped = [], 0, 0
     for path in files:
         try:
@@ -833,10 +835,8 @@ def eval_command(
             skipped += 1
             _err(f"footfall: skipped {path}: {error}")
         except Exception as error:  # noqa: BLE001
-            if debug:
-                raise
             failures += 1
-            _err(f"footfall: {_one_line(error, str(path))}")
+            _err(f"footfall: {_file_failure(error, str(path), debug)}")
     if not rows:
         if skipped and not failures:
             _err("footfall: nothing to score: no file has a translation that travels")
