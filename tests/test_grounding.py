@@ -832,10 +832,10 @@ def test_a_run_starting_in_its_stance_is_not_read_as_cut_in_the_air():
     assert not ground_motion(bvh.parse_bvh(strip_bytes(run))).grounding.starts_in_air
 
 
-def test_a_loop_cycle_is_grounded_as_one_of_three():
+def test_a_loop_cycle_is_grounded_as_one_of_several():
     """One 0.74 s cycle of the bundled fast run (frames 31-120, its last pose its first's): as a
     take its stride came out 2.44 m against the true 2.69 m, the flight across the join cut in
-    two; as the middle of three cycles laid end to end, the join is one flight, and the stride
+    two; as the middle of cycles laid end to end, the join is one flight, and the stride
     is within 5 % (the take's own drift: 4.7 %). --no-loop grounds it as a take."""
     import variants
 
@@ -850,6 +850,27 @@ def test_a_loop_cycle_is_grounded_as_one_of_three():
     assert take.grounding.loop is None
     stride = np.linalg.norm(take.grounding.translation[-1, [0, 2]] - take.grounding.translation[0, [0, 2]])
     assert abs(stride / true_stride - 1.0) > abs(looped.grounding.loop["stride_m"] / true_stride - 1.0)
+
+
+def test_a_loop_reads_the_same_wherever_its_cycle_was_cut():
+    """The suite's cycle of the bundled fast run (frames 6-95) and the same cycle begun a quarter,
+    a half and three quarters later are one loop: their strides agree to 0.5 % and lie within 5 %
+    of the truth. As the middle of three copies, the cycle from frame 6 came out 23 % short: the
+    flights found from a clip's first frames (a take-off two frames in) set the phase of the next
+    few, and one copy either side did not give them room to settle."""
+    import variants
+
+    cycle = variants.cut(bvh.load(RUN), 6, 96)
+    truth, _ = truth_from(cycle, Options(), flights=[])
+    true_stride = np.linalg.norm(truth.translation[-1, [0, 2]] - truth.translation[0, [0, 2]]) * 90 / 89
+    strides = []
+    for shift in (0, 22, 45, 67):
+        rolled = bvh.format_bvh(cycle.skeleton, np.roll(cycle.values, -shift, axis=0), cycle.frame_time)
+        loop = ground_motion(bvh.parse_bvh(strip_bytes(bvh.parse_bvh(rolled)))).grounding.loop
+        assert loop and loop["period_frames"] == 90
+        strides.append(loop["stride_m"])
+    assert max(strides) / min(strides) < 1.005, strides
+    assert abs(np.median(strides) / true_stride - 1.0) < 0.05, (strides, true_stride)
 
 
 def test_a_take_is_no_loop():

@@ -474,6 +474,7 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
 
 
+LOOP_COPIES = 5  # cycles laid end to end; the middle one is the loop's grounding
 LOOP_MAX_FRAMES = 2400  # a loop cycle is short (a game's run: 0.5-1.6 s); longer takes are no cycle
 LOOP_MATCH = 0.05  # of the leg's length: how near a loop's last pose lies to its first (the chain ends' RMS gap;
 # a game's cycle: ~0; cycles cut from CMU's walks and runs at their most alike poses: 1-5 cm)
@@ -519,19 +520,22 @@ def loop_period(motion: Motion, options: Options = Options()) -> int | None:
 
 
 def _ground_loop(motion: Motion, options: Options, period: int) -> Result:
-    """One cycle of a loop grounded as the middle of three, laid end to end: every phase then has
-    the motion on both sides of it, the one across the join as any other, one flight or one stance
-    and the same speed on both sides of it. The cycle's stride and velocity go in the report."""
+    """One cycle of a loop grounded as the middle of LOOP_COPIES, laid end to end: every phase then
+    has the motion on both sides of it, the one across the join as any other, one flight or one
+    stance and the same speed on both sides of it; two copies either side let the flights found
+    from the clip's first frames settle into the cycle's own phase, so where the cycle was cut does
+    not change its reading (three copies: it did in 6 of the suite's 24 loops, by over 1 %). The cycle's stride and velocity go in the report."""
     started = time.perf_counter()
     cycle = motion.values[:period]
-    tiled = np.vstack([cycle] * 3 + [motion.values[period:]])
-    three = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, tiled, motion.frame_time), path=motion.path)
-    middle = ground_motion(three, replace(options, loop=False))
-    frames = slice(period, period + motion.n_frames)
+    tiled = np.vstack([cycle] * LOOP_COPIES + [motion.values[period:]])
+    copies = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, tiled, motion.frame_time), path=motion.path)
+    middle = ground_motion(copies, replace(options, loop=False))
+    start = (LOOP_COPIES // 2) * period
+    frames = slice(start, start + motion.n_frames)
     grounding = _sliced(middle.grounding, frames)
     body = middle.body
     world = grounding.translation
-    stride = middle.grounding.translation[2 * period, [0, 2]] - middle.grounding.translation[period, [0, 2]]
+    stride = middle.grounding.translation[start + period, [0, 2]] - middle.grounding.translation[start, [0, 2]]
     frame_time = middle.frame_time
     grounding.loop = {"period_frames": period, "stride_m": round(float(np.linalg.norm(stride)), 4),
                       "velocity_mps": [round(float(v), 4) for v in stride / (period * frame_time)],
