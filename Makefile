@@ -41,9 +41,12 @@ browser-deps:
 clean:
 	rm -rf $(VENV) out .pytest_cache
 
-# Planted mutants against the contract suite (benchmarks/mutants.py): each must be caught; ~10 min
+# Planted mutants against the contract suite (benchmarks/mutants.py): each must be caught; ~10 min.
+# Then mutmut over the modules the contract tests hold ([tool.mutmut] in pyproject.toml); ~6 min
 mutate: $(VENV)/.installed
 	$(BIN)/python benchmarks/mutants.py
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check mutmut
+	rm -rf mutants && $(BIN)/mutmut run > /dev/null; $(BIN)/mutmut results | grep -c survived | xargs echo "mutmut survivors:"
 
 # The Blender extension: dist/footfall_blender.zip (footfall's core vendored, numpy only)
 blender-addon:
