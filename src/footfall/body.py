@@ -160,14 +160,18 @@ def choose_carrier(skeleton: Skeleton, values: np.ndarray, name: str | None = No
 # ----------------------------------------------------------------------------- T-pose
 
 
+STEP_SAMPLE_FRAMES = 600  # frames the typical step is the median over: 5 s at 120 fps, many strides
+# (a median steadies within a few hundred); a reference pose is frame 0, so a long take needs no more
+
+
 def _rotation_steps(skeleton: Skeleton, values: np.ndarray):
-    """(rotation columns of the first 600 frames, mean absolute step per frame in degrees),
-    or (None, None) without rotation channels."""
+    """(rotation columns of the first STEP_SAMPLE_FRAMES frames, mean absolute step per frame in
+    degrees), or (None, None) without rotation channels."""
     columns = [j.first_channel + k for j in skeleton.joints for k, c in enumerate(j.channels)
                if c.endswith("rotation")]
     if not columns:
         return None, None
-    rotations = values[:600][:, columns]
+    rotations = values[:STEP_SAMPLE_FRAMES][:, columns]
     return rotations, np.abs((np.diff(rotations, axis=0) + 180.0) % 360.0 - 180.0).mean(axis=1)
 
 
