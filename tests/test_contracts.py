@@ -326,6 +326,43 @@ def test_a_flight_carries_its_velocity_and_shifts_what_follows_by_hand():
     np.testing.assert_allclose(np.diff(out[25:, 1]), np.diff(horizontal[25:, 1]), atol=1e-12)
 
 
+def test_a_landings_impact_stops_at_the_next_take_off_and_every_other_step_is_kept():
+    """carry_through_flights with four flights at 1 m/s on a path that slides at 3 m/s (a foot
+    touching down still sliding): each flight moves on its line; through each landing's impact
+    (impact_frames, 5 at 120 fps) the velocity follows the pinned one only within the friction
+    cone (FRICTION x the 1 m/s of vertical velocity the landing stops: 1.5 m/s here), never past
+    the frame before the next take-off; every other step is the pinned one, the frame between an
+    impact and the next take-off and the clip's last frame included."""
+    from footfall.grounding.flights import impact_frames
+    from footfall.grounding.model import FRICTION
+    from footfall.grounding.momentum import carry_through_flights
+
+    dt = 1 / 120
+    margin = impact_frames(dt)
+    assert margin == 5
+    # brief touch-downs after the first and the third, one frame of stance after the second's impact
+    flights = [(10, 20), (23, 33), (33 + margin + 2, 50), (53, 63)]
+    n_frames = 63 + margin + 2  # the last impact ends a frame before the clip's last
+    horizontal = np.zeros((n_frames, 2))
+    horizontal[:, 0] = np.arange(n_frames) * 3.0 * dt
+    vertical_velocity = np.zeros(n_frames)
+    for k, n in flights:
+        vertical_velocity[k + 1:n + 1] = -1.0
+    out = carry_through_flights(horizontal.copy(), np.zeros((n_frames, 2)), flights,
+                                np.tile([1.0, 0.0], (len(flights), 1)), vertical_velocity, allowance=0.0, dt=dt)
+    velocity = np.diff(out, axis=0) / dt
+    impact = 1.0 + FRICTION * 1.0
+    expected = np.full(n_frames - 1, 3.0)  # the pinned velocity
+    for k, n in flights:
+        expected[k:n] = 1.0
+    expected[20:22] = impact  # cut short by the take-off at 23
+    expected[33:33 + margin] = impact
+    expected[50:52] = impact  # cut short by the take-off at 53
+    expected[63:63 + margin] = impact
+    np.testing.assert_allclose(velocity[:, 0], expected, atol=1e-9)
+    np.testing.assert_allclose(velocity[:, 1], 0.0, atol=1e-12)
+
+
 def test_the_flight_allowance_is_three_sigmas_of_the_velocity_noise():
     """White noise of sigma on a pinned path is sigma * sqrt(2) / dt of velocity noise: the bound
     on its changes allows three of those."""
