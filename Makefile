@@ -46,7 +46,7 @@ clean:
 mutate: $(VENV)/.installed
 	$(BIN)/python benchmarks/mutants.py
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check mutmut
-	rm -rf mutants && $(BIN)/mutmut run > /dev/null; $(BIN)/mutmut results | grep -c survived | xargs echo "mutmut survivors:"
+	rm -rf mutants && $(BIN)/mutmut run > /dev/null && $(BIN)/mutmut results | grep -c survived | xargs echo "mutmut survivors:"
 
 # The Blender extension: dist/footfall_blender.zip (footfall's core vendored, numpy only)
 blender-addon:

@@ -835,7 +835,7 @@ def test_a_run_starting_in_its_stance_is_not_read_as_cut_in_the_air():
 def test_a_loop_cycle_is_grounded_as_one_of_several():
     """One 0.74 s cycle of the bundled fast run (frames 31-120, its last pose its first's): as a
     take its stride came out 2.44 m against the true 2.69 m, the flight across the join cut in
-    two; as the middle of cycles laid end to end, the join is one flight, and the stride
+    two; as the middle of copies of it laid end to end, the join is one flight, and the stride
     is within 5 % (the take's own drift: 4.7 %). --no-loop grounds it as a take."""
     import variants
 

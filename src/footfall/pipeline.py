@@ -524,7 +524,8 @@ def _ground_loop(motion: Motion, options: Options, period: int) -> Result:
     has the motion on both sides of it, the one across the join as any other, one flight or one
     stance and the same speed on both sides of it; two copies either side let the flights found
     from the clip's first frames settle into the cycle's own phase, so where the cycle was cut does
-    not change its reading (three copies: it did in 6 of the suite's 24 loops, by over 1 %). The cycle's stride and velocity go in the report."""
+    not change its reading (measured in docs/decisions.md, "Known limits"). The cycle's stride and
+    velocity go in the report."""
     started = time.perf_counter()
     cycle = motion.values[:period]
     tiled = np.vstack([cycle] * LOOP_COPIES + [motion.values[period:]])
