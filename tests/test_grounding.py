@@ -823,6 +823,48 @@ def test_a_take_cut_in_the_air_at_its_start_falls_to_its_first_landing():
     assert scores["v_rmse_m"] < 0.03 and scores["drift_pct"] < 15.0
 
 
+@needs_shared
+@pytest.mark.parametrize("step", [1, 4])
+def test_a_leap_cut_in_its_split_starts_in_the_air(step):
+    """CMU 05_16 (turning leaps) cut in the middle of its first leap (frame 215 at 120 fps, its
+    legs in a split): glued to the floor, the body stood on the trailing foot and rose onto it
+    fast, which read as a take-off and vetoed the landing found backwards (18 cm vertical RMSE at
+    120 fps, 38 cm at 30). That stance would need the ground to push sideways at 0.8-1.0 of its
+    push up, beyond a shoe's friction, so the clip starts in the air and lands where the truth
+    does (24 frames later at 120 fps, 6 at 30)."""
+    import variants
+
+    motion = bvh.load(SHARED / "cmu_05_16_dance_jete_en_tournant.bvh")
+    motion = motion if step == 1 else variants.decimated(motion, step)
+    start = 215 // step
+    cut = variants.cut(motion, start, start + 360 // step)
+    truth, _ = truth_from(cut, Options(), flights=[])
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    true_landing = 24 // step
+    assert g.starts_in_air and g.flights[0][0] == 0 and abs(g.flights[0][1] - true_landing) <= max(1, 4 // step)
+    scores = score(truth, g.translation, 0.0)
+    assert scores["v_rmse_m"] < 0.06 and scores["drift_pct"] < 10.0
+
+
+@needs_shared
+def test_the_squat_after_a_first_landing_is_no_flight():
+    """CMU 01_01 at 30 fps, cut in the middle of its first forward jump: after the landing the knees
+    bend and the supported body falls fast, which read as a second flight taking off one frame
+    after the first landing; the first flight then kept the 0.1 m/s of the squat's few frames
+    (the truth: 0.86 m/s). A take-off within the shortest stance after a first landing is the
+    impact read as a fall, as after any solved landing."""
+    import variants
+
+    motion = variants.decimated(bvh.load(SHARED / "cmu_01_01_forward_jumps_turn_around.bvh"), 4)
+    cut = variants.cut(motion, 62, 62 + 90)
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    assert g.starts_in_air
+    landing = g.flights[0][1]
+    assert all(a >= landing + 3 for a, _ in g.flights[1:])  # 0.1 s of stance at least
+    speed = np.linalg.norm(g.translation[landing, [0, 2]] - g.translation[0, [0, 2]]) / (landing * cut.frame_time)
+    assert 0.6 < speed < 1.1  # the truth: 0.86 m/s
+
+
 def test_a_run_starting_in_its_stance_is_not_read_as_cut_in_the_air():
     """Backwards, a take-off looks like a landing (the supported body drops as the feet leave): the
     bundled run, from its first stance, takes off upward at ~1 m/s right after, so it stands."""

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from . import _native
+from .model import FRICTION
 from .signal import slope, slope_weights
 
 JITTER = 0.0015  # m: the capture's jitter, below which the supported COM's fall is not evidence
@@ -371,12 +372,23 @@ def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: n
     return solved
 
 
+def after_first_landing(com_glued: np.ndarray, coarse: list[tuple[int, int]], landing: int, dt: float,
+                        gravity: float) -> list[tuple[int, int]]:
+    """The coarse flights of a take that starts in the air (started_in_air), from its first
+    ``landing`` on, to solve again with nothing before it (solve_flights from ``landing``): what
+    took off before it was its legs reaching down, and what takes off within the shortest stance
+    after it, its impact read as a fall (a landing squat), as after any solved landing."""
+    shortest_stance = max(impact_frames(dt), int(round(MIN_STANCE_SECONDS / dt)))
+    return _after_landing(com_glued, coarse, landing, shortest_stance, dt, gravity, impact=shortest_stance - 1)
+
+
 def _after_landing(com_glued: np.ndarray, pending: list, landing: int, shortest_stance: int, dt: float,
-                   gravity: float) -> list:
+                   gravity: float, impact: int = 0) -> list:
     """The coarse flights still to solve once a flight lands at ``landing``: those taking off
-    before it are swallowed, or, landing well after it, searched again from it (solve_flights)."""
+    before it, or ``impact`` frames after it, are swallowed, or, landing well after it, searched
+    again from it (solve_flights)."""
     pending = list(pending)
-    while pending and pending[0][0] <= landing:
+    while pending and pending[0][0] <= landing + impact:
         if pending[0][1] > landing + shortest_stance:
             stop = pending[1][0] if len(pending) > 1 else len(com_glued)
             again = ballistic_flights(com_glued[landing:stop], dt, gravity, first=0, start=shortest_stance)
@@ -391,7 +403,8 @@ HIGHEST_FALL = 1.5  # m: no one lands from a fall higher than this (an apex over
 
 
 def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
-                   flights: list[tuple[int, int]] = ()) -> tuple[int, float] | None:
+                   flights: list[tuple[int, int]] = (), friction_demand: np.ndarray | None = None,
+                   friction: float = FRICTION) -> tuple[int, float] | None:
     """(landing frame, landing velocity) of a take cut in the air at its start: read backwards,
     its first landing is a take-off whose parabola stays above the supported height to the clip's
     first frame, and above the landing there, on a fall at least CUT_JUMP_HEIGHT high (the test
@@ -400,7 +413,12 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
     of ``flights`` takes off within MIN_STANCE_SECONDS of that landing at TAKEOFF_SPEED or more
     upward, the take starts supported (CMU's runs, after their first stance), as it does where a
     reference pose leads the motion (``first`` > 0: the capture started standing) or the fall would
-    be higher than HIGHEST_FALL (motion played too fast). None when it starts supported."""
+    be higher than HIGHEST_FALL (motion played too fast). Unless that stance cannot be one: a body
+    in the air reaching a leg down (a leap's split) is read standing on a foot far from under it,
+    and where the median frame before the landing would need more than ``friction`` of the
+    ground's force sideways (``friction_demand``, (F,): the COM's horizontal offset from the lowest
+    pad over its height above it), the take-off is the landing read forwards. None when it starts
+    supported."""
     if first > 0:
         return None
     backwards = np.ascontiguousarray(com_glued[first:][::-1])
@@ -417,6 +435,8 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
     if v_landing * v_landing / (2.0 * gravity) > HIGHEST_FALL:
         return None
     near = int(round(MIN_STANCE_SECONDS / dt))
+    if friction_demand is not None and landing > first and np.median(friction_demand[first:landing]) > friction:
+        return landing, v_landing
     if any(abs(k2 - landing) <= near and takeoff_velocity(com_glued, k2, dt, first) >= TAKEOFF_SPEED
            for k2, _ in flights):
         return None

@@ -15,10 +15,11 @@ import numpy as np
 from . import hanging, terrain
 from .checks import frame_rate_check, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
-from .flights import (airborne_ranges, ballistic_flights, impact_frames, measured_gravity, near_flights, solve_flights,
-                      started_in_air, vertical_path)
+from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
+                      near_flights, solve_flights, started_in_air, vertical_path)
 from .model import GroundingInput, GroundingResult
-from .momentum import carry_through_flights, flight_allowance, flight_velocities, landing_braking, support_lever
+from .momentum import (carry_through_flights, flight_allowance, flight_velocities, friction_demand, landing_braking,
+                       support_lever)
 from .pinning import hold_planted_toes, pin_contacts
 from .signal import clean_input
 
@@ -55,8 +56,12 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     # flights solved offline: the parabola that joins the supported motion at both ends
     flights = solve_flights(support.com_glued, support.coarse, lever, dt, g, first)
     # heights: the lowest pad on the floor, or the flight's parabola; a take cut in the air flies on,
-    # and one that starts in the air falls to its first landing
-    leading = started_in_air(support.com_glued, dt, g, first, flights)
+    # and one that starts in the air falls to its first landing (its flights solved again from there)
+    leading = started_in_air(support.com_glued, dt, g, first, flights,
+                             friction_demand(lever, support.com_glued - support.floor))
+    if leading is not None:
+        after = after_first_landing(support.com_glued, support.coarse, leading[0], dt, g)
+        flights = solve_flights(support.com_glued, after, lever, dt, g, leading[0])
     y, airborne, flights, cut_in_air = vertical_path(support.com_glued, com[:, 1], support.glued_y, flights,
                                                      support.unlanded, dt, g, first, leading)
     above_floor = support.heights + y[:, None] - support.floor  # pad bottoms above the floor

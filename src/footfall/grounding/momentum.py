@@ -26,6 +26,14 @@ def support_lever(points: np.ndarray, heights: np.ndarray, com: np.ndarray) -> n
     return com[:, [0, 2]] - points[np.arange(len(points)), lowest][:, [0, 2]]
 
 
+def friction_demand(lever: np.ndarray, height: np.ndarray) -> np.ndarray:
+    """(F,) the share of the ground's force a stance on the lowest pad would need sideways: the
+    ground pushes from the support towards the centre of mass, so its horizontal part over its
+    vertical one is the COM's horizontal offset over its height (support_lever; ``height``: the
+    COM over the pad). A shoe holds 0.5-1.0 (FRICTION)."""
+    return np.linalg.norm(lever, axis=1) / np.maximum(height, PENDULUM_MIN_HEIGHT)
+
+
 def pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float,
                           first: int) -> np.ndarray:
     """(F, 2) horizontal COM acceleration while supported, from the inverted-pendulum relation:
