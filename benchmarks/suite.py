@@ -5,7 +5,8 @@ middle of a flight, or of a stance where there is none) and ``cut-end`` (ending 
 flight), 3 s long; ``loop``, one pose-matched cycle of a walk or run; ``toeless`` (the toes folded
 into the foot, the End Site at the ball) and ``ankle`` (the foot ends at the ankle); the wild
 forms of issue 25 at 120 fps (``y-down`` mirrored and turned, ``z-up``, ``child`` and ``giant``
-scales, ``five-toes``, ``quadruped``); ``terrain``, the takes whose feet stand above the floor.
+scales, ``five-toes``, ``quadruped``); ``jitter``, 1 degree of frame-to-frame noise on every joint
+angle (a video solve's); ``terrain``, the takes whose feet stand above the floor.
 Frames 0-based; a cut keeps [start, stop); a loop [first, last], its last pose its first's.
 """
 
@@ -26,6 +27,7 @@ from footfall.pipeline import Options
 CUT_SECONDS = 3.0
 LOOP_SECONDS = (0.5, 1.6)  # a cycle's length
 LOOP_MIN_TRAVEL = 0.6  # m the truth moves over the cycle
+JITTER_DEGREES = 1.0  # frame-to-frame noise on every joint angle: a pose-estimation solve's (1-3 degrees)
 WILD = ("y-down-mirror", "y-down-turned", "z-up", "child", "giant", "five-toes", "quadruped")
 CMU_UNIT = UNITS_TO_M["cmu"]
 
@@ -175,6 +177,8 @@ def cases(data: Path, terrain: Path | None = None, families: set[str] | None = N
                 out.append(Case("toeless", clip, cls, fps, variants.toeless(at_rate), rate_flights))
             if cmu and want("ankle"):
                 out.append(Case("ankle", clip, cls, fps, variants.ankle_only(at_rate), rate_flights))
+            if cmu and want("jitter"):
+                out.append(Case("jitter", clip, cls, fps, variants.jittered(at_rate, JITTER_DEGREES), rate_flights))
         if cmu:
             out += [c for c in wild(motion, clip, cls, flights, CMU_UNIT) if want(c.family)]
     if terrain is not None and terrain.is_dir() and want("terrain"):
@@ -235,7 +239,7 @@ def medians(rows: list[dict], method: str, key: str, **where) -> tuple[float | N
 
 
 
-FAMILY_ORDER = ("whole", "cut-start", "cut-end", "loop", "toeless", "ankle", "floor") + WILD + ("terrain",)
+FAMILY_ORDER = ("whole", "cut-start", "cut-end", "loop", "toeless", "ankle", "floor") + WILD + ("jitter", "terrain")
 CLASSES = ("walk", "run", "jump", "dance", "other", "terrain")
 TARGETS = {"walk": 3.5, "run": 5.0, "jump": 6.0, "dance": 5.0, "other": 5.0}  # issue 24's, per class
 
@@ -279,11 +283,20 @@ def markdown(rows: list[dict], methods: list[str]) -> str:
         found = [r["methods"][lead] for r in wild_rows if r["family"] == family]
         notes.append(f"{family}: units right {sum(s['units_right'] for s in found)}/{len(found)}, "
                      f"up right {sum(s['up_right'] for s in found)}/{len(found)}")
+    shaken = []
+    for rate in sorted({r["rate"] for r in rows if r["family"] == "jitter"}, reverse=True):
+        jittered = [r for r in rows if r["family"] == "jitter" and r["rate"] == rate and "error" not in r]
+        walks = [r for r in jittered if r["class"] == "walk"]
+        smoothed = sum(bool(r.get("inferred", {}).get(lead, {}).get("smoothed")) for r in jittered)
+        shaken.append(f"at {rate} fps smoothed {smoothed}/{len(jittered)}, flights found in the {len(walks)} walks "
+                      f"{sum(r['methods'][lead]['flights_found'] for r in walks)}")
     loops = [r for r in rows if r["family"] == "loop" and "error" not in r]
     runs_over = [r["file"] for r in loops if r["class"] == "run" and r["methods"][lead]["net_err_pct"] > 4.0]
     text = "\n".join(lines) + "\n\n"
     if notes:
         text += "Units and up axis inferred right: " + "; ".join(notes) + ".\n\n"
+    if shaken:
+        text += f"Jittered clips ({JITTER_DEGREES:g} degree on every joint angle): " + "; ".join(shaken) + ".\n\n"
     text += (f"Loop cycles: stride error median {medians(rows, lead, 'net_err_pct', family='loop')[0]:.1f} % "
              f"(target 2 %); runs over 4 %: {', '.join(runs_over) or 'none'}.\n\n" if loops else "")
     if errors:

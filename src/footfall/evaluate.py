@@ -296,7 +296,8 @@ def evaluate_motion(motion: bvh.Motion, methods: list[str], options: Options, in
             translation = truth.canonical_translation(result.translation)
             found = [list(f) for f in result.grounding.flights]
             row.setdefault("inferred", {})[method] = {"units": result.body.unit_name, "up": result.body.up.value,
-                                                      "metres_per_unit": float(result.body.units.value)}
+                                                      "metres_per_unit": float(result.body.units.value),
+                                                      "smoothed": result.grounding.smoothed_how}
         seconds = time.perf_counter() - started
         scores = score(truth, translation, seconds)
         scores["flights_found"] = len(found)
