@@ -58,3 +58,21 @@ def test_nothing_stands_under_the_floor():
     assert result.grounding.footholds and min(h.height for h in result.grounding.footholds) >= 0.0
     row = evaluate_motion(bvh.load(path), ["footfall"], Options(), None, path.name)
     assert row["methods"]["footfall"]["below_floor_frames"] == 0
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_13_playground.bvh").exists(), reason="../shared/terrain is not here")
+def test_a_drop_off_both_feet_comes_down_to_the_floor():
+    """The playground take 01_13 jumps down off both feet from a platform 1.24 m up (its 0.4 s
+    flight ends near frame 2580) and walks on the floor to its end. The feet, still against each
+    other through the flight, read as a double support: the footholds after it kept the
+    platform's height and the body stood 1.2 m up for 7 s (vertical RMSE 64 cm). Feet still
+    together through a flight that long flew together; the chain starts again on the floor."""
+    path = SHARED_TERRAIN / "cmu_01_13_playground.bvh"
+    motion = bvh.load(path)
+    truth, _ = truth_from(motion, Options())
+    result = ground_motion(stripped(path))
+    after = [h for h in result.grounding.footholds if h.start >= 2700]
+    assert after and max(h.height for h in after) < 0.1
+    error = result.grounding.translation[2700:, 1] - truth.translation[2700:, 1]
+    assert abs(float(error.mean())) < 0.1  # was 1.2 m
+    assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.35  # was 0.64

@@ -24,6 +24,10 @@ FOOTHOLD_SECONDS = 0.05  # a foot planted this long is a foothold (a heel strike
 HANDOVER_SECONDS = 0.35  # the double support between two feet's planted runs lies this near them (pass-1
 # contact starts late on a foot landing on a step above the other, ends early on one left above)
 FLOOR_SECONDS = 0.3  # the floor is the lowest level stood on this long, in all
+AIRBORNE_TOGETHER_SECONDS = 0.3  # two feet still against each other through a flight this long flew together (a
+# jump off both feet, a drop from a platform: a 0.44 m fall takes 0.3 s), which links no footholds across it; the
+# flat reading's shorter "flights" are often steps onto or off a support, on which the feet stand (CMU 01_13's
+# drop from 1.24 m, linked across its 0.4 s flight, kept the body 1.2 m up for the 7 s after it)
 
 
 @dataclass(frozen=True)
@@ -62,10 +66,15 @@ def _planted_runs(contact: np.ndarray, airborne: np.ndarray, feet: np.ndarray, d
     return sorted(out)
 
 
-def _still_windows(speed: np.ndarray, dt: float) -> list[tuple[int, int]]:
+def _still_windows(speed: np.ndarray, airborne: np.ndarray, dt: float) -> list[tuple[int, int]]:
     """[start, stop) of each window FOOTHOLD_SECONDS or longer in which two feet stand still
-    against each other (their slowest pads' relative speed under STILL_SPEED)."""
-    return [(a, b) for a, b in mask_runs(speed < STILL_SPEED) if (b - a) * dt >= FOOTHOLD_SECONDS]
+    against each other (their slowest pads' relative speed under STILL_SPEED), outside the first
+    grounding's flights of AIRBORNE_TOGETHER_SECONDS or more (``airborne``): feet still against
+    each other through those were in the air together."""
+    together = np.zeros(len(airborne), bool)
+    for a, b in mask_runs(airborne):
+        together[a:b] = (b - a) * dt >= AIRBORNE_TOGETHER_SECONDS
+    return [(a, b) for a, b in mask_runs((speed < STILL_SPEED) & ~together) if (b - a) * dt >= FOOTHOLD_SECONDS]
 
 
 def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tuple[list, list]:
@@ -80,7 +89,7 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     Consecutive runs of one foot within HANDOVER_SECONDS are one foothold. Links (earlier, later,
     frames or None for a gap with no double support)."""
     reach = int(round(HANDOVER_SECONDS / dt))
-    windows = {pair: _still_windows(speed, dt) for pair, speed in still.items()}
+    windows = {pair: _still_windows(speed, airborne, dt) for pair, speed in still.items()}
     holds: list[list[int]] = []
     for run in sorted(runs):
         if holds and holds[-1][2] == run[2] and run[0] - holds[-1][1] <= reach:
