@@ -7,7 +7,7 @@ import pytest
 
 from footfall import bvh
 from footfall.evaluate import score, truth_from
-from footfall.pipeline import Options, ground_motion
+from footfall.pipeline import Options, ground_motion, strip_bytes
 
 from conftest import BUNDLED, DATA, stripped
 
@@ -76,3 +76,28 @@ def test_a_drop_off_both_feet_comes_down_to_the_floor():
     error = result.grounding.translation[2700:, 1] - truth.translation[2700:, 1]
     assert abs(float(error.mean())) < 0.1  # was 1.2 m
     assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.35  # was 0.64
+
+
+def test_a_handover_is_measured_in_its_own_double_support():
+    """A foot that stood beside the other foot on a step, then came down to the floor past it, has
+    a planted run from its landing whose double support with the other foot, found within 0.35 s,
+    began while it still stood on the step: the step was read from there, upward. The window of a
+    handover lies after the later foot's previous foothold. CMU 03_01 (bundled) drifted 16.7 %
+    (the issue's bound for it: 8 %)."""
+    truth, _ = truth_from(bvh.load(TERRAIN), Options(), flights=[])
+    result = ground_motion(stripped(TERRAIN))
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 8.0
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_02_playground.bvh").exists(), reason="../shared/terrain is not here")
+def test_a_climb_down_in_two_steps_ends_on_the_floor():
+    """The playground take 01_02 ends climbing down from a platform over a lower step to the floor
+    and standing there 2 s; its second foot's step down was read from the double support it had
+    on the platform, upward, and the take ended 0.77 m up (vertical RMSE 22 cm at 30 fps)."""
+    import variants
+
+    motion = variants.decimated(bvh.load(SHARED_TERRAIN / "cmu_01_02_playground.bvh"), 4)
+    truth, _ = truth_from(motion, Options(), flights=[])
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    assert result.grounding.footholds[-1].height < 0.2  # was 0.77
+    assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.08

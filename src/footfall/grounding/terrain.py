@@ -103,8 +103,13 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
         if a_foot == b_foot:
             links.append((i - 1, i, None))
             continue
+        # the window is this handover's only: after the later foot's previous foothold (where it stood
+        # before, beside the same other foot), before the earlier foot's next one
+        after = max([h[1] for h in holds[:i - 1] if h[2] == b_foot], default=0)
+        before = min([h[0] for h in holds[i + 1:] if h[2] == a_foot], default=len(airborne))
         lo, hi = max(a_start, b_start - reach), min(b_stop, a_stop + reach)
-        candidates = [(s, e) for s, e in windows[tuple(sorted((a_foot, b_foot)))] if s < hi and e > lo]
+        candidates = [(max(s, after), min(e, before)) for s, e in windows[tuple(sorted((a_foot, b_foot)))]
+                      if s < hi and e > lo and max(s, after) < min(e, before)]
         frames = None
         if candidates:
             s, e = max(candidates, key=lambda w: min(w[1], hi) - max(w[0], lo))
