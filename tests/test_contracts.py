@@ -374,3 +374,15 @@ def test_the_flight_allowance_is_three_sigmas_of_the_velocity_noise():
     step = np.diff(path, axis=0)
     allowance = flight_allowance(step, np.zeros((4000, 2)), dt)
     assert allowance == pytest.approx(3 * np.sqrt(2) * sigma / dt, rel=0.1)
+
+
+def test_friction_demand_is_the_sideways_share_of_the_grounds_push():
+    """The ground pushes from the support towards the centre of mass: a COM 0.9 m over its pad
+    and 0.45 m to one side needs half the push sideways, one straight above needs none, and a
+    squat's COM nearer the pad than PENDULUM_MIN_HEIGHT is divided by that height, not by ~0."""
+    from footfall.grounding.momentum import PENDULUM_MIN_HEIGHT, friction_demand
+
+    lever = np.array([[0.45, 0.0], [0.0, 0.0], [0.3, 0.4], [0.15, 0.0]])
+    height = np.array([0.9, 0.9, 1.0, 0.01])
+    demand = friction_demand(lever, height)
+    assert demand == pytest.approx([0.5, 0.0, 0.5, 0.15 / PENDULUM_MIN_HEIGHT])
