@@ -554,16 +554,17 @@ def test_a_take_cut_in_the_air_ends_in_the_air(end):
     """The bundled vertical jump cut before its landing (take-off at frame 110, apex at 143): the
     parabola from the take-off never meets the supported height again, and footfall left the
     body supported, its feet glued to the floor at the apex (0.32 m and 0.40 m low). The body now
-    keeps its take-off velocity under gravity to the last frame. Its take-off velocity, from the
-    last 50 ms of stance, is 0.4 m/s under the capture's (no landing to correct it), so the
-    apex is still 0.1-0.15 m low."""
+    keeps its take-off velocity under gravity to the last frame. That velocity, the slope of the
+    last 50 ms of stance, lagged the accelerating push-off by 0.4 m/s (the apex 0.10-0.15 m low);
+    the slope at the end of a parabola through the last 100 ms leaves it 0.07-0.11 m low (no
+    landing corrects it)."""
     motion = bvh.load(JUMP)
     clip = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[1:end], motion.frame_time))
     truth, _ = truth_from(clip, Options())
     grounding = ground_motion(bvh.parse_bvh(strip_bytes(clip))).grounding
     assert grounding.flights[-1][1] == clip.n_frames and grounding.airborne[-1]
     assert not grounding.contact[grounding.flights[-1][0]:].any()  # nothing planted in the air
-    assert grounding.translation[:, 1].max() > truth.translation[:, 1].max() - 0.16
+    assert grounding.translation[:, 1].max() > truth.translation[:, 1].max() - 0.12
     assert grounding.clearance.min() > -1e-9
 
 

@@ -498,6 +498,8 @@ def vertical_path(com_glued: np.ndarray, com_y: np.ndarray, glued_y: np.ndarray,
         t = np.arange(n_frames - k) * dt
         heights = com_glued[k] + v_up * t - 0.5 * gravity * t * t
         cut_in_air = bool(heights[-1] > com_glued[k]) and v_up * v_up / (2.0 * gravity) >= CUT_JUMP_HEIGHT
+        v_up = max(v_up, _pushed_off(com_glued, k, dt, first))  # told by the window's slope, flown at the push's end
+        heights = com_glued[k] + v_up * t - 0.5 * gravity * t * t
     if cut_in_air:
         y[k:] = np.maximum(heights - com_y[k:], glued_y[k:])
         airborne[k + 1:] = True
@@ -505,6 +507,17 @@ def vertical_path(com_glued: np.ndarray, com_y: np.ndarray, glued_y: np.ndarray,
     if leading is not None:
         flights = [(first, leading[0])] + flights
     return y, airborne, flights, cut_in_air
+
+
+def _pushed_off(com_glued: np.ndarray, k: int, dt: float, first: int) -> float:
+    """The velocity at take-off frame ``k`` of a push-off that accelerates to it: the slope at
+    ``k`` of a parabola fitted to the supported height over twice the take-off window (a straight
+    line there lags the velocity the push-off reaches by its acceleration over half the window)."""
+    start = max(first, k - 2 * floor_span(dt))
+    if k - start < 3:
+        return -np.inf
+    t = (np.arange(start, k + 1) - k) * dt
+    return float(np.polyfit(t, com_glued[start:k + 1], 2)[1])
 
 
 def airborne_ranges(flights: list[tuple[int, int]], cut_in_air: bool, n_frames: int,
