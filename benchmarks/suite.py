@@ -6,7 +6,8 @@ flight), 3 s long; ``loop``, one pose-matched cycle of a walk or run; ``toeless`
 into the foot, the End Site at the ball) and ``ankle`` (the foot ends at the ankle); the wild
 forms of issue 25 at 120 fps (``y-down`` mirrored and turned, ``z-up``, ``child`` and ``giant``
 scales, ``five-toes``, ``quadruped``); ``jitter``, 1 degree of frame-to-frame noise on every joint
-angle (a video solve's); ``terrain``, the takes whose feet stand above the floor.
+angle (a video solve's), and ``jitter-30`` at 120 fps, the same noise drawn every 4th frame and
+interpolated (a 30 fps solve resampled); ``terrain``, the takes whose feet stand above the floor.
 Frames 0-based; a cut keeps [start, stop); a loop [first, last], its last pose its first's.
 """
 
@@ -179,6 +180,9 @@ def cases(data: Path, terrain: Path | None = None, families: set[str] | None = N
                 out.append(Case("ankle", clip, cls, fps, variants.ankle_only(at_rate), rate_flights))
             if cmu and want("jitter"):
                 out.append(Case("jitter", clip, cls, fps, variants.jittered(at_rate, JITTER_DEGREES), rate_flights))
+            if cmu and step == 1 and want("jitter-30"):  # a 30 fps solve resampled to 120 fps
+                out.append(Case("jitter-30", clip, cls, fps, variants.jittered(at_rate, JITTER_DEGREES, every=4),
+                                rate_flights))
         if cmu:
             out += [c for c in wild(motion, clip, cls, flights, CMU_UNIT) if want(c.family)]
     if terrain is not None and terrain.is_dir() and want("terrain"):
@@ -239,7 +243,8 @@ def medians(rows: list[dict], method: str, key: str, **where) -> tuple[float | N
 
 
 
-FAMILY_ORDER = ("whole", "cut-start", "cut-end", "loop", "toeless", "ankle", "floor") + WILD + ("jitter", "terrain")
+FAMILY_ORDER = ("whole", "cut-start", "cut-end", "loop", "toeless", "ankle", "floor") + WILD + ("jitter", "jitter-30",
+                                                                                             "terrain")
 CLASSES = ("walk", "run", "jump", "dance", "other", "terrain")
 TARGETS = {"walk": 3.5, "run": 5.0, "jump": 6.0, "dance": 5.0, "other": 5.0}  # issue 24's, per class
 
@@ -284,11 +289,12 @@ def markdown(rows: list[dict], methods: list[str]) -> str:
         notes.append(f"{family}: units right {sum(s['units_right'] for s in found)}/{len(found)}, "
                      f"up right {sum(s['up_right'] for s in found)}/{len(found)}")
     shaken = []
-    for rate in sorted({r["rate"] for r in rows if r["family"] == "jitter"}, reverse=True):
-        jittered = [r for r in rows if r["family"] == "jitter" and r["rate"] == rate and "error" not in r]
+    for family, rate in sorted({(r["family"], r["rate"]) for r in rows if r["family"].startswith("jitter")},
+                               key=lambda fr: (fr[0], -fr[1])):
+        jittered = [r for r in rows if r["family"] == family and r["rate"] == rate and "error" not in r]
         walks = [r for r in jittered if r["class"] == "walk"]
         smoothed = sum(bool(r.get("inferred", {}).get(lead, {}).get("smoothed")) for r in jittered)
-        shaken.append(f"at {rate} fps smoothed {smoothed}/{len(jittered)}, flights found in the {len(walks)} walks "
+        shaken.append(f"{family} at {rate} fps: smoothed {smoothed}/{len(jittered)}, flights found in the {len(walks)} walks "
                       f"{sum(r['methods'][lead]['flights_found'] for r in walks)}")
     loops = [r for r in rows if r["family"] == "loop" and "error" not in r]
     runs_over = [r["file"] for r in loops if r["class"] == "run" and r["methods"][lead]["net_err_pct"] > 4.0]

@@ -107,13 +107,21 @@ def cut(motion: bvh.Motion, start: int, stop: int, step: int = 1) -> bvh.Motion:
     return bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * step))
 
 
-def jittered(motion: bvh.Motion, degrees: float, seed: int = 0) -> bvh.Motion:
+def jittered(motion: bvh.Motion, degrees: float, seed: int = 0, every: int = 1) -> bvh.Motion:
     """White noise of ``degrees`` standard deviation on every joint angle of every frame but the
-    first (a pose-estimation solve's frame-to-frame jitter)."""
+    first (a pose-estimation solve's frame-to-frame jitter); with ``every`` > 1, drawn on every
+    ``every``-th frame and linearly interpolated between (a solve at a lower rate resampled to
+    the file's)."""
     values = motion.values.copy()
     columns = [j.first_channel + k for j in motion.skeleton.joints for k, c in enumerate(j.channels)
                if c.endswith("rotation")]
-    values[1:, columns] += np.random.default_rng(seed).normal(0.0, degrees, (len(values) - 1, len(columns)))
+    rng = np.random.default_rng(seed)
+    if every == 1:
+        values[1:, columns] += rng.normal(0.0, degrees, (len(values) - 1, len(columns)))
+    else:
+        frames, knots = np.arange(1, len(values)), np.arange(1, len(values) + every, every)
+        drawn = rng.normal(0.0, degrees, (len(knots), len(columns)))
+        values[1:, columns] += np.column_stack([np.interp(frames, knots, drawn[:, c]) for c in range(len(columns))])
     return bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time))
 
 

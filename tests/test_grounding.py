@@ -334,6 +334,26 @@ def test_jitter_makes_no_micro_flights():
     assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 10.0
 
 
+def test_jitter_of_a_solve_resampled_to_120_fps_is_found():
+    """A video solve at 30 fps resampled to 120: 1 degree of noise on every joint angle drawn every
+    4th frame and interpolated between, smooth from one frame to the next, so the 120 fps noise
+    measure passed it (0.3 of its bound), and the bundled walk made 5 flights and drifted 25 %.
+    Every 4th frame it is white (1.6 of the 30 fps bound): filtered, no flight, under 10 %."""
+    motion = bvh.load(WALK)
+    truth, _ = truth_from(motion, Options())
+    values = motion.values.copy()
+    columns = [j.first_channel + k for j in motion.skeleton.joints for k, c in enumerate(j.channels)
+               if c.endswith("rotation")]
+    frames, knots = np.arange(1, len(values)), np.arange(1, len(values) + 4, 4)
+    drawn = np.random.default_rng(0).normal(0.0, 1.0, (len(knots), len(columns)))
+    values[1:, columns] += np.column_stack([np.interp(frames, knots, drawn[:, c]) for c in range(len(columns))])
+    clip = bvh.parse_bvh(strip_bytes(bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time))))
+    result = ground_motion(clip)
+    assert result.grounding.smoothed_how == "jitter" and result.grounding.flights == []
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 10.0
+    assert len(ground_motion(clip, Options(smooth=False)).grounding.flights) >= 3
+
+
 def test_smoothing_can_be_forced_or_refused():
     """--smooth / --no-smooth override the gate: forced on a clean walk (it costs accuracy on clean
     captures: all clips 4.0 -> 5.3 % at 120 fps), refused on the jittered one (its false flights
