@@ -17,6 +17,8 @@ import numpy as np
 JITTER_FLOOR = 0.0005  # m of frame-to-frame noise in the body-relative centre of mass, beyond ...
 JITTER_MOTION = 0.1  # ... this share of g dt^2, which fast motion alone reaches at 24-30 fps
 SOLVE_MIN_FPS = 30.0  # the slowest a pose-estimation solve runs (video); its jitter is white at its own rate
+RESAMPLED_MAX = 4  # a solve is resampled to 60-120 fps; a file declared faster is more often motion played too
+# fast (at 480 fps a 120 fps take's every 16th frame falls 16 times harder: no jitter, a wrong rate, checks.py)
 JITTER_SIGMA_SECONDS = 0.022  # Gaussian sigma: -3 dB at 6 Hz, the usual cut-off for gait markers (Winter)
 WEIGHT_SMOOTH_FRAMES = 1.4  # Gaussian sigma, frames, of the motion jittery input's contact weights come from
 SPIKE = 0.03  # m: a contact point this far from its 3-frame median (relative to the COM) is a spike: no
@@ -38,11 +40,12 @@ def jitters(com: np.ndarray, dt: float, gravity: float, first: int) -> float | N
     """The body-relative COM's horizontal frame-to-frame noise (m) when it is beyond what motion
     explains (JITTER_FLOOR + JITTER_MOTION g dt^2), else None. The 23 shared captures: 0.05-0.29 mm
     at 120 fps and up to 1.2 mm at 30; with 0.5 degrees of jitter on every joint angle 1.3 mm and more.
-    Measured at the file's rate and at SOLVE_MIN_FPS, every n-th frame from each phase: a video
-    solve resampled to 120 fps jitters over 2-4 frames, smooth from one frame to the next (the
-    shared clips at 120 fps, every 4th frame: at most 0.78 of the bound, their 3 s cuts 0.90;
-    1 degree of jitter drawn every 2nd or 4th frame and interpolated: 1.1-2.3)."""
-    for stride in sorted({1, max(1, int(round(1.0 / (dt * SOLVE_MIN_FPS))))}):
+    Measured at the file's rate and, for a file at 60-120 fps, at SOLVE_MIN_FPS, every n-th frame
+    from each phase: a video solve resampled to 120 fps jitters over 2-4 frames, smooth from one
+    frame to the next (the shared clips at 120 fps, every 4th frame: at most 0.78 of the bound,
+    their 3 s cuts 0.90; 1 degree of jitter drawn every 2nd or 4th frame and interpolated: 1.1-2.3)."""
+    resampled = int(round(1.0 / (dt * SOLVE_MIN_FPS)))  # file frames per solve frame
+    for stride in (1, resampled) if 2 <= resampled <= RESAMPLED_MAX else (1,):
         noise = max(frame_noise(com[first + offset::stride, [0, 2]]) for offset in range(stride))
         if noise > JITTER_FLOOR + JITTER_MOTION * gravity * (stride * dt) ** 2:
             return noise
