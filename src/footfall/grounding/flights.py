@@ -333,6 +333,12 @@ def _refine_across(fitter: FlightFitter, pending: list, earliest: int, latest: i
     return best
 
 
+def _shortest_stance(dt: float) -> int:
+    """Frames of the shortest stance between flights: MIN_STANCE_SECONDS, and an impact at least
+    (its first frames read as falls)."""
+    return max(impact_frames(dt), int(round(MIN_STANCE_SECONDS / dt)))
+
+
 def _search_bounds(pending: list, index: int, n_frames: int, dt: float) -> tuple[bool, int]:
     """Whether the touch-down after ``pending[index]`` is brief (under MIN_STANCE_SECONDS, less a
     frame: at 24 fps a landing found a frame early left 3 frames of stance, 0.125 s, and the squat
@@ -355,7 +361,7 @@ def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: n
     n_frames = len(com_glued)
     fitter = FlightFitter(com_glued, dt, gravity, first)
     pad_velocity = -np.diff(lever, axis=0) / dt  # the support's velocity relative to the COM
-    shortest_stance = max(impact_frames(dt), int(round(MIN_STANCE_SECONDS / dt)))
+    shortest_stance = _shortest_stance(dt)
     pending, solved = list(coarse), []
     while pending:
         k, n = pending[0]
@@ -378,7 +384,7 @@ def after_first_landing(com_glued: np.ndarray, coarse: list[tuple[int, int]], la
     ``landing`` on, to solve again with nothing before it (solve_flights from ``landing``): what
     took off before it was its legs reaching down, and what takes off within the shortest stance
     after it, its impact read as a fall (a landing squat), as after any solved landing."""
-    shortest_stance = max(impact_frames(dt), int(round(MIN_STANCE_SECONDS / dt)))
+    shortest_stance = _shortest_stance(dt)
     return _after_landing(com_glued, coarse, landing, shortest_stance, dt, gravity, impact=shortest_stance - 1)
 
 
@@ -496,11 +502,11 @@ def vertical_path(com_glued: np.ndarray, com_y: np.ndarray, glued_y: np.ndarray,
     if unlanded and unlanded[0][0] > (last_landing + impact_frames(dt) if last_landing is not None else first):
         k, v_up = unlanded[0]
         t = np.arange(n_frames - k) * dt
+        rise_at_end = v_up * t[-1] - 0.5 * gravity * t[-1] * t[-1]  # above its take-off height at the end
+        cut_in_air = bool(rise_at_end > 0.0) and v_up * v_up / (2.0 * gravity) >= CUT_JUMP_HEIGHT
+    if cut_in_air:  # told by the window's slope, flown at the push's end
+        v_up = max(v_up, _pushed_off(com_glued, k, dt, first))
         heights = com_glued[k] + v_up * t - 0.5 * gravity * t * t
-        cut_in_air = bool(heights[-1] > com_glued[k]) and v_up * v_up / (2.0 * gravity) >= CUT_JUMP_HEIGHT
-        v_up = max(v_up, _pushed_off(com_glued, k, dt, first))  # told by the window's slope, flown at the push's end
-        heights = com_glued[k] + v_up * t - 0.5 * gravity * t * t
-    if cut_in_air:
         y[k:] = np.maximum(heights - com_y[k:], glued_y[k:])
         airborne[k + 1:] = True
         flights = flights + [(k, n_frames - 1)]

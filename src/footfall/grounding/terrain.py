@@ -66,14 +66,19 @@ def _planted_runs(contact: np.ndarray, airborne: np.ndarray, feet: np.ndarray, d
     return sorted(out)
 
 
-def _still_windows(speed: np.ndarray, airborne: np.ndarray, dt: float) -> list[tuple[int, int]]:
-    """[start, stop) of each window FOOTHOLD_SECONDS or longer in which two feet stand still
-    against each other (their slowest pads' relative speed under STILL_SPEED), outside the first
-    grounding's flights of AIRBORNE_TOGETHER_SECONDS or more (``airborne``): feet still against
-    each other through those were in the air together."""
+def _long_flights(airborne: np.ndarray, dt: float) -> np.ndarray:
+    """(F,) the first grounding's airborne frames in flights of AIRBORNE_TOGETHER_SECONDS or more."""
     together = np.zeros(len(airborne), bool)
     for a, b in mask_runs(airborne):
         together[a:b] = (b - a) * dt >= AIRBORNE_TOGETHER_SECONDS
+    return together
+
+
+def _still_windows(speed: np.ndarray, together: np.ndarray, dt: float) -> list[tuple[int, int]]:
+    """[start, stop) of each window FOOTHOLD_SECONDS or longer in which two feet stand still
+    against each other (their slowest pads' relative speed under STILL_SPEED), outside the long
+    flights (``together``, _long_flights): feet still against each other through those were in
+    the air together."""
     return [(a, b) for a, b in mask_runs((speed < STILL_SPEED) & ~together) if (b - a) * dt >= FOOTHOLD_SECONDS]
 
 
@@ -89,7 +94,8 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     Consecutive runs of one foot within HANDOVER_SECONDS are one foothold. Links (earlier, later,
     frames or None for a gap with no double support)."""
     reach = int(round(HANDOVER_SECONDS / dt))
-    windows = {pair: _still_windows(speed, airborne, dt) for pair, speed in still.items()}
+    together = _long_flights(airborne, dt)
+    windows = {pair: _still_windows(speed, together, dt) for pair, speed in still.items()}
     holds: list[list[int]] = []
     for run in sorted(runs):
         if holds and holds[-1][2] == run[2] and run[0] - holds[-1][1] <= reach:
