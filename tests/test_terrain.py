@@ -101,3 +101,13 @@ def test_a_climb_down_in_two_steps_ends_on_the_floor():
     result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
     assert result.grounding.footholds[-1].height < 0.2  # was 0.77
     assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.08
+
+
+def test_nothing_stands_under_a_chains_floor():
+    """A chain's floor is the lowest level it stands on 0.3 s or more; a level read below it for
+    less (a random-angle take's 0.2 s, 14 cm under) is that floor too, as one just under it is:
+    read there, the body's joints went under the floor and the floor-work pass ran again."""
+    from footfall.grounding.terrain import _anchored
+
+    levels = _anchored([0.0, -0.137, 0.0, 0.25], [0, 0, 0, 0], [0.5, 0.2, 0.4, 0.6])
+    assert levels.tolist() == pytest.approx([0.0, 0.0, 0.0, 0.25])

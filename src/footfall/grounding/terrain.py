@@ -197,9 +197,10 @@ def _anchored(levels: list[float], chains: list[int], durations: list[float]) ->
                 floor = float(np.median(levels[near]))
                 break
         relative = levels[members] - floor
-        # nothing stands under the floor: a level found below it within LEVEL_TOLERANCE is the floor,
-        # read through the feet's own disagreement (as a step that small counts 0)
-        out[members] = np.where((relative < 0) & (relative >= -LEVEL_TOLERANCE), 0.0, relative)
+        # nothing stands under the floor: a level found below it is the floor, read through the feet's
+        # own disagreement or stood too briefly to be a floor of its own (random angles read 14 cm
+        # under it for 0.2 s, and the body's joints went under with it)
+        out[members] = np.maximum(relative, 0.0)
     return out
 
 
