@@ -679,12 +679,17 @@ def test_a_body_hanging_from_monkey_bars_holds_its_hands_still(monkeypatch):
     result = ground_motion(stripped(MONKEY_BARS))
     grips = result.grounding.grips
     assert any(a <= 90 and b >= 280 for a, b in grips), grips  # the bars, found
-    # its first 0.8 s it hangs with its feet on the platform, above its hips: on a floor under
-    # the feet the hips go through it, and the report says so
-    # the report says so on the feet alone; by default the seat carries the hips there instead
-    told = [w for w in ground_motion(stripped(MONKEY_BARS), Options(contacts="feet")).warnings if "below the floor" in w]
+    # its first 0.8 s it hangs with its feet on the platform, above its hips: held up by its feet
+    # (--no-hang) the hips go through the floor (the report says so, and by default the seat
+    # carries them); held by its hands, at the lowest height its feet allow, they stay above it
+    unheld = ground_motion(stripped(MONKEY_BARS), Options(contacts="feet", hang=False)).warnings
+    told = [w for w in unheld if "below the floor" in w]
     assert len(told) == 1 and told[0].startswith("the hips go") and "(0-" in told[0], told
-    assert "seats 1-" in result.contacts_how and not [w for w in result.warnings if "below the floor" in w]
+    assert "seat" in ground_motion(stripped(MONKEY_BARS), Options(hang=False)).contacts_how
+    for contacts in ("feet", "auto"):
+        warnings = ground_motion(stripped(MONKEY_BARS), Options(contacts=contacts)).warnings
+        assert not [w for w in warnings if "below the floor" in w], warnings
+    assert result.contacts_how == "feet"
     assert result.summary()["grips"] == [list(g) for g in grips]
 
     def travel(translation, a=81, b=285):
@@ -942,3 +947,22 @@ def test_a_take_is_no_loop():
 
     for path in BUNDLED:
         assert loop_period(bvh.load(path)) is None, path.name
+
+
+def test_a_grip_holds_the_height_and_a_release_falls_under_gravity():
+    """held_heights on a made-up hang: the hands 0.5 m over the carrier, still, while the feet
+    swing up and down (their floor needs the carrier at 0.4-0.6 m). A grip the take starts in
+    hangs as low as the feet allow (0.6 m, where they touch once); after it a body let go falls
+    under gravity from rest (s = g t^2 / 2) until its feet meet their floor (0.4 m)."""
+    dt, frames = 0.01, 200
+    standing = np.full(frames, 0.4)
+    standing[:100] = 0.5 + 0.1 * np.sin(np.linspace(0, np.pi, 100))  # the feet reach lowest at frame 50
+    height = standing.copy()
+    hands = np.full(frames, 0.5)
+    falls = hanging.held_heights(height, standing, hands, [(0, 100)], dt, 0, GRAVITY)
+    assert np.allclose(height[:100], standing.max())  # 0.6 m: the feet touch at frame 50
+    t = np.arange(1, falls[0][1] - falls[0][0] + 1) * dt
+    top = standing.max()
+    assert falls[0][0] == 100 and np.allclose(height[100:falls[0][1]], top - 0.5 * GRAVITY * t * t)
+    assert top - 0.5 * GRAVITY * ((len(t) + 1) * dt) ** 2 <= 0.4  # its feet meet the floor at the next frame
+    assert np.all(height[falls[0][1]:] == 0.4)

@@ -111,3 +111,22 @@ def test_nothing_stands_under_a_chains_floor():
 
     levels = _anchored([0.0, -0.137, 0.0, 0.25], [0, 0, 0, 0], [0.5, 0.2, 0.4, 0.6])
     assert levels.tolist() == pytest.approx([0.0, 0.0, 0.0, 0.25])
+
+
+def test_a_body_hanging_from_bars_is_held_at_its_hands_height():
+    """The monkey-bar excerpt hangs from its first frame, the truth's feet 20-140 cm above the
+    floor through its first grip. Held up by its feet (--no-hang), the body lies on the floor
+    there (vertical RMSE 0.66 m); held by its hands, at the lowest height its feet allow, it hangs,
+    and none of its frames is a flight (its feet's swing read as falls: 115-180, 222-236, 245-257),
+    and the error falls to under a half (0.25 m: the wrists ride up the bar as it pulls)."""
+    path = DATA / "cmu_01_14_monkey_bars_excerpt.bvh"
+    truth, _ = truth_from(bvh.load(path), Options(), flights=[])
+    held = ground_motion(stripped(path))
+    feet = ground_motion(stripped(path), Options(hang=False))
+    a, b = held.grounding.grips[0]
+    assert a == 0 and b - a > 200
+    truth_lowest = (truth.points + truth.translation[:, None, :])[a:b, :, 1].min(axis=1) - truth.floor
+    assert truth_lowest.min() > 0.15  # the truth hangs throughout
+    held_error = score(truth, held.grounding.translation, 0.0)["v_rmse_m"]
+    assert held_error < 0.5 * score(truth, feet.grounding.translation, 0.0)["v_rmse_m"]
+    assert not any(a <= f < b for f, _ in held.grounding.flights)  # held, not in the air

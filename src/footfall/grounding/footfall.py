@@ -28,17 +28,18 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
     # filter: single-frame spikes out; input that jitters (pose estimation) low-passed at 6 Hz
     points, com, noise, smoothed = clean_input(data.points, data.com, data.frame_time, data.gravity, data.first,
                                                data.smooth)
-    result, support = _ground(points, com, data, smoothed, data.ground)
+    result, support, feet_reading = _ground(points, com, data, smoothed, data.ground)
     # terrain: where the feet stand at several heights, the floor under each is its foothold's
     holds = (None if data.terrain == "flat" else
              terrain.footholds(contact_displacements(points, data.point_rotations,
                                                      rolling_radii(support.radii, data.point_kinds)),
                                pad_bottoms(points, support.radii), data.point_feet, com[:, 1],
-                               result.contact, result.airborne, data.frame_time, data.gravity, data.first))
+                               feet_reading.contact, feet_reading.airborne, data.frame_time, data.gravity,
+                               data.first))
     if holds:
         levels = terrain.level_field(holds, data.point_feet, len(points))
-        stepped, _ = _ground(points, com, data, smoothed, data.ground + levels)
-        if data.terrain == "terrain" or _more_physical(stepped, result):
+        stepped, _, stepped_reading = _ground(points, com, data, smoothed, data.ground + levels)
+        if data.terrain == "terrain" or _more_physical(stepped_reading, feet_reading):
             result = stepped
             result.footholds = terrain.placed(holds, points, result.translation, data.point_feet)
     result.input_jitter, result.smoothed_how = noise, smoothed
@@ -46,9 +47,10 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
 
 
 def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed: str | None,
-            floor) -> tuple[GroundingResult, "Support"]:
+            floor) -> tuple[GroundingResult, "Support", "FeetReading"]:
     """The method's stages on cleaned input, over a floor at ``floor``: one height, or (F, K) one
-    under each pad at each frame (terrain)."""
+    under each pad at each frame (terrain). Also what the feet alone say, before the hands hold
+    the body anywhere (terrain reads its footholds from it)."""
     dt, g, first = data.frame_time, data.gravity, data.first
     # pads and flights: the heel pads that leave the least fall beyond gravity, on stance frames
     support = _calibrated_support(points, com, data, floor)
@@ -82,27 +84,40 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     carry_through_flights(horizontal, com_h, flights, velocities, vertical_velocity,
                           flight_allowance(step, com_h, dt), dt)
     # hanging: the hands hold a body that hangs from them, where the feet would need more than friction
-    grips = hanging.hang(horizontal, com_h, data.hands, data.head_height, dt, first, g, smoothed)
+    # and its height: the hands hold it, and a body let go above the floor falls to it
+    grips, falls = hanging.hang(horizontal, com_h, data.hands, data.head_height, dt, first, g, smoothed,
+                                y, support.glued_y)
+    feet_reading = FeetReading(_contact_weights(weights, airborne), airborne.copy())
+    ranges = airborne_ranges(flights, cut_in_air, len(points), leading is not None)
+    if grips:
+        ranges = hanging.airborne_outside(airborne, grips, falls)
     # checks: a supported body falling faster than gravity says the frame rate is wrong
-    likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, flights, dt, g, first), dt)
+    falling = flights + [(a - 1, b) for a, b in falls]  # (k, n), as the flights
+    likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, falling, dt, g, first), dt)
     gravity_ratio, gravity_flights = measured_gravity(support.com_glued, flights, dt, g)
     result = GroundingResult(np.column_stack([horizontal[:, 0], y, horizontal[:, 1]]),
-                             _contact_weights(weights, airborne), airborne,
-                             airborne_ranges(flights, cut_in_air, len(points), leading is not None), "footfall",
+                             _contact_weights(weights, airborne, grips), airborne,
+                             ranges, "footfall",
                              radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
                              likely_fps=likely_fps, grips=grips, toes_held=int(held[first:].sum()),
                              gravity_ratio=gravity_ratio, gravity_flights=gravity_flights,
-                             starts_in_air=leading is not None, ends_in_air=cut_in_air)
+                             starts_in_air=bool(leading is not None and ranges and ranges[0][0] <= first),
+                             ends_in_air=bool(cut_in_air and ranges and ranges[-1][1] == len(points)))
     if warning:
         result.warnings.append(warning)
-    return result, support
+    return result, support, feet_reading
 
 
-def _more_physical(stepped: GroundingResult, flat: GroundingResult) -> bool:
+def _more_physical(stepped: "FeetReading", flat: "FeetReading") -> bool:
     """Whether the footholds at their heights explain the motion at least as well as one floor:
     no more frames in the air. A step onto a support below, read on one floor, is a fall faster
     than gravity, a flight; footholds taken at wrong heights make falls of their own."""
     return int(stepped.airborne.sum()) <= int(flat.airborne.sum())
+
+
+class FeetReading(NamedTuple):
+    contact: np.ndarray  # (F, K) each pad's weight on the floor (_contact_weights), before any grip
+    airborne: np.ndarray  # (F,) the flights' frames, before any grip holds the body
 
 
 class Support(NamedTuple):
@@ -164,9 +179,12 @@ def _held_toes(step: np.ndarray, points: np.ndarray, above_floor: np.ndarray,
     return step.copy(), held
 
 
-def _contact_weights(weights: np.ndarray, airborne: np.ndarray) -> np.ndarray:
-    """(F, K) each point's robust weight over the frame's largest, 0 in the air and at frame 0."""
+def _contact_weights(weights: np.ndarray, airborne: np.ndarray, grips: list = ()) -> np.ndarray:
+    """(F, K) each point's robust weight over the frame's largest, 0 in the air, where the hands
+    hold the body (``grips``, [start, stop) frames) and at frame 0."""
     contact = np.zeros((len(airborne), weights.shape[1]))
     contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
     contact[airborne] = 0.0  # nothing is planted in the air
+    for a, b in grips:
+        contact[a:b] = 0.0  # nor where the hands hold the body
     return contact

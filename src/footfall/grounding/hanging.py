@@ -1,9 +1,10 @@
 """Hanging from the hands: where a body hangs from a bar (monkey bars, a climbing frame), the
-hands hold still, not the feet.
+hands hold still, not the feet: the path and the height.
 
-Input: the pinned horizontal path (F, 2), the body-relative COM, the two hands (F, 2, 3) and the
-head's top height (F,); output: the path with the grips' frames replaced and the grips taken,
-each [start, stop) of frames held. Metres, seconds, +Y up; frames 0-based.
+Input: the pinned horizontal path (F, 2) and the carrier's height (F,), the body-relative COM, the
+two hands (F, 2, 3) and the head's top height (F,); output: both with the grips' frames replaced,
+the grips taken and the falls after a release, each [start, stop) of frames. Metres, seconds, +Y
+up; frames 0-based.
 """
 
 from __future__ import annotations
@@ -66,12 +67,66 @@ def _mean_square_acceleration(path: np.ndarray, dt: float) -> float:
     return float(sum(np.mean(smoothed_acceleration(path[:, axis], dt, 0) ** 2) for axis in range(path.shape[1])))
 
 
+def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndarray, grips: list[tuple[int, int]],
+                 dt: float, first: int, gravity: float) -> list[tuple[int, int]]:
+    """The carrier's height where the body hangs from its hands: in each grip [a, b) the hands hold
+    their height, and the feet only keep the body from going under their floor (``standing``, (F,):
+    the height that puts the lowest pad on it; hands re-gripping higher, a climb, follow it). A
+    grip that the take starts in hangs as low as its feet allow (they touch their floor once);
+    others start at the height the body had. A body let go with its feet above their floor falls
+    under gravity until they meet it. ``hands_height`` (F,): the hands' mean height over the
+    carrier's. ``height`` (F,) is changed in place; returns the falls after a release, [start, stop)."""
+    falls = []
+    for index, (a, b) in enumerate(grips):
+        caught = grips[index + 1][0] if index + 1 < len(grips) else len(height)  # the next grip catches a fall
+        relative = -hands_height[a:b]  # the carrier under hands held still, up to a constant
+        if a <= first:
+            offset = float(np.max(standing[a:b] - relative))
+        else:
+            offset = float(height[a] - relative[0])
+        held = np.maximum(relative + offset, standing[a:b])
+        height[a:b] = held
+        if b < caught and b - a > 2 and held[-1] > standing[b - 1]:
+            fall = _released(held, standing[b:caught], dt, gravity)
+            height[b:b + len(fall)] = np.maximum(height[b:b + len(fall)], fall)
+            if len(fall):
+                falls.append((b, b + len(fall)))
+    return falls
+
+
+def _released(held: np.ndarray, standing: np.ndarray, dt: float, gravity: float) -> np.ndarray:
+    """The carrier's heights after a release from ``held`` (its heights in the grip): under gravity
+    from the grip's last height and velocity, up to the frame its feet meet their floor."""
+    velocity = (held[-1] - held[-3]) / (2.0 * dt)
+    t = np.arange(1, len(standing) + 1) * dt
+    fall = held[-1] + velocity * t - 0.5 * gravity * t * t
+    landed = np.flatnonzero(fall <= standing)
+    return fall[:landed[0]] if landed.size else fall
+
+
+def airborne_outside(airborne: np.ndarray, grips: list[tuple[int, int]], falls: list[tuple[int, int]]) -> list:
+    """The airborne mask (F,) with the grips' frames held (a body hanging from its hands is not in
+    the air, whatever its feet do) and the falls after a release in the air, changed in place;
+    returns its runs, [start, stop) frames: the flights as reported."""
+    for a, b in grips:
+        airborne[a:b] = False
+    for a, b in falls:
+        airborne[a:b] = True
+    return [(int(a), int(b)) for a, b in mask_runs(airborne)]
+
+
 def hang(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray | None, head_height: np.ndarray | None,
-         dt: float, first: int, gravity: float, smoothed: str | None) -> list[tuple[int, int]]:
-    """hang_from_grips on the hands and head (low-passed like the rest when the input was); no grip
-    without them (no hands or head named, or --no-hang)."""
+         dt: float, first: int, gravity: float, smoothed: str | None,
+         height: np.ndarray | None = None, standing: np.ndarray | None = None) -> tuple[list, list]:
+    """hang_from_grips on the hands and head (low-passed like the rest when the input was), and
+    with ``height`` and ``standing`` the grips' heights too (held_heights); no grip without them
+    (no hands or head named, or --no-hang). Returns (grips, falls after a release)."""
     if hands is None or head_height is None:
-        return []
+        return [], []
     if smoothed:
         hands, head_height = low_pass(hands, dt, first), low_pass(head_height, dt, first)
-    return hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity)
+    grips = hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity)
+    falls = []
+    if height is not None and standing is not None and grips:
+        falls = held_heights(height, standing, hands[..., 1].mean(axis=1), grips, dt, first, gravity)
+    return grips, falls
