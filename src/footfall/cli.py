@@ -475,6 +475,7 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
 
     console = Console(stderr=True, quiet=quiet)
     tasks = [(source, str(outdir / relative), options, force) for source, relative in files]
+    existing = {target for _, target, _, _ in tasks if Path(target).exists()}
     done, failed, rows = 0, 0, []
     started = time.perf_counter()
     with Progress(TextColumn("grounding"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[failed]} failed"),
@@ -499,6 +500,7 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
             interrupted = True
     if interrupted:
         _remove_partial(outdir)
+        _remove_unreported(tasks, results, existing)
         _err(f"footfall: interrupted: {len(results)} of {len(tasks)} files done, the others not written "
              "(none half-written)" + (f"; {report} has the finished ones" if report else ""))
     order = {source: k for k, (source, _) in enumerate(files)}
@@ -558,6 +560,19 @@ def _remove_partial(folder: Path) -> None:
             path.unlink()
         except OSError:
             pass
+
+
+def _remove_unreported(tasks: list, results: list, existing: set) -> None:
+    """The outputs a worker finished writing as the interrupt came, before its result reached
+    the batch: new files the report cannot list are removed, so that it lists every file written
+    (one that was there before the batch, replaced with --force, stays)."""
+    reported = {source for source, _, _ in results}
+    for source, target, _, _ in tasks:
+        if source not in reported and target not in existing:
+            try:
+                Path(target).unlink()
+            except OSError:
+                pass
 
 
 def _write_report(path: Path, rows: list[dict]) -> None:
