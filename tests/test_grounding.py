@@ -380,8 +380,11 @@ def test_every_shared_clip_grounds(path):
     assert np.all(np.isfinite(result.translation))
     assert result.body.unit_name in ("cmu", "cm")
     told = [w for w in result.warnings if "below the floor" in w]
-    assert not told, told  # none of them kneels or crawls; 01_14's hips, on a platform above the floor, sit
-    assert result.contacts_how.startswith("feet, and") == ("01_14" in path.name), result.contacts_how
+    assert not told, told  # none of them kneels or crawls
+    assert result.contacts_how == "feet", result.contacts_how
+    if "01_14" in path.name:  # held up by its feet alone, its hips go under the floor where it hangs from bars
+        unheld = ground_motion(stripped(path), Options(hang=False)).contacts_how
+        assert unheld.startswith("feet, and") and "seats" in unheld, unheld
 
 
 def test_hands_through_the_floor_are_told():
@@ -959,10 +962,27 @@ def test_a_grip_holds_the_height_and_a_release_falls_under_gravity():
     standing[:100] = 0.5 + 0.1 * np.sin(np.linspace(0, np.pi, 100))  # the feet reach lowest at frame 50
     height = standing.copy()
     hands = np.full(frames, 0.5)
-    falls = hanging.held_heights(height, standing, hands, [(0, 100)], dt, 0, GRAVITY)
+    holds, falls = hanging.held_heights(height, standing, hands, [(0, 100)], dt, 0, GRAVITY)
+    assert holds == [(0, 100)]
     assert np.allclose(height[:100], standing.max())  # 0.6 m: the feet touch at frame 50
     t = np.arange(1, falls[0][1] - falls[0][0] + 1) * dt
     top = standing.max()
     assert falls[0][0] == 100 and np.allclose(height[100:falls[0][1]], top - 0.5 * GRAVITY * t * t)
     assert top - 0.5 * GRAVITY * ((len(t) + 1) * dt) ** 2 <= 0.4  # its feet meet the floor at the next frame
     assert np.all(height[falls[0][1]:] == 0.4)
+
+
+def test_a_falling_body_is_caught_where_its_hands_hold_again():
+    """held_heights: let go at frame 100 from 0.6 m, the body would meet its feet's floor (0.4 m)
+    0.2 s later; a grip candidate from frame 110 (one hand re-gripping: not taken for the path)
+    catches it where it has fallen to (0.6 - g t^2 / 2, t = 0.11 s after the last frame held), holds it
+    there, and lets it fall again."""
+    dt, frames = 0.01, 300
+    standing = np.full(frames, 0.4)
+    standing[:100] = 0.6
+    height, hands = standing.copy(), np.full(frames, 0.5)
+    holds, falls = hanging.held_heights(height, standing, hands, [(0, 100)], dt, 0, GRAVITY, [(110, 150), (250, 280)])
+    assert holds == [(0, 100), (110, 150)]  # the one at 250 comes after the landing: no catch
+    caught = 0.6 - 0.5 * GRAVITY * (11 * dt) ** 2
+    assert falls[0] == (100, 110) and np.allclose(height[110:150], caught)
+    assert falls[1][0] == 150 and np.all(height[falls[1][1]:] == 0.4)

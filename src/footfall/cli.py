@@ -297,7 +297,8 @@ def _describe(summary: dict, output: str) -> str:
         lines.append(f"  hanging     from the hands in {len(grips)} phases (frames "
                      f"{', '.join(f'{a}-{b}' for a, b in grips[:6])}{', ...' if len(grips) > 6 else ''}): "
                      "both hands overhead holding their distance, where the feet would swing the body "
-                     "harder than friction allows; they hold its height too, and let go above the floor it falls")
+                     "harder than friction allows or it would fall; they hold its height too, and let go above the "
+                     "floor it falls")
     if summary.get("footholds"):
         heights = [h["height_m"] for h in summary["footholds"]]
         lines.append(f"  terrain     {len(heights)} footholds, {min(heights):.2f} to {max(heights):.2f} m above the floor: "

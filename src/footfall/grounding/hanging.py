@@ -68,40 +68,48 @@ def _mean_square_acceleration(path: np.ndarray, dt: float) -> float:
 
 
 def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndarray, grips: list[tuple[int, int]],
-                 dt: float, first: int, gravity: float) -> list[tuple[int, int]]:
+                 dt: float, first: int, gravity: float, catches: list[tuple[int, int]] = ()) -> tuple[list, list]:
     """The carrier's height where the body hangs from its hands: in each grip [a, b) the hands hold
     their height, and the feet only keep the body from going under their floor (``standing``, (F,):
     the height that puts the lowest pad on it; hands re-gripping higher, a climb, follow it). A
     grip that the take starts in hangs as low as its feet allow (they touch their floor once);
     others start at the height the body had. A body let go with its feet above their floor falls
-    under gravity until they meet it. ``hands_height`` (F,): the hands' mean height over the
-    carrier's. ``height`` (F,) is changed in place; returns the falls after a release, [start, stop)."""
-    falls = []
-    for index, (a, b) in enumerate(grips):
-        caught = grips[index + 1][0] if index + 1 < len(grips) else len(height)  # the next grip catches a fall
+    under gravity until they meet it, unless the hands hold again first: the next grip, or one of
+    ``catches`` (grip_candidates not taken for the path: one hand re-gripping). ``hands_height``
+    (F,): the hands' mean height over the carrier's. ``height`` (F,) is changed in place; returns
+    (the holds: the grips and the catches that caught a fall, the falls), [start, stop) frames."""
+    pending = sorted(grips)
+    spare = sorted(c for c in catches if not any(a < c[1] and c[0] < b for a, b in grips))
+    holds, falls = [], []
+    while pending:
+        a, b = pending.pop(0)
+        holds.append((a, b))
         relative = -hands_height[a:b]  # the carrier under hands held still, up to a constant
-        if a <= first:
-            offset = float(np.max(standing[a:b] - relative))
-        else:
-            offset = float(height[a] - relative[0])
+        offset = float(np.max(standing[a:b] - relative)) if a <= first else float(height[a] - relative[0])
         held = np.maximum(relative + offset, standing[a:b])
         height[a:b] = held
-        if b < caught and b - a > 2 and held[-1] > standing[b - 1]:
-            fall = _released(held, standing[b:caught], dt, gravity)
-            height[b:b + len(fall)] = np.maximum(height[b:b + len(fall)], fall)
-            if len(fall):
-                falls.append((b, b + len(fall)))
-    return falls
+        if not (b < len(height) and b - a > 2 and held[-1] > standing[b - 1]):
+            continue
+        fall = _released(held, standing[b:], dt, gravity)  # to its landing
+        landing = b + int(np.argmax(fall <= standing[b:])) if np.any(fall <= standing[b:]) else len(height)
+        catch = next((c for c in [*pending[:1], *spare] if b <= c[0] < landing), None)
+        stop = catch[0] if catch is not None else landing
+        height[b:stop] = np.maximum(height[b:stop], fall[:stop - b])
+        if catch is not None:  # the hands hold again before the feet meet their floor
+            height[stop] = max(height[stop], fall[stop - b])  # where the catch starts from
+            if catch not in pending:
+                pending.insert(0, catch)
+        if stop > b:
+            falls.append((b, stop))
+    return holds, falls
 
 
 def _released(held: np.ndarray, standing: np.ndarray, dt: float, gravity: float) -> np.ndarray:
-    """The carrier's heights after a release from ``held`` (its heights in the grip): under gravity
-    from the grip's last height and velocity, up to the frame its feet meet their floor."""
+    """The carrier's heights after a release from ``held`` (its heights in the grip), one per frame
+    of ``standing``: under gravity from the grip's last height and velocity."""
     velocity = (held[-1] - held[-3]) / (2.0 * dt)
     t = np.arange(1, len(standing) + 1) * dt
-    fall = held[-1] + velocity * t - 0.5 * gravity * t * t
-    landed = np.flatnonzero(fall <= standing)
-    return fall[:landed[0]] if landed.size else fall
+    return held[-1] + velocity * t - 0.5 * gravity * t * t
 
 
 def airborne_outside(airborne: np.ndarray, grips: list[tuple[int, int]], falls: list[tuple[int, int]]) -> list:
@@ -128,5 +136,7 @@ def hang(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray | None, he
     grips = hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity)
     falls = []
     if height is not None and standing is not None and grips:
-        falls = held_heights(height, standing, hands[..., 1].mean(axis=1), grips, dt, first, gravity)
+        catches = [(a, b + 1) for a, b in grip_candidates(hands, head_height, dt, first)]  # frames a..b
+        grips, falls = held_heights(height, standing, hands[..., 1].mean(axis=1), grips, dt, first, gravity,
+                                    catches)
     return grips, falls
