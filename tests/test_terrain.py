@@ -130,3 +130,21 @@ def test_a_body_hanging_from_bars_is_held_at_its_hands_height():
     held_error = score(truth, held.grounding.translation, 0.0)["v_rmse_m"]
     assert held_error < 0.5 * score(truth, feet.grounding.translation, 0.0)["v_rmse_m"]
     assert not any(a <= f < b for f, _ in held.grounding.flights)  # held, not in the air
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_10_playground.bvh").exists(), reason="../shared/terrain is not here")
+def test_a_body_let_down_from_a_bar_is_held_by_its_hands():
+    """CMU 01_10 at 12.9-14.5 s hangs from a bar overhead, its feet leaving the platform with no
+    push (the body was not rising): no jump, though its hands are up, so it is let down from them.
+    Held up by its feet (--no-hang), it fell 1.3 m to the floor there (a flight of 0.5 s, frames
+    1541-1602); held by its hands, no flight lasts in that grip and the vertical error falls by a
+    quarter."""
+    path = SHARED_TERRAIN / "cmu_01_10_playground.bvh"
+    truth, _ = truth_from(bvh.load(path), Options(), flights=[])
+    held = ground_motion(stripped(path))
+    feet = ground_motion(stripped(path), Options(hang=False))
+    grip = next(g for g in held.grounding.grips if g[0] <= 1560 and g[1] >= 1700)
+    assert not any(grip[0] <= a and b - a > 12 and b <= grip[1] for a, b in held.grounding.flights)
+    assert any(a < 1560 < b for a, b in feet.grounding.flights)
+    held_error = score(truth, held.grounding.translation, 0.0)["v_rmse_m"]
+    assert held_error < 0.8 * score(truth, feet.grounding.translation, 0.0)["v_rmse_m"]

@@ -16,7 +16,7 @@ from . import hanging, terrain
 from .checks import frame_rate_check, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
 from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
-                      near_flights, solve_flights, started_in_air, vertical_path)
+                      near_flights, solve_flights, started_in_air, takeoff_velocity, vertical_path)
 from .model import GroundingInput, GroundingResult
 from .momentum import (carry_through_flights, flight_allowance, flight_velocities, friction_demand, landing_braking,
                        support_lever)
@@ -85,8 +85,9 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                           flight_allowance(step, com_h, dt), dt)
     # hanging: the hands hold a body that hangs from them, where the feet would need more than friction
     # and its height: the hands hold it, and a body let go above the floor falls to it
+    unpushed = [k for k, _ in flights if k > first and takeoff_velocity(support.com_glued, k, dt, first) <= 0.0]
     grips, falls = hanging.hang(horizontal, com_h, data.hands, data.head_height, dt, first, g, smoothed,
-                                y, support.glued_y)
+                                y, support.glued_y, unpushed)
     feet_reading = FeetReading(_contact_weights(weights, airborne), airborne.copy())
     ranges = airborne_ranges(flights, cut_in_air, len(points), leading is not None)
     if grips:

@@ -125,18 +125,25 @@ def airborne_outside(airborne: np.ndarray, grips: list[tuple[int, int]], falls: 
 
 def hang(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray | None, head_height: np.ndarray | None,
          dt: float, first: int, gravity: float, smoothed: str | None,
-         height: np.ndarray | None = None, standing: np.ndarray | None = None) -> tuple[list, list]:
+         height: np.ndarray | None = None, standing: np.ndarray | None = None,
+         unpushed: list[int] = ()) -> tuple[list, list]:
     """hang_from_grips on the hands and head (low-passed like the rest when the input was), and
-    with ``height`` and ``standing`` the grips' heights too (held_heights); no grip without them
-    (no hands or head named, or --no-hang). Returns (grips, falls after a release)."""
+    with ``height`` and ``standing`` the grips' heights too (held_heights), also in a grip candidate
+    in which the feet leave their floor with no push (``unpushed``: take-off frames of flights whose
+    body was not rising): hands overhead, the body is let down from them, not jumping. No grip
+    without hands and head (none named, or --no-hang). Returns (grips, falls after a release)."""
     if hands is None or head_height is None:
         return [], []
     if smoothed:
         hands, head_height = low_pass(hands, dt, first), low_pass(head_height, dt, first)
     grips = hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity)
     falls = []
-    if height is not None and standing is not None and grips:
+    if height is not None and standing is not None:
         catches = [(a, b + 1) for a, b in grip_candidates(hands, head_height, dt, first)]  # frames a..b
-        grips, falls = held_heights(height, standing, hands[..., 1].mean(axis=1), grips, dt, first, gravity,
-                                    catches)
+        reach = max(1, int(round(GRIP_SECONDS / dt)))  # the hands settle on the bar as the feet leave
+        let_down = [c for c in catches if any(c[0] - reach <= k < c[1] for k in unpushed)
+                    and not any(a < c[1] and c[0] < b for a, b in grips)]
+        if grips or let_down:
+            grips, falls = held_heights(height, standing, hands[..., 1].mean(axis=1), sorted(grips + let_down), dt,
+                                        first, gravity, catches)
     return grips, falls
