@@ -15,7 +15,7 @@ import numpy as np
 
 from . import _native
 from .model import FRICTION
-from .signal import slope, slope_weights
+from .signal import slope_weights
 
 JITTER = 0.0015  # m: the capture's jitter, below which the supported COM's fall is not evidence
 LANDING_WEIGHT = 0.25
@@ -41,8 +41,13 @@ def takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int) -> float
     start = max(first, k - floor_span(dt))
     if k - start < 2:
         return float((series[k] - series[max(first, k - 1)]) / dt) if k > first else 0.0
-    t = (np.arange(start, k + 1) - k) * dt
-    return float(slope(t, series[start:k + 1]))
+    # the least-squares slope over at most ~7 frames, in plain floats: the flight search asks for
+    # it frame by frame after every landing, where numpy's per-call overhead dominated (0.7 s of
+    # 4.8 on the bench's random-angle take)
+    values = series[start:k + 1].tolist()
+    middle = 0.5 * (len(values) - 1)
+    spread = sum((i - middle) ** 2 for i in range(len(values)))
+    return sum((i - middle) * v for i, v in enumerate(values)) / (spread * dt)
 
 
 def floor_velocities(series: np.ndarray, dt: float) -> np.ndarray:
