@@ -45,8 +45,9 @@ def takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int) -> float
     # it frame by frame after every landing, where numpy's per-call overhead dominated (0.7 s of
     # 4.8 on the bench's random-angle take)
     values = series[start:k + 1].tolist()
-    middle = 0.5 * (len(values) - 1)
-    spread = sum((i - middle) ** 2 for i in range(len(values)))
+    n = len(values)
+    middle = 0.5 * (n - 1)
+    spread = n * (n * n - 1) / 12.0  # the sum of (i - middle)^2
     return sum((i - middle) * v for i, v in enumerate(values)) / (spread * dt)
 
 

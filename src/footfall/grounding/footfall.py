@@ -16,7 +16,7 @@ from . import hanging, terrain
 from .checks import frame_rate_check, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
 from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
-                      near_flights, solve_flights, started_in_air, takeoff_velocity, vertical_path)
+                      near_flights, solve_flights, started_in_air, vertical_path)
 from .model import GroundingInput, GroundingResult
 from .momentum import (carry_through_flights, flight_allowance, flight_velocities, friction_demand, landing_braking,
                        support_lever)
@@ -85,19 +85,24 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                           flight_allowance(step, com_h, dt), dt)
     # hanging: the hands hold a body that hangs from them, where the feet would need more than friction
     # and its height: the hands hold it, and a body let go above the floor falls to it
-    unpushed = [k for k, _ in flights if k > first and takeoff_velocity(support.com_glued, k, dt, first) <= 0.0]
     grips, falls = hanging.hang(horizontal, com_h, data.hands, data.head_height, dt, first, g, smoothed,
-                                y, support.glued_y, unpushed)
-    feet_reading = FeetReading(_contact_weights(weights, airborne), airborne.copy())
-    ranges = airborne_ranges(flights, cut_in_air, len(points), leading is not None)
-    if grips:
+                                y, support.glued_y, flights, support.com_glued)
+    contact = _contact_weights(weights, airborne)
+    feet_reading = FeetReading(contact, airborne.copy())
+    if grips:  # held, not in the air, and no pad planted; a fall after a release in the air
         ranges = hanging.airborne_outside(airborne, grips, falls)
+        contact = contact.copy()
+        contact[airborne] = 0.0
+        for a, b in grips:
+            contact[a:b] = 0.0
+    else:
+        ranges = airborne_ranges(flights, cut_in_air, len(points), leading is not None)
     # checks: a supported body falling faster than gravity says the frame rate is wrong
     falling = flights + [(a - 1, b) for a, b in falls]  # (k, n), as the flights
     likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, falling, dt, g, first), dt)
     gravity_ratio, gravity_flights = measured_gravity(support.com_glued, flights, dt, g)
     result = GroundingResult(np.column_stack([horizontal[:, 0], y, horizontal[:, 1]]),
-                             _contact_weights(weights, airborne, grips), airborne,
+                             contact, airborne,
                              ranges, "footfall",
                              radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
                              likely_fps=likely_fps, grips=grips, toes_held=int(held[first:].sum()),
@@ -180,12 +185,9 @@ def _held_toes(step: np.ndarray, points: np.ndarray, above_floor: np.ndarray,
     return step.copy(), held
 
 
-def _contact_weights(weights: np.ndarray, airborne: np.ndarray, grips: list = ()) -> np.ndarray:
-    """(F, K) each point's robust weight over the frame's largest, 0 in the air, where the hands
-    hold the body (``grips``, [start, stop) frames) and at frame 0."""
+def _contact_weights(weights: np.ndarray, airborne: np.ndarray) -> np.ndarray:
+    """(F, K) each point's robust weight over the frame's largest, 0 in the air and at frame 0."""
     contact = np.zeros((len(airborne), weights.shape[1]))
     contact[1:] = weights / np.maximum(weights.max(axis=1, keepdims=True), 1e-12)
     contact[airborne] = 0.0  # nothing is planted in the air
-    for a, b in grips:
-        contact[a:b] = 0.0  # nor where the hands hold the body
     return contact

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .flights import takeoff_velocity
 from .model import FRICTION, GRAVITY
 from .signal import low_pass, mask_runs, smoothed_acceleration
 
@@ -39,16 +40,20 @@ def grip_candidates(hands: np.ndarray, head_height: np.ndarray, dt: float, first
 
 
 def hang_from_grips(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray, head_height: np.ndarray,
-                    dt: float, first: int, gravity: float = GRAVITY) -> list[tuple[int, int]]:
+                    dt: float, first: int, gravity: float = GRAVITY,
+                    candidates: list[tuple[int, int]] | None = None) -> list[tuple[int, int]]:
     """Where the body hangs from its hands (a bar, monkey bars), the hands hold still, not the
     feet. In each grip candidate (grip_candidates) the horizontal path that keeps the hands' mean
     still replaces the feet's when the feet's would push the centre of mass harder than friction
     allows (RMS horizontal acceleration over FRICTION * g: it follows a swinging leg as if it
     stood) and the grip's accelerates it less. ``horizontal`` (frames, 2) is changed in place,
-    later frames shifted to stay continuous. Returns the grips taken, as [start, stop) frames."""
+    later frames shifted to stay continuous. ``candidates``: grip_candidates' answer, when known.
+    Returns the grips taken, as [start, stop) frames."""
     taken = []
     middle = hands[:, :, [0, 2]].mean(axis=1)
-    for a, b in grip_candidates(hands, head_height, dt, first):  # transitions a..b-1: frames a..b
+    if candidates is None:
+        candidates = grip_candidates(hands, head_height, dt, first)
+    for a, b in candidates:  # transitions a..b-1: frames a..b
         if b - a < GRIP_MIN_FRAMES:
             continue
         held = horizontal[a] - (middle[a:b + 1] - middle[a])
@@ -90,8 +95,9 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
         height[a:b] = held
         if not (b < len(height) and b - a > 2 and held[-1] > standing[b - 1]):
             continue
-        fall = _released(held, standing[b:], dt, gravity)  # to its landing
-        landing = b + int(np.argmax(fall <= standing[b:])) if np.any(fall <= standing[b:]) else len(height)
+        fall = _released(held, len(height) - b, dt, gravity)
+        landed = np.flatnonzero(fall <= standing[b:])  # the feet meet their floor
+        landing = b + int(landed[0]) if landed.size else len(height)
         catch = next((c for c in [*pending[:1], *spare] if b <= c[0] < landing), None)
         stop = catch[0] if catch is not None else landing
         height[b:stop] = np.maximum(height[b:stop], fall[:stop - b])
@@ -104,11 +110,11 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
     return holds, falls
 
 
-def _released(held: np.ndarray, standing: np.ndarray, dt: float, gravity: float) -> np.ndarray:
-    """The carrier's heights after a release from ``held`` (its heights in the grip), one per frame
-    of ``standing``: under gravity from the grip's last height and velocity."""
+def _released(held: np.ndarray, frames: int, dt: float, gravity: float) -> np.ndarray:
+    """The carrier's heights over the ``frames`` after a release from ``held`` (its heights in the
+    grip): under gravity from the grip's last height and velocity."""
     velocity = (held[-1] - held[-3]) / (2.0 * dt)
-    t = np.arange(1, len(standing) + 1) * dt
+    t = np.arange(1, frames + 1) * dt
     return held[-1] + velocity * t - 0.5 * gravity * t * t
 
 
@@ -123,26 +129,37 @@ def airborne_outside(airborne: np.ndarray, grips: list[tuple[int, int]], falls: 
     return [(int(a), int(b)) for a, b in mask_runs(airborne)]
 
 
+def _let_down(catch: tuple[int, int], flights: list[tuple[int, int]], supported: np.ndarray, dt: float,
+              first: int) -> bool:
+    """Whether one of ``flights`` takes off in grip candidate ``catch`` (or up to GRIP_SECONDS before
+    it: the hands settle on the bar as the feet leave) with the supported body not rising: the
+    feet leave their floor with no push."""
+    reach = max(1, int(round(GRIP_SECONDS / dt)))
+    return any(catch[0] - reach <= k < catch[1] and takeoff_velocity(supported, k, dt, first) <= 0.0
+               for k, _ in flights if k > first)
+
+
 def hang(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray | None, head_height: np.ndarray | None,
          dt: float, first: int, gravity: float, smoothed: str | None,
          height: np.ndarray | None = None, standing: np.ndarray | None = None,
-         unpushed: list[int] = ()) -> tuple[list, list]:
+         flights: list[tuple[int, int]] = (), supported: np.ndarray | None = None) -> tuple[list, list]:
     """hang_from_grips on the hands and head (low-passed like the rest when the input was), and
     with ``height`` and ``standing`` the grips' heights too (held_heights), also in a grip candidate
-    in which the feet leave their floor with no push (``unpushed``: take-off frames of flights whose
-    body was not rising): hands overhead, the body is let down from them, not jumping. No grip
-    without hands and head (none named, or --no-hang). Returns (grips, falls after a release)."""
+    in which the feet leave their floor with no push (_let_down: one of ``flights``, (k, n), whose
+    supported COM height ``supported`` was not rising at take-off): hands overhead, the body is let
+    down from them, not jumping. No grip without hands and head (none named, or --no-hang).
+    Returns (grips, falls after a release)."""
     if hands is None or head_height is None:
         return [], []
     if smoothed:
         hands, head_height = low_pass(hands, dt, first), low_pass(head_height, dt, first)
-    grips = hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity)
+    candidates = grip_candidates(hands, head_height, dt, first)
+    grips = hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity, candidates)
     falls = []
     if height is not None and standing is not None:
-        catches = [(a, b + 1) for a, b in grip_candidates(hands, head_height, dt, first)]  # frames a..b
-        reach = max(1, int(round(GRIP_SECONDS / dt)))  # the hands settle on the bar as the feet leave
-        let_down = [c for c in catches if any(c[0] - reach <= k < c[1] for k in unpushed)
-                    and not any(a < c[1] and c[0] < b for a, b in grips)]
+        catches = [(a, b + 1) for a, b in candidates]  # frames a..b
+        let_down = [c for c in catches if supported is not None and not any(a < c[1] and c[0] < b for a, b in grips)
+                    and _let_down(c, flights, supported, dt, first)]
         if grips or let_down:
             grips, falls = held_heights(height, standing, hands[..., 1].mean(axis=1), sorted(grips + let_down), dt,
                                         first, gravity, catches)
