@@ -133,18 +133,23 @@ def test_a_body_hanging_from_bars_is_held_at_its_hands_height():
 
 
 @pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_10_playground.bvh").exists(), reason="../shared/terrain is not here")
-def test_a_body_let_down_from_a_bar_is_held_by_its_hands():
+@pytest.mark.parametrize("step", [1, 4], ids=["120fps", "30fps"])
+def test_a_body_let_down_from_a_bar_is_held_by_its_hands(step):
     """CMU 01_10 at 12.9-14.5 s hangs from a bar overhead, its feet leaving the platform with no
     push (the body was not rising): no jump, though its hands are up, so it is let down from them.
     Held up by its feet (--no-hang), it fell 1.3 m to the floor there (a flight of 0.5 s, frames
     1541-1602); held by its hands, no flight lasts in that grip and the vertical error falls by a
-    quarter."""
-    path = SHARED_TERRAIN / "cmu_01_10_playground.bvh"
-    truth, _ = truth_from(bvh.load(path), Options(), flights=[])
-    held = ground_motion(stripped(path))
-    feet = ground_motion(stripped(path), Options(hang=False))
-    grip = next(g for g in held.grounding.grips if g[0] <= 1560 and g[1] >= 1700)
-    assert not any(grip[0] <= a and b - a > 12 and b <= grip[1] for a, b in held.grounding.flights)
-    assert any(a < 1560 < b for a, b in feet.grounding.flights)
+    quarter. At 30 fps the flight the feet read there is 0.13 s and takes off at 0.07 m/s, a
+    tenth of what a jump that long needs: let down too (it was read as a jump: 38.6 cm RMSE, as
+    --no-hang's; now 31.7). Less is gained there: the grip starts from a height already wrong, the
+    body read standing on the platform where it sits on its edge, its feet dangling (11-12.9 s)."""
+    whole = bvh.load(SHARED_TERRAIN / "cmu_01_10_playground.bvh")
+    motion = bvh.parse_bvh(bvh.format_bvh(whole.skeleton, whole.values[::step], whole.frame_time * step))
+    truth, _ = truth_from(motion, Options(), flights=[])
+    held = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    feet = ground_motion(bvh.parse_bvh(strip_bytes(motion)), Options(hang=False))
+    grip = next(g for g in held.grounding.grips if g[0] <= 1560 // step and g[1] >= 1700 // step)
+    assert not any(grip[0] <= a and (b - a) * step > 12 and b <= grip[1] for a, b in held.grounding.flights)
+    assert any(a <= 1560 // step < b for a, b in feet.grounding.flights)
     held_error = score(truth, held.grounding.translation, 0.0)["v_rmse_m"]
-    assert held_error < 0.8 * score(truth, feet.grounding.translation, 0.0)["v_rmse_m"]
+    assert held_error < (0.8 if step == 1 else 0.9) * score(truth, feet.grounding.translation, 0.0)["v_rmse_m"]

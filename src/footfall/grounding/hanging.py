@@ -17,6 +17,7 @@ from .signal import low_pass, mask_runs, smoothed_acceleration
 
 GRIP_RIGIDITY = 0.5  # m/s: two hands holding one bar keep their distance (a walk swings them apart at 1-2 m/s)
 GRIP_SECONDS = 0.1  # over this long (the hands' relative speed), and a grip lasts at least this long
+PUSH_SHARE = 0.5  # of the take-off speed a flight's duration needs (g T / 2, landing level): less is no jump
 GRIP_MIN_FRAMES = 5  # a grip shorter than this is too short to measure an acceleration over
 
 
@@ -130,13 +131,15 @@ def airborne_outside(airborne: np.ndarray, grips: list[tuple[int, int]], falls: 
 
 
 def _let_down(catch: tuple[int, int], flights: list[tuple[int, int]], supported: np.ndarray, dt: float,
-              first: int) -> bool:
-    """Whether one of ``flights`` takes off in grip candidate ``catch`` (or up to GRIP_SECONDS before
-    it: the hands settle on the bar as the feet leave) with the supported body not rising: the
-    feet leave their floor with no push."""
+              first: int, gravity: float) -> bool:
+    """Whether one of ``flights`` (k, n) takes off in grip candidate ``catch`` (or up to GRIP_SECONDS
+    before it: the hands settle on the bar as the feet leave) with the supported body rising at
+    under PUSH_SHARE of the g T / 2 a jump of its duration T needs: the feet leave their floor
+    with no push (01_10 at 30 fps: 0.07 m/s for a flight of 0.13 s, which needs 0.65)."""
     reach = max(1, int(round(GRIP_SECONDS / dt)))
-    return any(catch[0] - reach <= k < catch[1] and takeoff_velocity(supported, k, dt, first) <= 0.0
-               for k, _ in flights if k > first)
+    return any(catch[0] - reach <= k < catch[1]
+               and takeoff_velocity(supported, k, dt, first) < PUSH_SHARE * gravity * (n - k) * dt / 2
+               for k, n in flights if k > first)
 
 
 def hang(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray | None, head_height: np.ndarray | None,
@@ -159,7 +162,7 @@ def hang(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray | None, he
     if height is not None and standing is not None:
         catches = [(a, b + 1) for a, b in candidates]  # frames a..b
         let_down = [c for c in catches if supported is not None and not any(a < c[1] and c[0] < b for a, b in grips)
-                    and _let_down(c, flights, supported, dt, first)]
+                    and _let_down(c, flights, supported, dt, first, gravity)]
         if grips or let_down:
             grips, falls = held_heights(height, standing, hands[..., 1].mean(axis=1), sorted(grips + let_down), dt,
                                         first, gravity, catches)
