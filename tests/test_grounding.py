@@ -382,6 +382,8 @@ def test_every_shared_clip_grounds(path):
     told = [w for w in result.warnings if "below the floor" in w]
     assert not told, told  # none of them kneels or crawls
     assert result.contacts_how == "feet", result.contacts_how
+    if "playground" not in path.name:  # a seat carries a body only where its COM is far off its feet
+        assert not result.grounding.seats, result.grounding.seats
     if "01_14" in path.name:  # held up by its feet alone, its hips go under the floor where it hangs from bars
         unheld = ground_motion(stripped(path), Options(hang=False)).contacts_how
         assert unheld.startswith("feet, and") and "seats" in unheld, unheld

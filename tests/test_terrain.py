@@ -153,3 +153,28 @@ def test_a_body_let_down_from_a_bar_is_held_by_its_hands(step):
     assert any(a <= 1560 // step < b for a, b in feet.grounding.flights)
     held_error = score(truth, held.grounding.translation, 0.0)["v_rmse_m"]
     assert held_error < (0.8 if step == 1 else 0.9) * score(truth, feet.grounding.translation, 0.0)["v_rmse_m"]
+
+
+SIT = DATA.parent.parent / "shared" / "data" / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh"
+
+
+@pytest.mark.skipif(not SIT.exists(), reason="../shared/data is not here")
+def test_a_body_sitting_on_an_edge_keeps_its_height(monkeypatch):
+    """CMU 01_08 sits on a platform's edge from 10.5 to 15.4 s, its legs dangling and kicking (the
+    truth's carrier within a few cm; its lowest foot 70-135 cm above the floor). Read on the
+    lowest foot, the body rose and fell with every kick (its error's spread 14 cm there); there
+    the COM lies 0.3-0.8 m outside what the feet stand on, which would throw the body over at
+    0.4-2.5 g: a seat carries it, and holds its height (the spread under a third: a bias of its
+    own is left, the height the seat began at)."""
+    from footfall.grounding import footfall as stages
+
+    truth, _ = truth_from(bvh.load(SIT), Options(), flights=[])
+    seated = ground_motion(stripped(SIT))
+    assert ground_motion(stripped(SIT), Options(hang=False)).grounding.seats == []  # the feet alone
+    monkeypatch.setattr(stages.seating, "seats", lambda *args, **kwargs: [])
+    unseated = ground_motion(stripped(SIT))
+    a, b = next(s for s in seated.grounding.seats if s[0] <= 1300 and s[1] >= 1800)  # frames at 120 fps
+    spread = [float((r.grounding.translation[a:b, 1] - truth.translation[a:b, 1]).std()) for r in (seated, unseated)]
+    assert spread[0] < spread[1] / 3, spread
+    assert not unseated.grounding.seats and seated.summary()["seats"] == [list(s) for s in seated.grounding.seats]
+    assert score(truth, seated.grounding.translation, 0.0)["v_rmse_m"] < score(truth, unseated.grounding.translation, 0.0)["v_rmse_m"]

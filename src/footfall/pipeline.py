@@ -31,7 +31,7 @@ class Options:
     tpose: bool | None = None  # frame 0 is a reference pose; default inferred
     sole: float = 0.0  # metres of sole below the rest pose's lowest foot point
     smooth: bool | None = None  # smooth at 6 Hz first; default: when the input jitters (pose estimation)
-    hang: bool = True  # the hands may hold a body hanging from them (footfall's method only)
+    hang: bool = True  # the hands may hold a body hanging from them, a seat one sitting (footfall's method only)
     hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (footfall's method only)
     floor: str = "auto"  # "auto": terrain where the feet stand at distinct heights; "flat": one floor; "terrain"
     loop: bool | None = None  # ground as one cycle of a loop; default: when the last pose meets the first
@@ -165,6 +165,7 @@ class Result:
             "loop": self.grounding.loop,
             "ends_in_air": self.grounding.ends_in_air,
             "grips": [[int(a), int(b)] for a, b in self.grounding.grips],
+            "seats": [[int(a), int(b)] for a, b in self.grounding.seats],
             "toes_held_frames": self.grounding.toes_held,
             "footholds": [{"frames": [h.start, h.stop], "foot": self.body.contact_points[
                                next(k for k, p in enumerate(self.body.contact_points) if p.foot == h.foot)].name,
@@ -374,7 +375,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                           radii=np.array([p.radius * float(body.units.value) + options.sole
                                           for p in body.contact_points]),
                           smooth=options.smooth, hands=hands, head_height=head_height,
-                          hold_toes=options.hold_toes, terrain=options.floor)
+                          hold_toes=options.hold_toes, terrain=options.floor, seats=options.hang)
     grounding = _solve_at_size(data, options.method, body_size(body))
     if options.units is None and len(body.unit_candidates) > 1 and options.method == "footfall":
         body, grounding = _scale_from_flights(body, data, grounding, options)
@@ -570,7 +571,7 @@ def _sliced(grounding: GroundingResult, frames: slice) -> GroundingResult:
     translation[:, [0, 2]] -= translation[0, [0, 2]]
     out = replace(grounding, translation=translation, contact=grounding.contact[frames],
                   airborne=grounding.airborne[frames], flights=ranges(grounding.flights),
-                  grips=ranges(grounding.grips),
+                  grips=ranges(grounding.grips), seats=ranges(grounding.seats),
                   clearance=None if grounding.clearance is None else grounding.clearance[frames],
                   warnings=list(grounding.warnings),
                   footholds=[replace(h, start=max(h.start, start) - start, stop=min(h.stop, stop) - start)

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from . import hanging, terrain
+from . import hanging, seating, terrain
 from .checks import frame_rate_check, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
 from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
@@ -87,13 +87,19 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     # and its height: the hands hold it, and a body let go above the floor falls to it
     grips, falls = hanging.hang(horizontal, com_h, data.hands, data.head_height, dt, first, g, smoothed,
                                 y, support.glued_y, flights, support.com_glued)
+    # sitting: where two feet cannot carry the body (the COM far outside their support), the seat holds its height
+    seated = seating.seats(points, pad_bottoms(points, support.radii), com, horizontal, airborne, dt, g, first,
+                           grips) if data.seats and _two_feet(data) else []
+    if seated:
+        seated, seat_falls = hanging.held_heights(y, support.glued_y, np.zeros(len(y)), seated, dt, first, g)
+        falls = falls + seat_falls
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
-    if grips:  # held, not in the air, and no pad planted; a fall after a release in the air
-        ranges = hanging.airborne_outside(airborne, grips, falls)
+    if grips or seated:  # held, not in the air, and no pad planted; a fall after a release in the air
+        ranges = hanging.airborne_outside(airborne, grips + seated, falls)
         contact = contact.copy()
         contact[airborne] = 0.0
-        for a, b in grips:
+        for a, b in grips + seated:
             contact[a:b] = 0.0
     else:
         ranges = airborne_ranges(flights, cut_in_air, len(points), leading is not None)
@@ -105,13 +111,18 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                              contact, airborne,
                              ranges, "footfall",
                              radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
-                             likely_fps=likely_fps, grips=grips, toes_held=int(held[first:].sum()),
+                             likely_fps=likely_fps, grips=grips, seats=seated, toes_held=int(held[first:].sum()),
                              gravity_ratio=gravity_ratio, gravity_flights=gravity_flights,
                              starts_in_air=bool(leading is not None and ranges and ranges[0][0] <= first),
                              ends_in_air=bool(cut_in_air and ranges and ranges[-1][1] == len(points)))
     if warning:
         result.warnings.append(warning)
     return result, support, feet_reading
+
+
+def _two_feet(data: GroundingInput) -> bool:
+    """Whether the body stands on two feet (a biped: the one that sits on an edge, legs dangling)."""
+    return data.point_feet is not None and len({f for f in data.point_feet if f >= 0}) == 2
 
 
 def _more_physical(stepped: "FeetReading", flat: "FeetReading") -> bool:

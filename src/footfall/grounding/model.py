@@ -34,6 +34,7 @@ class GroundingInput:
     hands: np.ndarray | None = None  # (frames, 2, 3) left and right hand (their End Sites' mean), body-relative
     head_height: np.ndarray | None = None  # (frames,) the head's top, body-relative height
     hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (pinning.hold_planted_toes)
+    seats: bool = True  # a seat may carry a body its feet cannot (seating.py); False: the feet alone
     terrain: str = "auto"  # "auto": footholds at distinct heights are terrain; "flat": one floor; "terrain"
 
 
@@ -52,6 +53,7 @@ class GroundingResult:
     smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
     likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
     grips: list[tuple[int, int]] = field(default_factory=list)  # [start, stop) frames hanging from the hands
+    seats: list[tuple[int, int]] = field(default_factory=list)  # [start, stop) frames sitting: the seat holds the body
     toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)
     gravity_ratio: float | None = None  # the gravity the long flights fall under, over the one assumed (flights.measured_gravity)
     gravity_flights: int = 0  # how many flights told it

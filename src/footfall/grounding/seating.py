@@ -1,0 +1,78 @@
+"""Sitting: where the feet cannot be what carries the body (sitting on a platform's edge, legs
+dangling), the seat does, and holds the carrier's height (hanging.held_heights, anchored at the
+carrier).
+
+Input: the pads (F, K, 3) and their bottoms (F, K), body-relative, the COM (F, 3), the path the
+feet give (F, 2) and the airborne frames; output: the seats, [start, stop) frames. Metres,
+seconds, +Y up, x and z horizontal; frames 0-based.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .momentum import PENDULUM_MIN_HEIGHT
+from .signal import mask_runs
+
+SUPPORT_BAND = 0.02  # m: the pads this near the lowest one make the base of support
+SEAT_SECONDS = 0.5  # a seat lasts this long at least; the balance is averaged over twice this
+UNBALANCE = 0.25  # g: the mean horizontal acceleration a base of support would give, and the body does not show,
+# above which the feet are not what carries it (CMU's flat takes: at most 0.17 g, a 1 s mean; sitting on a
+# platform's edge, legs dangling: 0.4-2.5 g)
+
+
+def _outside_support(pads: np.ndarray, bottoms: np.ndarray, com: np.ndarray) -> np.ndarray:
+    """(F, 2) the COM's horizontal offset from the nearest point of its base of support (the
+    pads within SUPPORT_BAND of the lowest, and the segments between them), 0 inside it (as
+    near as the segments tell)."""
+    n_frames, n_pads = bottoms.shape
+    on = bottoms <= bottoms.min(axis=1, keepdims=True) + SUPPORT_BAND
+    nearest = np.full(n_frames, np.inf)
+    offset = np.zeros((n_frames, 2))
+    for i in range(n_pads):
+        for j in range(i, n_pads):
+            span = pads[:, j] - pads[:, i]
+            t = np.clip(np.sum((com - pads[:, i]) * span, axis=1) / np.maximum(np.sum(span * span, axis=1), 1e-12), 0, 1)
+            gap = com - (pads[:, i] + t[:, None] * span)
+            distance = np.linalg.norm(gap, axis=1)
+            better = on[:, i] & on[:, j] & (distance < nearest)
+            nearest = np.where(better, distance, nearest)
+            offset[better] = gap[better]
+    return offset
+
+
+def _window_mean(series: np.ndarray, width: int) -> np.ndarray:
+    """(F, ...) the mean over ``width`` frames centred on each (fewer at the ends)."""
+    padded = np.concatenate([np.zeros((1,) + series.shape[1:]), np.cumsum(series, axis=0)])
+    index = np.arange(len(series))
+    lo, hi = np.clip(index - width // 2, 0, len(series)), np.clip(index + width // 2 + 1, 0, len(series))
+    return (padded[hi] - padded[lo]) / (hi - lo).reshape((-1,) + (1,) * (series.ndim - 1))
+
+
+def seats(pads: np.ndarray, bottoms: np.ndarray, com: np.ndarray, path: np.ndarray, airborne: np.ndarray,
+          dt: float, gravity: float, first: int, held: list[tuple[int, int]] = ()) -> list[tuple[int, int]]:
+    """[start, stop) of each run of SEAT_SECONDS or more in which the feet cannot carry the body:
+    over 2 SEAT_SECONDS the centre of mass lies so far outside their base of support that the
+    ground's force, pointing from it to the COM, would accelerate the body by over UNBALANCE g
+    on average (the inverted pendulum: g times the offset over the COM's height), and the body
+    (``path``, (F, 2), the carrier's, the feet's reading) does not accelerate so. Outside
+    ``held`` (grips: the hands carry it there)."""
+    if len(com) < 3:
+        return []
+    offset = _outside_support(pads[..., [0, 2]], bottoms, com[:, [0, 2]])
+    height = np.maximum(com[:, 1] - bottoms.min(axis=1), PENDULUM_MIN_HEIGHT)
+    demand = gravity * offset / height[:, None]
+    demand[airborne] = 0.0
+    width = max(3, int(round(2 * SEAT_SECONDS / dt)))
+    demanded = _window_mean(demand, width)
+    world = path + com[:, [0, 2]]
+    velocity = _window_mean(np.gradient(world, dt, axis=0), max(1, int(round(0.1 / dt))))
+    index = np.arange(len(world))
+    lo, hi = np.clip(index - width // 2, 0, len(world) - 1), np.clip(index + width // 2, 0, len(world) - 1)
+    shown = (velocity[hi] - velocity[lo]) / np.maximum(hi - lo, 1)[:, None] / dt
+    limit = UNBALANCE * gravity
+    unsupported = (np.linalg.norm(demanded, axis=1) > limit) & (np.linalg.norm(demanded - shown, axis=1) > limit)
+    unsupported[:first] = False
+    for a, b in held:
+        unsupported[a:b] = False
+    return [(a, b) for a, b in mask_runs(unsupported) if (b - a) * dt >= SEAT_SECONDS]
