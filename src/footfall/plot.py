@@ -20,7 +20,7 @@ OWN_TRAVEL_M = 0.1  # a file whose carrier travels this far has a translation of
 
 
 def _path_panel(top, world: np.ndarray, truth: np.ndarray | None, grounding, first: int, label: str) -> None:
-    """The path from above: flights and grips marked, terrain footholds as squares where they stand."""
+    """The path from above: flights, grips and seats marked, terrain footholds as squares where they stand."""
     top.plot(world[first:, 0], world[first:, 2], color="#1565c0", lw=2, label=label)
     if truth is not None:
         top.plot(truth[first:, 0], truth[first:, 2], color="#2e7d32", lw=1.5, ls="--", label="truth")
@@ -31,6 +31,10 @@ def _path_panel(top, world: np.ndarray, truth: np.ndarray | None, grounding, fir
         top.plot(world[a:b, 0], world[a:b, 2], color="#6a1b9a", lw=3, solid_capstyle="round")
     if grounding.grips:
         top.plot([], [], color="#6a1b9a", lw=3, label="hanging from the hands")
+    for a, b in grounding.seats:
+        top.plot(world[a:b, 0], world[a:b, 2], color="#00838f", lw=3, solid_capstyle="round")
+    if grounding.seats:
+        top.plot([], [], color="#00838f", lw=3, label="seated")
     raised = [h for h in grounding.footholds if h.height > 0]
     if raised:
         top.scatter([h.position[0] for h in raised], [h.position[1] for h in raised], marker="s", s=60,
@@ -89,7 +93,8 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     lines = [f"frames: {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s)",
              f"units: {summary['units']}", f"up: +{summary['up'].upper()}", f"carrier: {summary['carrier']}",
              f"flights: {len(summary['flights'])}"
-             + (f"; hanging from the hands: {len(summary['grips'])} phases" if summary["grips"] else ""),
+             + (f"; hanging from the hands: {len(summary['grips'])} phases" if summary["grips"] else "")
+             + (f"; seated: {len(summary['seats'])} phases" if summary["seats"] else ""),
              f"travelled: {summary['distance_m']:.2f} m ({summary['net_displacement_m']:.2f} m net)"]
     if truth is not None:
         error = np.linalg.norm(world[-1, [0, 2]] - truth[-1, [0, 2]])
@@ -110,6 +115,9 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     for a, b in grounding.grips:
         height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], ymin=0.9, ymax=1.0, color="#6a1b9a",
                        alpha=0.8, lw=0)
+    for a, b in grounding.seats:
+        height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], ymin=0.9, ymax=1.0, color="#00838f",
+                       alpha=0.8, lw=0)
     for hold in grounding.footholds:  # terrain: each foothold's level under the height curve
         height.hlines(hold.height, seconds[hold.start], seconds[min(hold.stop, len(seconds) - 1)], color="#795548", lw=3)
     if grounding.footholds:
@@ -118,6 +126,8 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     height.axvspan(0, 0, color="#ef9a9a", label="flight")
     if grounding.grips:
         height.axvspan(0, 0, color="#6a1b9a", label="hanging from the hands")
+    if grounding.seats:
+        height.axvspan(0, 0, color="#00838f", label="seated")
     height.set_xlim(seconds[0], seconds[-1])
     height.set_ylabel("height (m)")
     height.legend(loc="upper right", fontsize=9, ncol=4)
