@@ -76,3 +76,29 @@ def test_the_viewer_marks_where_the_body_hangs_from_its_hands():
     walk = bvh.load(DATA / "cmu_02_01_walk.bvh")
     plain = ground_motion(walk)
     assert not any(viewer_data(walk, plain.motion, plain)["hanging"])
+
+
+SITTING = ROOT.parent / "shared" / "data" / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh"
+
+
+def test_the_viewer_marks_where_the_body_sits():
+    """01_08's seats (its legs dangling from a platform's edge) reach the viewer as a per-frame
+    mask, as the grips do; a walk has none."""
+    import pytest
+    from footfall import bvh
+    from footfall.pipeline import ground_motion
+    from footfall.view import viewer_data
+
+    if not SITTING.exists():
+        pytest.skip("../shared/data is not here")
+    motion = bvh.load(SITTING)
+    result = ground_motion(motion)
+    data = viewer_data(motion, result.motion, result)
+    seated, frames = np.array(data["seated"], bool), np.array(data["frames"])
+    expected = np.zeros(len(frames), bool)
+    for a, b in result.grounding.seats:
+        expected |= (frames >= a) & (frames < b)
+    assert seated.any() and np.array_equal(seated, expected)
+    walk = bvh.load(DATA / "cmu_02_01_walk.bvh")
+    plain = ground_motion(walk)
+    assert not any(viewer_data(walk, plain.motion, plain)["seated"])

@@ -56,6 +56,7 @@ def viewer_data(before: Motion, after: Motion, result: Result) -> dict:
         "airborne": result.grounding.airborne[frames].astype(int).tolist(),
         "flights": [[int(a), int(b)] for a, b in result.grounding.flights],
         "hanging": _in_phases(frames, result.grounding.grips),
+        "seated": _in_phases(frames, result.grounding.seats),
         "carrier": int(result.carrier),
         # the input's own floor: its feet's level (an in-place input hangs its hips at the origin)
         "floor_before": round(float(np.percentile(world_before[..., 1].min(axis=1), 2)), 3),
@@ -149,6 +150,7 @@ _TEMPLATE = r"""<!doctype html>
 <header><b>footfall</b> &mdash; __TITLE__ <span class="legend"><span style="background:#607d8b"></span>input
 <span style="background:#1565c0"></span>grounded <span style="background:#ef6c00"></span>planted contact
 <span style="background:#ffcdd2"></span>flight <span style="background:#ce93d8"></span>hanging from the hands
+<span style="background:#80cbc4"></span>seated
 <span style="background:rgba(21,101,192,0.5);border-radius:50%"></span>footprint
 <span style="background:rgba(141,110,99,0.4);border:1px solid #8d6e63"></span>raised foothold</span></header>
 <div id="views">
@@ -300,6 +302,8 @@ function drawTimeline() {
   for (let i = 0; i < N; i++) if (D.airborne[i]) ctx.fillRect(i / N * w, 0, Math.max(1, w / N), h);
   ctx.fillStyle = "#ce93d8";
   for (let i = 0; i < N; i++) if (D.hanging[i]) ctx.fillRect(i / N * w, 0, Math.max(1, w / N), h / 2);
+  ctx.fillStyle = "#80cbc4";
+  for (let i = 0; i < N; i++) if (D.seated[i]) ctx.fillRect(i / N * w, 0, Math.max(1, w / N), h / 2);
   ctx.fillStyle = "#263238"; ctx.fillRect(state.frame / Math.max(1, N - 1) * (w - 2), 0, 2, h);
 }
 
