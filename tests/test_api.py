@@ -6,6 +6,7 @@ import os
 import re
 
 import numpy as np
+import pytest
 
 import footfall
 
@@ -57,48 +58,33 @@ def test_the_viewer_draws_no_stick_from_the_hips_to_a_root_above_them():
     assert viewer_data(walk, plain.motion, plain)["parents"] == [j.parent for j in walk.skeleton.joints]
 
 
-def test_the_viewer_marks_where_the_body_hangs_from_its_hands():
-    """The monkey-bar excerpt's grips reach the viewer as a per-frame mask (its timeline's purple
-    band); a walk has none."""
-    from footfall import bvh
-    from footfall.pipeline import ground_motion
-    from footfall.view import viewer_data
-
-    bars = bvh.load(DATA / "cmu_01_14_monkey_bars_excerpt.bvh")
-    result = ground_motion(bars)
-    data = viewer_data(bars, result.motion, result)
-    hanging = np.array(data["hanging"], bool)
+def _marks_phases(data: dict, key: str, phases) -> bool:
+    """Whether the viewer's per-frame mask ``key`` is set on the shown frames in ``phases`` alone, and somewhere."""
     frames = np.array(data["frames"])
     expected = np.zeros(len(frames), bool)
-    for a, b in result.grounding.grips:
+    for a, b in phases:
         expected |= (frames >= a) & (frames < b)
-    assert hanging.any() and np.array_equal(hanging, expected)
-    walk = bvh.load(DATA / "cmu_02_01_walk.bvh")
-    plain = ground_motion(walk)
-    assert not any(viewer_data(walk, plain.motion, plain)["hanging"])
+    return bool(expected.any()) and np.array_equal(np.array(data[key], bool), expected)
 
 
 SITTING = ROOT.parent / "shared" / "data" / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh"
 
 
-def test_the_viewer_marks_where_the_body_sits():
-    """01_08's seats (its legs dangling from a platform's edge) reach the viewer as a per-frame
-    mask, as the grips do; a walk has none."""
-    import pytest
+@pytest.mark.parametrize("path, key, phases", [(DATA / "cmu_01_14_monkey_bars_excerpt.bvh", "hanging", "grips"),
+                                               (SITTING, "seated", "seats")], ids=["grips", "seats"])
+def test_the_viewer_marks_where_the_body_hangs_or_sits(path, key, phases):
+    """The monkey-bar excerpt's grips and 01_08's seats (its legs dangling from a platform's edge;
+    shared) reach the viewer as per-frame masks (its timeline's purple and teal bands); a walk
+    has neither."""
     from footfall import bvh
     from footfall.pipeline import ground_motion
     from footfall.view import viewer_data
 
-    if not SITTING.exists():
+    if not path.exists():
         pytest.skip("../shared/data is not here")
-    motion = bvh.load(SITTING)
+    motion = bvh.load(path)
     result = ground_motion(motion)
-    data = viewer_data(motion, result.motion, result)
-    seated, frames = np.array(data["seated"], bool), np.array(data["frames"])
-    expected = np.zeros(len(frames), bool)
-    for a, b in result.grounding.seats:
-        expected |= (frames >= a) & (frames < b)
-    assert seated.any() and np.array_equal(seated, expected)
+    assert _marks_phases(viewer_data(motion, result.motion, result), key, getattr(result.grounding, phases))
     walk = bvh.load(DATA / "cmu_02_01_walk.bvh")
     plain = ground_motion(walk)
-    assert not any(viewer_data(walk, plain.motion, plain)["seated"])
+    assert not any(viewer_data(walk, plain.motion, plain)[key])
