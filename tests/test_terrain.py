@@ -3,6 +3,7 @@ a take on one floor comes out as it did."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from footfall import bvh
@@ -161,11 +162,12 @@ SIT = DATA.parent.parent / "shared" / "data" / "cmu_01_08_playground_climb_sit_l
 @pytest.mark.skipif(not SIT.exists(), reason="../shared/data is not here")
 def test_a_body_sitting_on_an_edge_keeps_its_height(monkeypatch):
     """CMU 01_08 sits on a platform's edge from 10.5 to 15.4 s, its legs dangling and kicking (the
-    truth's carrier within a few cm; its lowest foot 70-135 cm above the floor). Read on the
-    lowest foot, the body rose and fell with every kick (its error's spread 14 cm there); there
-    the COM lies 0.3-0.8 m outside what the feet stand on, which would throw the body over at
-    0.4-2.5 g: a seat carries it, and holds its height (the spread under a third: a bias of its
-    own is left, the height the seat began at)."""
+    truth's carrier within a few cm; its lowest foot 70-135 cm above the floor), its hands on a
+    bar at its chin for a while (a grip). Read on the lowest foot, the body rose and fell with
+    every kick (its error's spread 15 cm over the seated frames); there the COM lies 0.3-0.8 m
+    outside what the feet stand on, which would throw the body over at 0.4-2.5 g: a seat carries
+    it, and holds its height (the spread 4 cm: a bias of its own is left, the height the seat
+    began at)."""
     from footfall.grounding import footfall as stages
 
     truth, _ = truth_from(bvh.load(SIT), Options(), flights=[])
@@ -173,8 +175,45 @@ def test_a_body_sitting_on_an_edge_keeps_its_height(monkeypatch):
     assert ground_motion(stripped(SIT), Options(hang=False)).grounding.seats == []  # the feet alone
     monkeypatch.setattr(stages.seating, "seats", lambda *args, **kwargs: [])
     unseated = ground_motion(stripped(SIT))
-    a, b = next(s for s in seated.grounding.seats if s[0] <= 1300 and s[1] >= 1800)  # frames at 120 fps
-    spread = [float((r.grounding.translation[a:b, 1] - truth.translation[a:b, 1]).std()) for r in (seated, unseated)]
+    frames = [np.arange(a, b) for a, b in seated.grounding.seats if a >= 1200 and b <= 1900]  # at 120 fps
+    assert sum(map(len, frames)) > 300, seated.grounding.seats
+    frames = np.concatenate(frames)
+    spread = [float((r.grounding.translation[frames, 1] - truth.translation[frames, 1]).std()) for r in (seated, unseated)]
     assert spread[0] < spread[1] / 3, spread
     assert not unseated.grounding.seats and seated.summary()["seats"] == [list(s) for s in seated.grounding.seats]
     assert score(truth, seated.grounding.translation, 0.0)["v_rmse_m"] < score(truth, unseated.grounding.translation, 0.0)["v_rmse_m"]
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_13_playground.bvh").exists(), reason="../shared/terrain is not here")
+def test_a_bar_held_at_the_chin_holds_the_body(monkeypatch):
+    """CMU 01_13 at 10.4-11.1 s holds a bar at its chin, its legs lifted off the platform 1.1 m up
+    (the truth's carrier drops 15 cm). Its hands are 5-12 cm under its head's top, so a grip that
+    wanted them over it found none there: read on the feet, the body fell 1.2 m in a 0.5 s flight
+    (frames 1247-1306; 91 cm RMSE over 1250-1330). Held by hands at the chin or above, no flight
+    there, and the error there falls under a half."""
+    from footfall.grounding import hanging
+
+    path = SHARED_TERRAIN / "cmu_01_13_playground.bvh"
+    truth, _ = truth_from(bvh.load(path), Options(), flights=[])
+    held = ground_motion(stripped(path))
+    monkeypatch.setattr(hanging, "CHIN_SHARE", 0.0)  # the hands over the head's top, as before
+    overhead = ground_motion(stripped(path))
+    window = slice(1250, 1330)
+    error = [float(np.sqrt(np.mean((r.grounding.translation[window, 1] - truth.translation[window, 1]) ** 2)))
+             for r in (held, overhead)]
+    assert any(a <= 1247 < b for a, b in overhead.grounding.flights)
+    assert not any(a < 1330 and b > 1250 for a, b in held.grounding.flights)
+    assert error[0] < error[1] / 2, error
+
+
+def test_a_let_down_takes_off_from_a_stance():
+    """A flight with no push in a grip candidate is a body let down from a bar, unless it takes
+    off as the feet land (the jump shot's landing squat with its arms still up, in its five-toed
+    form: read as a let-down, the body was held up over its landing, 1.2 -> 5.1 cm RMSE)."""
+    from footfall.grounding.hanging import _let_down
+
+    dt, supported = 1 / 120, np.zeros(600)  # the supported body not rising: no push
+    assert _let_down((361, 380), [(300, 330), (369, 387)], supported, dt, 0, 9.81)  # 0.33 s of stance before
+    assert not _let_down((361, 380), [(330, 368), (369, 387)], supported, dt, 0, 9.81)  # one frame after a landing
+    rising = np.arange(600) * dt * 2.0  # rising at 2 m/s: a push (a 0.15 s flight needs 0.74)
+    assert not _let_down((361, 380), [(300, 330), (369, 387)], rising, dt, 0, 9.81)

@@ -58,7 +58,7 @@ _CONTACTS = typer.Option(None, "--contacts", help="Contact points. auto: the fee
 _TPOSE = typer.Option(None, "--tpose/--no-tpose", help="Frame 0 is a reference pose to leave out (default: detected, as is a blend-in from the rest pose; --no-tpose keeps every frame).")
 _SOLE = typer.Option(0.0, "--sole", help="Metres of sole (a shoe) under the foot joints: lifts the body by it and rolls the feet on it. Default 0: 1.5 cm of plantar tissue under the lowest foot joint touches the floor (--ground -0.015 puts the joint itself there).")
 _SMOOTH = typer.Option(None, "--smooth/--no-smooth", help="Smooth the motion at 6 Hz before grounding (default: only when it jitters from frame to frame beyond what motion explains, as pose estimation does; the report says so).")
-_HANG = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are over the head and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line); and a seat a body that sits on an edge, legs dangling (its centre of mass far off its feet: the seated line). --no-hang keeps the feet's path and height.")
+_HANG = typer.Option(True, "--hang/--no-hang", help="Let the hands hold a body that hangs from them (a bar, monkey bars): where both hands are at the chin or above and keep their distance, and the feet's path would push the body harder than friction allows, the hands hold still instead (the report's hanging line); and a seat a body that sits on an edge, legs dangling (its centre of mass far off its feet: the seated line). --no-hang keeps the feet's path and height.")
 _HOLD_TOES = typer.Option(False, "--hold-toes/--no-hold-toes", help="Hold planted toes still: where a toe joint stands at the floor and moves slowly, the body moves so that it does not slide, and the heel's roll gives way (the report's toes line). For animation, where a sliding toe shows: less skating for a little more drift, since a capture's own toes slide and the default follows them (docs/decisions.md, 'Skating against drift', measures both).")
 _LOOP = typer.Option(None, "--loop/--no-loop", help="Ground the clip as one cycle of a loop (a game's walk or run cycle): the phase across the join is one flight or one stance, the same speed on both sides, and the report gives the stride. Default: when the last pose meets the first.")
 _FLOOR = typer.Option("auto", "--floor", help="auto: where the feet stand at distinct heights (steps, boxes, a platform), each foothold is the floor under that foot (the report's terrain line); flat: one floor at --ground; terrain: footholds even where one floor explains the motion as well.")
@@ -296,7 +296,7 @@ def _describe(summary: dict, output: str) -> str:
         grips = summary["grips"]
         lines.append(f"  hanging     from the hands in {len(grips)} phases (frames "
                      f"{', '.join(f'{a}-{b}' for a, b in grips[:6])}{', ...' if len(grips) > 6 else ''}): "
-                     "both hands overhead holding their distance, where the feet would swing the body "
+                     "both hands at the chin or above holding their distance, where the feet would swing the body "
                      "harder than friction allows or it would fall; they hold its height too, and let go above the "
                      "floor it falls")
     if summary.get("seats"):

@@ -339,7 +339,7 @@ def _refine_across(fitter: FlightFitter, pending: list, earliest: int, latest: i
     return best
 
 
-def _shortest_stance(dt: float) -> int:
+def shortest_stance(dt: float) -> int:
     """Frames of the shortest stance between flights: MIN_STANCE_SECONDS, and an impact at least
     (its first frames read as falls)."""
     return max(impact_frames(dt), int(round(MIN_STANCE_SECONDS / dt)))
@@ -367,7 +367,7 @@ def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: n
     n_frames = len(com_glued)
     fitter = FlightFitter(com_glued, dt, gravity, first)
     pad_velocity = -np.diff(lever, axis=0) / dt  # the support's velocity relative to the COM
-    shortest_stance = _shortest_stance(dt)
+    stance_frames = shortest_stance(dt)
     pending, solved = list(coarse), []
     while pending:
         k, n = pending[0]
@@ -380,7 +380,7 @@ def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: n
         else:
             k2, n2, mismatch = fitter.refine(k, n, earliest, latest)
         solved.append((k2, n2) if np.isfinite(mismatch) else (k, n))
-        pending = _after_landing(com_glued, pending[1:], solved[-1][1], shortest_stance, dt, gravity)
+        pending = _after_landing(com_glued, pending[1:], solved[-1][1], stance_frames, dt, gravity)
     return solved
 
 
@@ -390,8 +390,8 @@ def after_first_landing(com_glued: np.ndarray, coarse: list[tuple[int, int]], la
     ``landing`` on, to solve again with nothing before it (solve_flights from ``landing``): what
     took off before it was its legs reaching down, and what takes off within the shortest stance
     after it, its impact read as a fall (a landing squat), as after any solved landing."""
-    shortest_stance = _shortest_stance(dt)
-    return _after_landing(com_glued, coarse, landing, shortest_stance, dt, gravity, impact=shortest_stance - 1)
+    stance_frames = shortest_stance(dt)
+    return _after_landing(com_glued, coarse, landing, stance_frames, dt, gravity, impact=stance_frames - 1)
 
 
 def _after_landing(com_glued: np.ndarray, pending: list, landing: int, shortest_stance: int, dt: float,

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .flights import takeoff_velocity
+from .flights import shortest_stance, takeoff_velocity
 from .model import FRICTION, GRAVITY
 from .signal import low_pass, mask_runs, smoothed_acceleration
 
+CHIN_SHARE = 0.3  # of the head top's height over the carrier: the chin lies this far below the top (an adult's
+# head top 0.75 m over the hips, the chin 0.22 m under it); a bar is held at the chin or above
 GRIP_RIGIDITY = 0.5  # m/s: two hands holding one bar keep their distance (a walk swings them apart at 1-2 m/s)
 GRIP_SECONDS = 0.1  # over this long (the hands' relative speed), and a grip lasts at least this long
 PUSH_SHARE = 0.5  # of the take-off speed a flight's duration needs (g T / 2, landing level): less is no jump
@@ -22,10 +24,11 @@ GRIP_MIN_FRAMES = 5  # a grip shorter than this is too short to measure an accel
 
 
 def grip_candidates(hands: np.ndarray, head_height: np.ndarray, dt: float, first: int) -> list[tuple[int, int]]:
-    """Transition ranges [a, b) (frames a..b held) in which the body may hang from its hands: both hands above the head's
-    top, keeping their distance (GRIP_RIGIDITY over GRIP_SECONDS), for at least GRIP_SECONDS."""
+    """Transition ranges [a, b) (frames a..b held) in which the body may hang from its hands: both hands above the
+    chin (CHIN_SHARE of the head's top's height below it: a bar held in a chin-up, or overhead), keeping their
+    distance (GRIP_RIGIDITY over GRIP_SECONDS), for at least GRIP_SECONDS."""
     left, right = hands[:, 0], hands[:, 1]
-    overhead = np.minimum(left[:, 1], right[:, 1]) > head_height
+    overhead = np.minimum(left[:, 1], right[:, 1]) > (1.0 - CHIN_SHARE) * head_height
     window = max(1, int(round(GRIP_SECONDS / dt)))
     # the change of their distance over the window (per-frame speeds would add up the jitter)
     span = left - right
@@ -135,9 +138,13 @@ def _let_down(catch: tuple[int, int], flights: list[tuple[int, int]], supported:
     """Whether one of ``flights`` (k, n) takes off in grip candidate ``catch`` (or up to GRIP_SECONDS
     before it: the hands settle on the bar as the feet leave) with the supported body rising at
     under PUSH_SHARE of the g T / 2 a jump of its duration T needs: the feet leave their floor
-    with no push (01_10 at 30 fps: 0.07 m/s for a flight of 0.13 s, which needs 0.65)."""
+    with no push (01_10 at 30 fps: 0.07 m/s for a flight of 0.13 s, which needs 0.65). From a
+    stance (shortest_stance since the last landing): a "flight" that takes off as the feet land
+    (a jump shot's landing squat, its arms still up) is the landing's, not a let-down."""
     reach = max(1, int(round(GRIP_SECONDS / dt)))
-    return any(catch[0] - reach <= k < catch[1]
+    stood = shortest_stance(dt)
+    landings = [first] + [n for _, n in flights]
+    return any(catch[0] - reach <= k < catch[1] and k - max(m for m in landings if m <= k) >= stood
                and takeoff_velocity(supported, k, dt, first) < PUSH_SHARE * gravity * (n - k) * dt / 2
                for k, n in flights if k > first)
 
@@ -149,7 +156,7 @@ def hang(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray | None, he
     """hang_from_grips on the hands and head (low-passed like the rest when the input was), and
     with ``height`` and ``standing`` the grips' heights too (held_heights), also in a grip candidate
     in which the feet leave their floor with no push (_let_down: one of ``flights``, (k, n), whose
-    supported COM height ``supported`` was not rising at take-off): hands overhead, the body is let
+    supported COM height ``supported`` was hardly rising at take-off): hands up, the body is let
     down from them, not jumping. No grip without hands and head (none named, or --no-hang).
     Returns (grips, falls after a release)."""
     if hands is None or head_height is None:
