@@ -56,7 +56,8 @@ def seats(pads: np.ndarray, bottoms: np.ndarray, com: np.ndarray, path: np.ndarr
     ground's force, pointing from it to the COM, would accelerate the body by over UNBALANCE g
     on average (the inverted pendulum: g times the offset over the COM's height), and the body
     (``path``, (F, 2), the carrier's, the feet's reading) does not accelerate so. Outside
-    ``held`` (grips: the hands carry it there)."""
+    ``held`` (grips: the hands carry it there). Each seat runs on over the frames next to it that
+    are off balance themselves (the 2 SEAT_SECONDS mean blurs where it begins and ends)."""
     if len(com) < 3:
         return []
     offset = _outside_support(pads[..., [0, 2]], bottoms, com[:, [0, 2]])
@@ -73,6 +74,19 @@ def seats(pads: np.ndarray, bottoms: np.ndarray, com: np.ndarray, path: np.ndarr
     limit = UNBALANCE * gravity
     unsupported = (np.linalg.norm(demanded, axis=1) > limit) & (np.linalg.norm(demanded - shown, axis=1) > limit)
     unsupported[:first] = False
+    off_balance = np.linalg.norm(demand, axis=1) > limit  # frame by frame: where each seat begins and ends
     for a, b in held:
-        unsupported[a:b] = False
-    return [(a, b) for a, b in mask_runs(unsupported) if (b - a) * dt >= SEAT_SECONDS]
+        unsupported[a:b] = off_balance[a:b] = False
+    out = []
+    for a, b in mask_runs(unsupported):
+        if (b - a) * dt < SEAT_SECONDS:
+            continue
+        while a > first and off_balance[a - 1]:
+            a -= 1
+        while b < len(off_balance) and off_balance[b]:
+            b += 1
+        if not out or a >= out[-1][1]:
+            out.append((a, b))
+        else:
+            out[-1] = (out[-1][0], max(b, out[-1][1]))
+    return out
