@@ -164,10 +164,10 @@ def test_a_body_sitting_on_an_edge_keeps_its_height(monkeypatch):
     """CMU 01_08 sits on a platform's edge from 10.5 to 15.4 s, its legs dangling and kicking (the
     truth's carrier within a few cm; its lowest foot 70-135 cm above the floor), its hands on a
     bar at its chin for a while (a grip). Read on the lowest foot, the body rose and fell with
-    every kick (its error's spread 15 cm over the seated frames); there the COM lies 0.3-0.8 m
-    outside what the feet stand on, which would throw the body over at 0.4-2.5 g: a seat carries
-    it, and holds its height (the spread 4 cm: a bias of its own is left, the height the seat
-    began at)."""
+    every kick (its error's spread through each seat 8 cm, on average); there the COM lies
+    0.3-0.8 m outside what the feet stand on, which would throw the body over at 0.4-2.5 g: a
+    seat carries it, and holds its height (the spread 2 cm: each seat keeps a bias of its own,
+    from the height it began at)."""
     from footfall.grounding import footfall as stages
 
     truth, _ = truth_from(bvh.load(SIT), Options(), flights=[])
@@ -175,11 +175,14 @@ def test_a_body_sitting_on_an_edge_keeps_its_height(monkeypatch):
     assert ground_motion(stripped(SIT), Options(hang=False)).grounding.seats == []  # the feet alone
     monkeypatch.setattr(stages.seating, "seats", lambda *args, **kwargs: [])
     unseated = ground_motion(stripped(SIT))
-    frames = [np.arange(a, b) for a, b in seated.grounding.seats if a >= 1200 and b <= 1900]  # at 120 fps
-    assert sum(map(len, frames)) > 300, seated.grounding.seats
-    frames = np.concatenate(frames)
-    spread = [float((r.grounding.translation[frames, 1] - truth.translation[frames, 1]).std()) for r in (seated, unseated)]
-    assert spread[0] < spread[1] / 3, spread
+    seats = [(a, b) for a, b in seated.grounding.seats if a >= 1200 and b <= 1900]  # at 120 fps
+    assert sum(b - a for a, b in seats) > 300, seated.grounding.seats
+
+    def spread(result):  # the error's spread through each seat, weighted by its frames
+        errors = [result.grounding.translation[a:b, 1] - truth.translation[a:b, 1] for a, b in seats]
+        return sum(len(e) * float(e.std()) for e in errors) / sum(len(e) for e in errors)
+
+    assert spread(seated) < spread(unseated) / 3, (spread(seated), spread(unseated))
     assert not unseated.grounding.seats and seated.summary()["seats"] == [list(s) for s in seated.grounding.seats]
     assert score(truth, seated.grounding.translation, 0.0)["v_rmse_m"] < score(truth, unseated.grounding.translation, 0.0)["v_rmse_m"]
 
