@@ -49,44 +49,59 @@ def _window_mean(series: np.ndarray, width: int) -> np.ndarray:
     return (padded[hi] - padded[lo]) / (hi - lo).reshape((-1,) + (1,) * (series.ndim - 1))
 
 
-def seats(pads: np.ndarray, bottoms: np.ndarray, com: np.ndarray, path: np.ndarray, airborne: np.ndarray,
-          dt: float, gravity: float, first: int, held: list[tuple[int, int]] = ()) -> list[tuple[int, int]]:
-    """[start, stop) of each run of SEAT_SECONDS or more in which the feet cannot carry the body:
-    over 2 SEAT_SECONDS the centre of mass lies so far outside their base of support that the
-    ground's force, pointing from it to the COM, would accelerate the body by over UNBALANCE g
-    on average (the inverted pendulum: g times the offset over the COM's height), and the body
-    (``path``, (F, 2), the carrier's, the feet's reading) does not accelerate so. Outside
-    ``held`` (grips: the hands carry it there). Each seat runs on over the frames next to it that
-    are off balance themselves (the 2 SEAT_SECONDS mean blurs where it begins and ends)."""
-    if len(com) < 3:
-        return []
+def _tipping(pads: np.ndarray, bottoms: np.ndarray, com: np.ndarray, airborne: np.ndarray,
+             gravity: float) -> np.ndarray:
+    """(F, 2) m/s^2: the horizontal acceleration the ground would give the body if the feet
+    carried it (the inverted pendulum: g times the COM's offset from the base of support over its
+    height); 0 in the air."""
     offset = _outside_support(pads[..., [0, 2]], bottoms, com[:, [0, 2]])
     height = np.maximum(com[:, 1] - bottoms.min(axis=1), PENDULUM_MIN_HEIGHT)
     demand = gravity * offset / height[:, None]
     demand[airborne] = 0.0
-    width = max(3, int(round(2 * SEAT_SECONDS / dt)))
-    demanded = _window_mean(demand, width)
-    world = path + com[:, [0, 2]]
+    return demand
+
+
+def _shown_acceleration(world: np.ndarray, width: int, dt: float) -> np.ndarray:
+    """(F, 2) the body's mean horizontal acceleration over ``width`` frames centred on each: the
+    change of its velocity (over 0.1 s at each end) across them."""
     velocity = _window_mean(np.gradient(world, dt, axis=0), max(1, int(round(0.1 / dt))))
     index = np.arange(len(world))
     lo, hi = np.clip(index - width // 2, 0, len(world) - 1), np.clip(index + width // 2, 0, len(world) - 1)
-    shown = (velocity[hi] - velocity[lo]) / np.maximum(hi - lo, 1)[:, None] / dt
-    limit = UNBALANCE * gravity
-    unsupported = (np.linalg.norm(demanded, axis=1) > limit) & (np.linalg.norm(demanded - shown, axis=1) > limit)
-    unsupported[:first] = False
-    off_balance = np.linalg.norm(demand, axis=1) > limit  # frame by frame: where each seat begins and ends
-    for a, b in held:
-        unsupported[a:b] = off_balance[a:b] = False
-    out = []
-    for a, b in mask_runs(unsupported):
-        if (b - a) * dt < SEAT_SECONDS:
-            continue
+    return (velocity[hi] - velocity[lo]) / np.maximum(hi - lo, 1)[:, None] / dt
+
+
+def _widened(runs: list[tuple[int, int]], off_balance: np.ndarray, first: int) -> list[tuple[int, int]]:
+    """The runs, each run on over the frames next to it that are ``off_balance``, overlaps merged."""
+    out: list[tuple[int, int]] = []
+    for a, b in runs:
         while a > first and off_balance[a - 1]:
             a -= 1
         while b < len(off_balance) and off_balance[b]:
             b += 1
-        if not out or a >= out[-1][1]:
-            out.append((a, b))
-        else:
+        if out and a < out[-1][1]:
             out[-1] = (out[-1][0], max(b, out[-1][1]))
+        else:
+            out.append((a, b))
     return out
+
+
+def seats(pads: np.ndarray, bottoms: np.ndarray, com: np.ndarray, path: np.ndarray, airborne: np.ndarray,
+          dt: float, gravity: float, first: int, held: list[tuple[int, int]] = ()) -> list[tuple[int, int]]:
+    """[start, stop) of each run of SEAT_SECONDS or more in which the feet cannot carry the body:
+    over 2 SEAT_SECONDS the ground would throw the body over at more than UNBALANCE g on average
+    if they did (_tipping), and the body (``path``, (F, 2), the carrier's, the feet's reading)
+    does not accelerate so. Outside ``held`` (grips: the hands carry it there). Each seat runs on
+    over the frames next to it that are off balance themselves (the mean blurs its edges)."""
+    if len(com) < 3:
+        return []
+    demand = _tipping(pads, bottoms, com, airborne, gravity)
+    width = max(3, int(round(2 * SEAT_SECONDS / dt)))
+    demanded = _window_mean(demand, width)
+    shown = _shown_acceleration(path + com[:, [0, 2]], width, dt)
+    limit = UNBALANCE * gravity
+    unsupported = (np.linalg.norm(demanded, axis=1) > limit) & (np.linalg.norm(demanded - shown, axis=1) > limit)
+    off_balance = np.linalg.norm(demand, axis=1) > limit  # frame by frame: where each seat begins and ends
+    unsupported[:first] = False
+    for a, b in held:
+        unsupported[a:b] = off_balance[a:b] = False
+    return _widened([(a, b) for a, b in mask_runs(unsupported) if (b - a) * dt >= SEAT_SECONDS], off_balance, first)
