@@ -158,12 +158,6 @@ def smoothed_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarr
     return np.gradient(np.gradient(smoothed(series, dt, first), dt), dt)
 
 
-def slope(t: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """Least-squares slope of y (n, ...) against t (n,)."""
-    centred = t - t.mean()
-    return np.dot(centred, y) / np.dot(centred, centred)
-
-
 def slope_weights(t: np.ndarray) -> np.ndarray:
     """The weights w with w @ y the least-squares slope of y against t (n,): for a convolution."""
     centred = t - t.mean()
