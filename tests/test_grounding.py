@@ -10,6 +10,7 @@ import pytest
 from footfall import bvh
 from footfall.evaluate import score, truth_from
 from footfall.grounding import PLANTAR_TISSUE, GRAVITY, feet, hanging, momentum, pinning
+from footfall.grounding import footfall as footfall_stage
 from footfall.grounding.feet import HEEL_FLAT_SOLE, HEEL_REST_POSE, calibrate_feet
 from footfall.grounding.flights import JITTER, _fall_after_landing
 from footfall.grounding.hanging import hang_from_grips
@@ -127,6 +128,37 @@ def test_landing_braking_is_carried_back_to_the_flight(monkeypatch):
     monkeypatch.setattr(momentum, "pendulum_acceleration", lambda lever, *args: np.zeros((len(lever), 2)))
     as_they_are = final_error()
     assert carried < 0.8 * as_they_are
+
+
+def test_a_run_takes_off_at_the_speed_its_push_gives(monkeypatch):
+    """A running stance's COM velocity dips between the landing's braking and the push-off, so its
+    median is slower than the flight (0.22 m/s on CMU's runs); carried to the last stance frame
+    with the pendulum's push, the bundled run ends at 0.12 m of its true end against 0.20 when
+    each take-off keeps its stance median (docs/decisions.md)."""
+    truth = truth_from(bvh.load(RUN), Options())[0]
+    clip = stripped(RUN)
+
+    def final_error() -> float:
+        return score(truth, ground_motion(clip).grounding.translation, 0.0)["final_h_err_m"]
+
+    pushed = final_error()
+    monkeypatch.setattr(footfall_stage, "_feet_alone", lambda flights, *args: np.zeros(len(flights), bool))
+    median_kept = final_error()
+    assert pushed < 0.7 * median_kept, (pushed, median_kept)
+
+
+def test_the_ground_only_pushes():
+    """The pendulum's horizontal acceleration is the ground's force along the lever: where the
+    supported COM falls faster than gravity (a take-off frame read on the floor) the ground would
+    have to pull, so with pushes_only there is none, never one against the lever."""
+    dt, frames = 1 / 120, 40
+    t = np.arange(frames) * dt
+    height = 1.0 - 0.5 * 1.5 * GRAVITY * t ** 2  # falling at 1.5 g
+    lever = np.tile([0.3, 0.0], (frames, 1))  # the COM 30 cm ahead of its support
+    free = momentum.pendulum_acceleration(lever, height, dt, GRAVITY, 0)
+    pushed = momentum.pendulum_acceleration(lever, height, dt, GRAVITY, 0, pushes_only=True)
+    assert np.all(free[5:-5, 0] < -1.0)  # g + a_v = -0.5 g: the lever turned around
+    assert np.all(pushed[:, 0] >= 0.0) and np.allclose(pushed[5:-5], 0.0)
 
 
 def test_jump_leaves_the_floor_in_its_flight_frames():

@@ -17,9 +17,9 @@ from .checks import frame_rate_check, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
 from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
                       near_flights, solve_flights, started_in_air, vertical_path)
-from .model import GroundingInput, GroundingResult
+from .model import COM_PRIOR_SECONDS, GroundingInput, GroundingResult
 from .momentum import (carry_through_flights, flight_allowance, flight_velocities, friction_demand, landing_braking,
-                       support_lever)
+                       support_lever, weighted_support_lever)
 from .pinning import hold_planted_toes, pin_contacts
 from .signal import clean_input
 
@@ -78,7 +78,10 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
     com_h = com[:, [0, 2]]
     braking = landing_braking(lever, support.com_glued - support.floor, dt, g, first)
-    velocities = flight_velocities((pinned_step + np.diff(com_h, axis=0)) / dt, airborne, flights, braking, dt, first)
+    pushing = landing_braking(weighted_support_lever(weights, points, com, lever), support.com_glued - support.floor,
+                              dt, g, first, pushes_only=True)
+    velocities = flight_velocities((pinned_step + np.diff(com_h, axis=0)) / dt, airborne, flights, braking, dt, first,
+                                   pushing, _feet_alone(flights, data, dt, first))
     vertical_velocity = np.zeros(len(points))
     vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
     carry_through_flights(horizontal, com_h, flights, velocities, vertical_velocity,
@@ -118,6 +121,19 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     if warning:
         result.warnings.append(warning)
     return result, support, feet_reading
+
+
+def _feet_alone(flights: list[tuple[int, int]], data: GroundingInput, dt: float, first: int) -> np.ndarray:
+    """(flights,) whether each take-off is pushed by two feet alone: a body on more than two feet
+    (the pendulum is a biped's), or with its hands up at a bar (hanging.grip_candidates) within
+    COM_PRIOR_SECONDS before it, is pushed or pulled by more than the ground under its feet."""
+    if not _two_feet(data):
+        return np.zeros(len(flights), bool)
+    if data.hands is None or data.head_height is None:
+        return np.ones(len(flights), bool)
+    candidates = hanging.grip_candidates(data.hands, data.head_height, dt, first)
+    prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
+    return np.array([not any(a < k and b > k - prior for a, b in candidates) for k, _ in flights], bool)
 
 
 def _two_feet(data: GroundingInput) -> bool:

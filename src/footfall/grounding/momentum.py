@@ -34,20 +34,35 @@ def friction_demand(lever: np.ndarray, height: np.ndarray) -> np.ndarray:
     return np.linalg.norm(lever, axis=1) / np.maximum(height, PENDULUM_MIN_HEIGHT)
 
 
+def weighted_support_lever(weights: np.ndarray, points: np.ndarray, com: np.ndarray,
+                           fallback: np.ndarray) -> np.ndarray:
+    """(F, 2) horizontal offset of the centre of mass from the planted pads' mean, each pad by its
+    pinning weight (F-1, K): a rolling foot turns about the pad that stays put, which pinning
+    weighs most, and the centre of pressure lies there. ``fallback`` (support_lever) where no pad
+    is planted."""
+    per_frame = np.vstack([weights, weights[-1:]])
+    total = per_frame.sum(axis=1)
+    centre = np.einsum("fk,fkj->fj", per_frame, points[:, :, [0, 2]]) / np.maximum(total, 1e-12)[:, None]
+    return np.where((total > 0)[:, None], com[:, [0, 2]] - centre, fallback)
+
+
 def pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float,
-                          first: int) -> np.ndarray:
+                          first: int, pushes_only: bool = False) -> np.ndarray:
     """(F, 2) horizontal COM acceleration while supported, from the inverted-pendulum relation:
     the ground's force points from the support (the lowest pad) to the centre of mass, and its
     vertical part is m (g + a_v), so a_h = (g + a_v) (COM - support)_h / (COM height). ``lever``:
     support_lever; ``height``: the supported COM's height above the floor, a_v from it, smoothed
-    like the flight test."""
+    like the flight test. ``pushes_only``: the ground cannot pull, g + a_v at least 0 (a frame
+    falling faster than gravity, at a take-off, would turn the lever around)."""
     vertical = smoothed_acceleration(height, dt, first)
-    return (gravity + vertical)[:, None] * lever / np.maximum(height, PENDULUM_MIN_HEIGHT)[:, None]
+    push = np.maximum(gravity + vertical, 0.0) if pushes_only else gravity + vertical
+    return push[:, None] * lever / np.maximum(height, PENDULUM_MIN_HEIGHT)[:, None]
 
 
-def landing_braking(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float, first: int) -> np.ndarray:
-    """(F, 2) the integrated horizontal deceleration while supported (pendulum_acceleration)."""
-    return np.cumsum(pendulum_acceleration(lever, height, dt, gravity, first), axis=0) * dt
+def landing_braking(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float, first: int,
+                    pushes_only: bool = False) -> np.ndarray:
+    """(F, 2) the integrated horizontal acceleration while supported (pendulum_acceleration)."""
+    return np.cumsum(pendulum_acceleration(lever, height, dt, gravity, first, pushes_only), axis=0) * dt
 
 
 def _friction_limited(pinned: np.ndarray, start: np.ndarray, vertical_change: np.ndarray,
@@ -88,21 +103,29 @@ def window_medians(velocity: np.ndarray, usable: np.ndarray, starts: np.ndarray,
 
 
 def flight_velocities(com_velocity: np.ndarray, airborne: np.ndarray, flights: list[tuple[int, int]],
-                      braking: np.ndarray, dt: float, first: int) -> np.ndarray:
+                      braking: np.ndarray, dt: float, first: int, pushing: np.ndarray | None = None,
+                      feet_alone: np.ndarray | None = None) -> np.ndarray:
     """(flights, 2) the horizontal COM velocity each flight keeps: the median world COM velocity
     over COM_PRIOR_SECONDS of stance before take-off and after landing (the pinned motion right at
     take-off and landing is the least reliable: the toe slides as it bends; measured against
     30-100 ms slopes in docs/decisions.md), each side counted by its number of stance samples (a
     median's variance goes as 1/n: the few frames of a brief touch-down, or at the clip's edge,
-    count little). After a landing the ground brakes the body at once (0.4-0.8 m/s within 0.2 s
-    after a jump): each post-landing velocity is first carried back to the landing with the
-    inverted-pendulum deceleration (``braking``, landing_braking). On the take-off side the same
-    correction made flights worse (docs/decisions.md), so it is not applied there."""
+    count little). The stance's median lies in its dip, between the braking after a landing and
+    the push before a take-off, so each side is carried to the flight with the inverted
+    pendulum's acceleration: after a landing by ``braking`` (landing_braking on the lowest pad),
+    before a take-off by ``pushing`` (on the pads pinning holds, the ground only pushing), to the
+    last stance frame. ``feet_alone`` (flights,): where the take-off is the feet's alone (no hand
+    on a bar, two feet); elsewhere, and without ``pushing``, the take-off side keeps its median."""
     prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
     takeoffs = np.array([k for k, _ in flights], dtype=np.intp)
     landings = np.array([n for _, n in flights], dtype=np.intp)
     stance = ~airborne[:-1] & ~airborne[1:]
     v_before, n_before = window_medians(com_velocity, stance, takeoffs - prior, takeoffs, first)
+    if pushing is not None and len(flights):
+        pushed, _ = window_medians(com_velocity - pushing[:-1], stance, takeoffs - prior, takeoffs, first)
+        pushed += pushing[np.maximum(takeoffs - 1, 0)]
+        use = np.isfinite(pushed[:, 0]) & (True if feet_alone is None else np.asarray(feet_alone, bool))
+        v_before[use] = pushed[use]
     v_after, n_after = window_medians(com_velocity - braking[:-1], stance, landings, landings + prior, first)
     v_after += braking[landings]
     out = np.zeros((len(flights), 2))
