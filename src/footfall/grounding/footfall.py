@@ -18,8 +18,8 @@ from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_ra
 from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
                       near_flights, solve_flights, started_in_air, vertical_path)
 from .model import COM_PRIOR_SECONDS, GroundingInput, GroundingResult
-from .momentum import (carry_through_flights, flight_allowance, flight_velocities, friction_demand, landing_braking,
-                       support_lever, weighted_support_lever)
+from .momentum import (carry_through_flights, flight_allowance, flight_velocities, friction_demand,
+                       pendulum_velocity_change, support_lever, weighted_support_lever)
 from .pinning import hold_planted_toes, pin_contacts
 from .signal import clean_input
 
@@ -77,18 +77,21 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     horizontal[1:] = np.cumsum(step, axis=0)
     # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
     com_h = com[:, [0, 2]]
-    braking = landing_braking(lever, support.com_glued - support.floor, dt, g, first)
-    pushing = landing_braking(weighted_support_lever(weights, points, com, lever), support.com_glued - support.floor,
-                              dt, g, first, pushes_only=True)
+    braking = pendulum_velocity_change(lever, support.com_glued - support.floor, dt, g, first)
+    hands = hanging.held_hands(data.hands, data.head_height, dt, first, smoothed)
+    feet_alone = _feet_alone(flights, data, hands, dt)
+    pushing = (pendulum_velocity_change(weighted_support_lever(weights, points, com, lever),
+                                        support.com_glued - support.floor, dt, g, first, pushes_only=True)
+               if feet_alone.any() else None)
     velocities = flight_velocities((pinned_step + np.diff(com_h, axis=0)) / dt, airborne, flights, braking, dt, first,
-                                   pushing, _feet_alone(flights, data, dt, first))
+                                   pushing, feet_alone)
     vertical_velocity = np.zeros(len(points))
     vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
     carry_through_flights(horizontal, com_h, flights, velocities, vertical_velocity,
                           flight_allowance(step, com_h, dt), dt)
     # hanging: the hands hold a body that hangs from them, where the feet would need more than friction
     # and its height: the hands hold it, and a body let go above the floor falls to it
-    grips, falls = hanging.hang(horizontal, com_h, data.hands, data.head_height, dt, first, g, smoothed,
+    grips, falls = hanging.hang(horizontal, com_h, hands, dt, first, g,
                                 y, support.glued_y, flights, support.com_glued)
     # sitting: where two feet cannot carry the body (the COM far outside their support), the seat holds its height
     seated = seating.seats(points, pad_bottoms(points, support.radii), com, horizontal, airborne, dt, g, first,
@@ -123,15 +126,14 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     return result, support, feet_reading
 
 
-def _feet_alone(flights: list[tuple[int, int]], data: GroundingInput, dt: float, first: int) -> np.ndarray:
+def _feet_alone(flights: list[tuple[int, int]], data: GroundingInput, hands: "hanging.Hands | None",
+                dt: float) -> np.ndarray:
     """(flights,) whether each take-off is pushed by two feet alone: a body on more than two feet
-    (the pendulum is a biped's), or with its hands up at a bar (hanging.grip_candidates) within
+    (the pendulum is a biped's), or with its hands up at a bar (``hands``'s grip candidates) within
     COM_PRIOR_SECONDS before it, is pushed or pulled by more than the ground under its feet."""
     if not _two_feet(data):
         return np.zeros(len(flights), bool)
-    if data.hands is None or data.head_height is None:
-        return np.ones(len(flights), bool)
-    candidates = hanging.grip_candidates(data.hands, data.head_height, dt, first)
+    candidates = hands.candidates if hands is not None else []
     prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
     return np.array([not any(a < k and b > k - prior for a, b in candidates) for k, _ in flights], bool)
 

@@ -9,6 +9,8 @@ up; frames 0-based.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from .flights import shortest_stance, takeoff_velocity
@@ -149,21 +151,36 @@ def _let_down(catch: tuple[int, int], flights: list[tuple[int, int]], supported:
                for k, n in flights if k > first)
 
 
-def hang(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray | None, head_height: np.ndarray | None,
-         dt: float, first: int, gravity: float, smoothed: str | None,
-         height: np.ndarray | None = None, standing: np.ndarray | None = None,
-         flights: list[tuple[int, int]] = (), supported: np.ndarray | None = None) -> tuple[list, list]:
-    """hang_from_grips on the hands and head (low-passed like the rest when the input was), and
-    with ``height`` and ``standing`` the grips' heights too (held_heights), also in a grip candidate
-    in which the feet leave their floor with no push (_let_down: one of ``flights``, (k, n), whose
-    supported COM height ``supported`` was hardly rising at take-off): hands up, the body is let
-    down from them, not jumping. No grip without hands and head (none named, or --no-hang).
-    Returns (grips, falls after a release)."""
+class Hands(NamedTuple):
+    hands: np.ndarray  # (F, 2, 3) left and right hand, body-relative, low-passed like the rest when the input was
+    head_height: np.ndarray  # (F,) the head's top, body-relative
+    candidates: list  # grip_candidates on them
+
+
+def held_hands(hands: np.ndarray | None, head_height: np.ndarray | None, dt: float, first: int,
+               smoothed: str | None) -> Hands | None:
+    """The hands and head as the grips read them (low-passed like the rest when the input was) and
+    their grip candidates, found once per grounding; None without hands and head (none named, or
+    --no-hang)."""
     if hands is None or head_height is None:
-        return [], []
+        return None
     if smoothed:
         hands, head_height = low_pass(hands, dt, first), low_pass(head_height, dt, first)
-    candidates = grip_candidates(hands, head_height, dt, first)
+    return Hands(hands, head_height, grip_candidates(hands, head_height, dt, first))
+
+
+def hang(horizontal: np.ndarray, com_h: np.ndarray, held: Hands | None,
+         dt: float, first: int, gravity: float,
+         height: np.ndarray | None = None, standing: np.ndarray | None = None,
+         flights: list[tuple[int, int]] = (), supported: np.ndarray | None = None) -> tuple[list, list]:
+    """hang_from_grips on the hands and head (``held``: held_hands), and with ``height`` and
+    ``standing`` the grips' heights too (held_heights), also in a grip candidate in which the feet
+    leave their floor with no push (_let_down: one of ``flights``, (k, n), whose supported COM
+    height ``supported`` was hardly rising at take-off): hands up, the body is let down from them,
+    not jumping. No grip without hands and head. Returns (grips, falls after a release)."""
+    if held is None:
+        return [], []
+    hands, head_height, candidates = held
     grips = hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity, candidates)
     falls = []
     if height is not None and standing is not None:

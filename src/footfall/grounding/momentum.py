@@ -59,9 +59,10 @@ def pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, grav
     return push[:, None] * lever / np.maximum(height, PENDULUM_MIN_HEIGHT)[:, None]
 
 
-def landing_braking(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float, first: int,
-                    pushes_only: bool = False) -> np.ndarray:
-    """(F, 2) the integrated horizontal acceleration while supported (pendulum_acceleration)."""
+def pendulum_velocity_change(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float, first: int,
+                             pushes_only: bool = False) -> np.ndarray:
+    """(F, 2) the integrated horizontal acceleration while supported (pendulum_acceleration): a
+    landing's braking, a take-off's push."""
     return np.cumsum(pendulum_acceleration(lever, height, dt, gravity, first, pushes_only), axis=0) * dt
 
 
@@ -112,7 +113,7 @@ def flight_velocities(com_velocity: np.ndarray, airborne: np.ndarray, flights: l
     median's variance goes as 1/n: the few frames of a brief touch-down, or at the clip's edge,
     count little). The stance's median lies in its dip, between the braking after a landing and
     the push before a take-off, so each side is carried to the flight with the inverted
-    pendulum's acceleration: after a landing by ``braking`` (landing_braking on the lowest pad),
+    pendulum's acceleration: after a landing by ``braking`` (pendulum_velocity_change on the lowest pad),
     before a take-off by ``pushing`` (on the pads pinning holds, the ground only pushing), to the
     last stance frame. ``feet_alone`` (flights,): where the take-off is the feet's alone (no hand
     on a bar, two feet); elsewhere, and without ``pushing``, the take-off side keeps its median."""
