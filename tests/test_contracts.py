@@ -180,11 +180,11 @@ def test_eval_writes_markdown_and_takes_classes(tmp_path):
 # and at least 1 point / 1 cm above it: room for a harmless change, none for a broken stage
 MEASURED = {
     "cmu_02_01_walk.bvh": {"footfall": (3.80, 0.022), "paper-pin": (7.63, 0.044), "paper-inertia": (10.89, 0.043)},
-    "cmu_02_04_jump_vertical_balance.bvh": {"footfall": (7.18, 0.018), "paper-pin": (17.78, 0.130),
+    "cmu_02_04_jump_vertical_balance.bvh": {"footfall": (8.01, 0.018), "paper-pin": (17.78, 0.130),
                                             "paper-inertia": (121.8, 0.074)},
-    "cmu_09_01_run__daz_release.bvh": {"footfall": (2.00, 0.019), "paper-pin": (44.80, 0.083),
+    "cmu_09_01_run__daz_release.bvh": {"footfall": (1.64, 0.019), "paper-pin": (44.80, 0.083),
                                        "paper-inertia": (34.31, 0.069)},
-    "cmu_09_06_run.bvh": {"footfall": (4.67, 0.027), "paper-pin": (35.99, 0.066), "paper-inertia": (44.80, 0.192)},
+    "cmu_09_06_run.bvh": {"footfall": (2.73, 0.027), "paper-pin": (35.99, 0.066), "paper-inertia": (44.80, 0.192)},
 }
 
 

@@ -95,7 +95,12 @@ def _cli_drift(path: Path) -> float:
     return _drift(truth, result.translation, up=1)
 
 
-@pytest.mark.parametrize("clip", ["cmu_02_01_walk.bvh", "cmu_09_06_run.bvh", "cmu_02_04_jump_vertical_balance.bvh"])
+# the command line's drift on main, % (tests/test_contracts.py's MEASURED): the bound is 1.5x it, at
+# least 1 point above, as there (the vertical jump went 7.2 -> 8.0 with the take-off push, 45d3e66)
+MEASURED_DRIFT = {"cmu_02_01_walk.bvh": 3.80, "cmu_09_06_run.bvh": 2.73, "cmu_02_04_jump_vertical_balance.bvh": 8.01}
+
+
+@pytest.mark.parametrize("clip", list(MEASURED_DRIFT))
 def test_a_bvh_import_grounds_as_the_command_line_grounds_the_file(clip):
     """Imported with Blender's BVH importer (Y-up turned to Z-up), its root held in place: the
     operator's path ends where the command line's does on the same file, within 0.3 points of
@@ -106,7 +111,7 @@ def test_a_bvh_import_grounds_as_the_command_line_grounds_the_file(clip):
     assert bpy.ops.footfall.ground() == {"FINISHED"}
     drift = _drift(truth, _root_path(armature, "Hips"))
     assert abs(drift - _cli_drift(DATA / clip)) < 0.3, (drift, _cli_drift(DATA / clip))
-    assert drift < 8.0
+    assert drift < max(1.5 * MEASURED_DRIFT[clip], MEASURED_DRIFT[clip] + 1.0), drift
     report = bpy.context.scene.footfall.last_report
     assert report.startswith("units cmu") and "\nup z:" in report
 
