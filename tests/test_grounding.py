@@ -996,7 +996,7 @@ def test_a_grip_holds_the_height_and_a_release_falls_under_gravity():
     standing[:100] = 0.5 + 0.1 * np.sin(np.linspace(0, np.pi, 100))  # the feet reach lowest at frame 50
     height = standing.copy()
     hands = np.full(frames, 0.5)
-    holds, falls = hanging.held_heights(height, standing, hands, [(0, 100)], dt, 0, GRAVITY)
+    holds, falls, _ = hanging.held_heights(height, standing, hands, [(0, 100)], dt, 0, GRAVITY)
     assert holds == [(0, 100)]
     assert np.allclose(height[:100], standing.max())  # 0.6 m: the feet touch at frame 50
     t = np.arange(1, falls[0][1] - falls[0][0] + 1) * dt
@@ -1015,7 +1015,7 @@ def test_a_falling_body_is_caught_where_its_hands_hold_again():
     standing = np.full(frames, 0.4)
     standing[:100] = 0.6
     height, hands = standing.copy(), np.full(frames, 0.5)
-    holds, falls = hanging.held_heights(height, standing, hands, [(0, 100)], dt, 0, GRAVITY, [(110, 150), (250, 280)])
+    holds, falls, _ = hanging.held_heights(height, standing, hands, [(0, 100)], dt, 0, GRAVITY, [(110, 150), (250, 280)])
     assert holds == [(0, 100), (110, 150)]  # the one at 250 comes after the landing: no catch
     caught = 0.6 - 0.5 * GRAVITY * (11 * dt) ** 2
     assert falls[0] == (100, 110) and np.allclose(height[110:150], caught)

@@ -79,6 +79,32 @@ def test_a_drop_off_both_feet_comes_down_to_the_floor():
     assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.35  # was 0.64
 
 
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_13_playground.bvh").exists(), reason="../shared/terrain is not here")
+def test_feet_lowered_off_a_platform_from_a_bar_leave_it(monkeypatch):
+    """CMU 01_13 at 21.1 s stands on a platform 1.25 m up, hands on a bar over it, and lowers
+    itself off its edge: the hands stay at 2.0-2.2 m while the feet sink 0.8 m, then it lets go
+    and lands on the floor near frame 2580. The feet, still against each other, kept the
+    platform's level to frame 2561: held up on it, the body rose 0.45 m under the held hands and
+    flew up to 2.25 m, landing at 2640 (0.91 m RMSE over 2540-2640). Feet that the held hands take
+    more than LEVEL_TOLERANCE under their level have left it: the body hangs, falls and lands."""
+    from footfall.grounding import hanging
+
+    path = SHARED_TERRAIN / "cmu_01_13_playground.bvh"
+    truth, _ = truth_from(bvh.load(path), Options(), flights=[])
+    window = slice(2540, 2640)
+
+    def error(result):
+        return float(np.sqrt(np.mean((result.grounding.translation[window, 1] - truth.translation[window, 1]) ** 2)))
+
+    left = ground_motion(stripped(path))
+    monkeypatch.setattr(hanging, "LEVEL_TOLERANCE", np.inf)  # the feet held on their level, as before
+    kept = ground_motion(stripped(path))
+    assert error(left) < 0.2 < 0.8 < error(kept), (error(left), error(kept))
+    landing = next(b for a, b in left.grounding.flights if a <= 2560 < b)
+    assert 2575 <= landing <= 2600  # the truth's feet meet the floor at 2578-2584, not at 2640 as before
+    assert score(truth, left.grounding.translation, 0.0)["v_rmse_m"] < 0.13  # was 0.19
+
+
 def test_a_handover_is_measured_in_its_own_double_support():
     """A foot that stood beside the other foot on a step, then came down to the floor past it, has
     a planted run from its landing whose double support with the other foot, found within 0.35 s,

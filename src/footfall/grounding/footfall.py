@@ -38,7 +38,9 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
                                data.first))
     if holds:
         levels = terrain.level_field(holds, data.point_feet, len(points))
-        stepped, _, stepped_reading = _ground(points, com, data, smoothed, data.ground + levels)
+        stepped, _, stepped_reading = _ground(points, com, data, smoothed, data.ground + levels,
+                                              data.ground + terrain.level_field(holds, data.point_feet, len(points),
+                                                                                left=True))
         if data.terrain == "terrain" or _more_physical(stepped_reading, feet_reading):
             result = stepped
             result.footholds = terrain.placed(holds, points, result.translation, data.point_feet)
@@ -47,10 +49,11 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
 
 
 def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed: str | None,
-            floor) -> tuple[GroundingResult, "Support", "FeetReading"]:
+            floor, left_floor: np.ndarray | None = None) -> tuple[GroundingResult, "Support", "FeetReading"]:
     """The method's stages on cleaned input, over a floor at ``floor``: one height, or (F, K) one
-    under each pad at each frame (terrain). Also what the feet alone say, before the hands hold
-    the body anywhere (terrain reads its footholds from it)."""
+    under each pad at each frame (terrain; ``left_floor``, (F, K): the level each foot steps off
+    to, terrain.level_field's ``left``). Also what the feet alone say, before the hands hold the
+    body anywhere (terrain reads its footholds from it)."""
     dt, g, first = data.frame_time, data.gravity, data.first
     # pads and flights: the heel pads that leave the least fall beyond gravity, on stance frames
     support = _calibrated_support(points, com, data, floor)
@@ -91,18 +94,19 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                           flight_allowance(step, com_h, dt), dt)
     # hanging: the hands hold a body that hangs from them, where the feet would need more than friction
     # and its height: the hands hold it, and a body let go above the floor falls to it
-    grips, falls = hanging.hang(horizontal, com_h, hands, dt, first, g,
-                                y, support.glued_y, flights, support.com_glued)
+    stepped_off = None if left_floor is None else -(pad_bottoms(points, support.radii) - left_floor).min(axis=1)
+    grips, falls, stood = hanging.hang(horizontal, com_h, hands, dt, first, g,
+                                       y, support.glued_y, flights, support.com_glued, stepped_off)
     # sitting: where two feet cannot carry the body (the COM far outside their support), the seat holds its height
     seated = seating.seats(points, pad_bottoms(points, support.radii), com, horizontal, airborne, dt, g, first,
                            grips) if data.seats and _two_feet(data) else []
     if seated:
-        seated, seat_falls = hanging.held_heights(y, support.glued_y, np.zeros(len(y)), seated, dt, first, g)
+        seated, seat_falls, _ = hanging.held_heights(y, support.glued_y, np.zeros(len(y)), seated, dt, first, g)
         falls = falls + seat_falls
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
     if grips or seated:  # held, not in the air, and no pad planted; a fall after a release in the air
-        ranges = hanging.airborne_outside(airborne, grips + seated, falls)
+        ranges = hanging.airborne_outside(airborne, grips + seated + stood, falls)
         contact = contact.copy()
         contact[airborne] = 0.0
         for a, b in grips + seated:

@@ -16,6 +16,7 @@ import numpy as np
 from .flights import shortest_stance, takeoff_velocity
 from .model import FRICTION, GRAVITY
 from .signal import low_pass, mask_runs, smoothed_acceleration
+from .terrain import LEVEL_TOLERANCE
 
 CHIN_SHARE = 0.3  # of the head top's height over the carrier: the chin lies this far below the top (an adult's
 # head top 0.75 m over the hips, the chin 0.22 m under it); a bar is held at the chin or above
@@ -79,7 +80,8 @@ def _mean_square_acceleration(path: np.ndarray, dt: float) -> float:
 
 
 def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndarray, grips: list[tuple[int, int]],
-                 dt: float, first: int, gravity: float, catches: list[tuple[int, int]] = ()) -> tuple[list, list]:
+                 dt: float, first: int, gravity: float, catches: list[tuple[int, int]] = (),
+                 stepped_off: np.ndarray | None = None, flights: list[tuple[int, int]] = ()) -> tuple[list, list, list]:
     """The carrier's height where the body hangs from its hands: in each grip [a, b) the hands hold
     their height, and the feet only keep the body from going under their floor (``standing``, (F,):
     the height that puts the lowest pad on it; hands re-gripping higher, a climb, follow it). A
@@ -87,33 +89,60 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
     others start at the height the body had. A body let go with its feet above their floor falls
     under gravity until they meet it, unless the hands hold again first: the next grip, or one of
     ``catches`` (grip_candidates not taken for the path: one hand re-gripping). ``hands_height``
-    (F,): the hands' mean height over the carrier's. ``height`` (F,) is changed in place; returns
-    (the holds: the grips and the catches that caught a fall, the falls), [start, stop) frames."""
+    (F,): the hands' mean height over the carrier's. With ``stepped_off`` (F,: ``standing`` with
+    each foot on the level after its foothold, terrain), feet that the held hands take more than
+    LEVEL_TOLERANCE under their level have stepped off it (a body lowering itself from a bar off a
+    platform's edge): their floor is the next level from there, and of ``flights`` (k, n) the one
+    that the level they left launched is void from where their fall ends (the feet stand on their
+    floor there, unless the hands catch the body again). ``height`` (F,) is changed in
+    place; returns (the holds: the grips and the catches that caught a fall, the falls, the frames
+    stood of a flight so ended), [start, stop) frames."""
     pending = sorted(grips)
     spare = sorted(c for c in catches if not any(a < c[1] and c[0] < b for a, b in grips))
-    holds, falls = [], []
+    holds, falls, stood = [], [], []
     while pending:
         a, b = pending.pop(0)
         holds.append((a, b))
         relative = -hands_height[a:b]  # the carrier under hands held still, up to a constant
         offset = float(np.max(standing[a:b] - relative)) if a <= first else float(height[a] - relative[0])
-        held = np.maximum(relative + offset, standing[a:b])
+        floor = _floor_under_hands(standing, stepped_off, relative + offset, a) if a > first else standing
+        held = np.maximum(relative + offset, floor[a:b])
         height[a:b] = held
-        if not (b < len(height) and b - a > 2 and held[-1] > standing[b - 1]):
+        if not (b < len(height) and b - a > 2 and held[-1] > floor[b - 1]):
             continue
         fall = _released(held, len(height) - b, dt, gravity)
-        landed = np.flatnonzero(fall <= standing[b:])  # the feet meet their floor
+        landed = np.flatnonzero(fall <= floor[b:])  # the feet meet their floor
         landing = b + int(landed[0]) if landed.size else len(height)
         catch = next((c for c in [*pending[:1], *spare] if b <= c[0] < landing), None)
         stop = catch[0] if catch is not None else landing
-        height[b:stop] = np.maximum(height[b:stop], fall[:stop - b])
+        height[b:stop] = np.maximum((height if floor is standing else floor)[b:stop], fall[:stop - b])
+        if floor is not standing:  # fallen from a level stepped off: the flight it launched is void
+            for k, n in flights:
+                if k < stop < n:
+                    height[stop:n] = floor[stop:n]
+                    stood.append((stop, n))
         if catch is not None:  # the hands hold again before the feet meet their floor
             height[stop] = max(height[stop], fall[stop - b])  # where the catch starts from
             if catch not in pending:
                 pending.insert(0, catch)
         if stop > b:
             falls.append((b, stop))
-    return holds, falls
+    return holds, falls, stood
+
+
+def _floor_under_hands(standing: np.ndarray, stepped_off: np.ndarray | None, held: np.ndarray,
+                       a: int) -> np.ndarray:
+    """(F,) the floor under the feet of a grip from frame ``a``, the hands holding the carrier at
+    ``held``: ``standing``, or ``stepped_off`` from the first frame at which the held hands take the
+    feet more than LEVEL_TOLERANCE under their level (they left it: held_heights)."""
+    if stepped_off is None:
+        return standing
+    under = np.flatnonzero(standing[a:a + len(held)] - held > LEVEL_TOLERANCE)
+    if not under.size:
+        return standing
+    floor = standing.copy()
+    floor[a + int(under[0]):] = stepped_off[a + int(under[0]):]
+    return floor
 
 
 def _released(held: np.ndarray, frames: int, dt: float, gravity: float) -> np.ndarray:
@@ -172,22 +201,25 @@ def held_hands(hands: np.ndarray | None, head_height: np.ndarray | None, dt: flo
 def hang(horizontal: np.ndarray, com_h: np.ndarray, held: Hands | None,
          dt: float, first: int, gravity: float,
          height: np.ndarray | None = None, standing: np.ndarray | None = None,
-         flights: list[tuple[int, int]] = (), supported: np.ndarray | None = None) -> tuple[list, list]:
+         flights: list[tuple[int, int]] = (), supported: np.ndarray | None = None,
+         stepped_off: np.ndarray | None = None) -> tuple[list, list, list]:
     """hang_from_grips on the hands and head (``held``: held_hands), and with ``height`` and
-    ``standing`` the grips' heights too (held_heights), also in a grip candidate in which the feet
-    leave their floor with no push (_let_down: one of ``flights``, (k, n), whose supported COM
-    height ``supported`` was hardly rising at take-off): hands up, the body is let down from them,
-    not jumping. No grip without hands and head. Returns (grips, falls after a release)."""
+    ``standing`` the grips' heights too (held_heights, with ``stepped_off`` on terrain), also in a
+    grip candidate in which the feet leave their floor with no push (_let_down: one of
+    ``flights``, (k, n), whose supported COM height ``supported`` was hardly rising at take-off):
+    hands up, the body is let down from them, not jumping. No grip without hands and head.
+    Returns (grips, falls after a release, frames stood of a flight that a level stepped off
+    launched)."""
     if held is None:
-        return [], []
+        return [], [], []
     hands, head_height, candidates = held
     grips = hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity, candidates)
-    falls = []
+    falls, stood = [], []
     if height is not None and standing is not None:
         catches = [(a, b + 1) for a, b in candidates]  # frames a..b
         let_down = [c for c in catches if supported is not None and not any(a < c[1] and c[0] < b for a, b in grips)
                     and _let_down(c, flights, supported, dt, first, gravity)]
         if grips or let_down:
-            grips, falls = held_heights(height, standing, hands[..., 1].mean(axis=1), sorted(grips + let_down), dt,
-                                        first, gravity, catches)
-    return grips, falls
+            grips, falls, stood = held_heights(height, standing, hands[..., 1].mean(axis=1), sorted(grips + let_down),
+                                               dt, first, gravity, catches, stepped_off, flights)
+    return grips, falls, stood

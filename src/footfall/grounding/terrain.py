@@ -238,11 +238,13 @@ def placed(holds: list, points: np.ndarray, translation: np.ndarray, feet) -> li
     return out
 
 
-def level_field(holds: list, feet, n_frames: int) -> np.ndarray:
+def level_field(holds: list, feet, n_frames: int, left: bool = False) -> np.ndarray:
     """(F, K) the level under each pad: its foot's foothold's while planted, the lower of the last
     and the next between them (a swinging foot is above both: stepping up, it is below the next
     until it lands), the nearest before the first and after the last; a pad of no foot (a knee,
-    a hand) the lowest of the feet's."""
+    a hand) the lowest of the feet's. ``left``: each foot as if it had left its foothold at once
+    (the level between it and the next, over the foothold's frames too): where a foot goes under
+    its level while the hands hold the body, it has stepped off it (hanging.held_heights)."""
     feet = np.asarray(feet)
     per_foot = {}
     for f in sorted(set(feet[feet >= 0].tolist())):
@@ -253,7 +255,7 @@ def level_field(holds: list, feet, n_frames: int) -> np.ndarray:
             continue
         field[:mine[0][0]] = mine[0][2]
         for (a, b, level), after in zip(mine, mine[1:] + [None]):
-            field[a:b] = level
+            field[a:b] = min(level, after[2]) if left and after is not None else level
             if after is not None:
                 field[b:after[0]] = min(level, after[2])
             else:
