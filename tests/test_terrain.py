@@ -105,6 +105,31 @@ def test_feet_lowered_off_a_platform_from_a_bar_leave_it(monkeypatch):
     assert score(truth, left.grounding.translation, 0.0)["v_rmse_m"] < 0.13  # was 0.19
 
 
+MONKEY_BARS = DATA.parent.parent / "shared" / "data" / "cmu_01_14_playground_climb_jump_down.bvh"
+
+
+@pytest.mark.skipif(not MONKEY_BARS.exists(), reason="../shared/data is not here")
+def test_a_take_that_starts_hanging_hangs_as_high_as_its_fall_says(monkeypatch):
+    """CMU 01_14 starts hanging from monkey bars, its feet 1.4 m up, its hands under its chin for
+    16 frames (its grip begins at frame 17), lets go at 1.1-1.3 s and lands 0.6 m lower. A grip
+    the take starts in hung as low as its feet allow: they touched the floor, 1.27 m RMSE over
+    frames 20-130. Its height is the one from which the release falls to the landing."""
+    from footfall.grounding import hanging
+
+    truth, _ = truth_from(bvh.load(MONKEY_BARS), Options())
+    window = slice(20, 130)
+
+    def error(result):
+        return float(np.sqrt(np.mean((result.grounding.translation[window, 1] - truth.translation[window, 1]) ** 2)))
+
+    fallen = ground_motion(stripped(MONKEY_BARS))
+    monkeypatch.setattr(hanging, "_starts_the_take", lambda a, first, dt: a <= first)  # as before
+    floored = ground_motion(stripped(MONKEY_BARS))
+    assert fallen.grounding.grips[0][0] == 17 and floored.grounding.grips[0][0] == 17
+    assert error(fallen) < 0.3 < 1.0 < error(floored), (error(fallen), error(floored))
+    assert score(truth, fallen.grounding.translation, 0.0)["v_rmse_m"] < 0.2  # was 0.34
+
+
 def test_a_handover_is_measured_in_its_own_double_support():
     """A foot that stood beside the other foot on a step, then came down to the floor past it, has
     a planted run from its landing whose double support with the other foot, found within 0.35 s,

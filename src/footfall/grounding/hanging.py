@@ -85,8 +85,9 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
     """The carrier's height where the body hangs from its hands: in each grip [a, b) the hands hold
     their height, and the feet only keep the body from going under their floor (``standing``, (F,):
     the height that puts the lowest pad on it; hands re-gripping higher, a climb, follow it). A
-    grip that the take starts in hangs as low as its feet allow (they touch their floor once);
-    others start at the height the body had. A body let go with its feet above their floor falls
+    grip that the take starts in (_starts_the_take) hangs as high as the fall after its release
+    takes to land (_offset_from_fall), and no lower than its feet allow (they touch their floor
+    once); others start at the height the body had. A body let go with its feet above their floor falls
     under gravity until they meet it, unless the hands hold again first: the next grip, or one of
     ``catches`` (grip_candidates not taken for the path: one hand re-gripping). ``hands_height``
     (F,): the hands' mean height over the carrier's. With ``stepped_off`` (F,: ``standing`` with
@@ -104,9 +105,15 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
         a, b = pending.pop(0)
         holds.append((a, b))
         relative = -hands_height[a:b]  # the carrier under hands held still, up to a constant
-        offset = float(np.max(standing[a:b] - relative)) if a <= first else float(height[a] - relative[0])
+        if _starts_the_take(a, first, dt):  # no stance before it told the body's height: its fall does
+            offset = max(float(np.max(standing[a:b] - relative)),
+                         _offset_from_fall(relative, standing, flights, b, dt, gravity))
+        else:
+            offset = float(height[a] - relative[0])
         floor = _floor_under_hands(standing, stepped_off, relative + offset, a) if a > first else standing
         held = np.maximum(relative + offset, floor[a:b])
+        if first < a and _starts_the_take(a, first, dt):  # the frames before it hang with it
+            height[first:a] += held[0] - height[a]
         height[a:b] = held
         if not (b < len(height) and b - a > 2 and held[-1] > floor[b - 1]):
             continue
@@ -128,6 +135,31 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
         if stop > b:
             falls.append((b, stop))
     return holds, falls, stood
+
+
+def _starts_the_take(a: int, first: int, dt: float) -> bool:
+    """Whether a grip from frame ``a`` is one the take starts in: it begins before the feet could
+    have stood a stance of their own (shortest_stance) and the hands' rigidity been measured over
+    GRIP_SECONDS (CMU 01_14 starts hanging from monkey bars, its hands under its chin for the
+    first 16 frames: its grip begins at frame 17)."""
+    return a - first < shortest_stance(dt) + max(1, int(round(GRIP_SECONDS / dt)))
+
+
+def _offset_from_fall(relative: np.ndarray, standing: np.ndarray, flights: list[tuple[int, int]], b: int,
+                      dt: float, gravity: float) -> float:
+    """The offset of a grip's heights (``relative``: the carrier's under the held hands, up to it)
+    at which its release at frame ``b`` falls under gravity to the landing of the flight that
+    takes off there (within GRIP_SECONDS; ``standing`` at the landing: the feet on their floor);
+    -inf without one. A take that starts hanging tells its height only by that fall (CMU 01_14's
+    from monkey bars: its feet 1.4 m up, where the floor's touch put them on the floor)."""
+    reach = max(1, int(round(GRIP_SECONDS / dt)))
+    after = [(k, n) for k, n in flights if abs(k - b) <= reach and n < len(standing)]
+    if not after or len(relative) < 3:
+        return -np.inf
+    _, n = after[0]
+    t = (n - b) * dt
+    velocity = (relative[-1] - relative[-3]) / (2.0 * dt)  # as _released has it
+    return float(standing[n] - velocity * t + 0.5 * gravity * t * t - relative[-1])
 
 
 def _floor_under_hands(standing: np.ndarray, stepped_off: np.ndarray | None, held: np.ndarray,
