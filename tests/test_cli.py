@@ -322,6 +322,7 @@ def test_the_report_says_where_the_body_hangs_from_its_hands(tmp_path):
     line = next(l for l in done.stderr.decode().splitlines() if l.lstrip().startswith("hanging"))
     summary = json.loads((tmp_path / "r.jsonl").read_text().splitlines()[0])
     assert summary["grips"] and f"{summary['grips'][0][0]}-{summary['grips'][0][1]}" in line
+    assert summary["starts_hanging_m"] > 0.1 and f"its feet {summary['starts_hanging_m']:.2f} m over the floor" in line
     done = run("ground", bars, "-o", tmp_path / "feet.bvh", "--no-hang", "--report", tmp_path / "n.jsonl")
     assert done.returncode == 0 and "  hanging " not in done.stderr.decode()
     assert json.loads((tmp_path / "n.jsonl").read_text().splitlines()[0])["grips"] == []

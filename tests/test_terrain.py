@@ -128,6 +128,8 @@ def test_a_take_that_starts_hanging_hangs_as_high_as_its_fall_says(monkeypatch):
     assert fallen.grounding.grips[0][0] == 17 and floored.grounding.grips[0][0] == 17
     assert error(fallen) < 0.3 < 1.0 < error(floored), (error(fallen), error(floored))
     assert score(truth, fallen.grounding.translation, 0.0)["v_rmse_m"] < 0.2  # was 0.34
+    assert 1.2 < fallen.summary()["starts_hanging_m"] < 1.7  # the report says so: the truth's feet 1.4 m up
+    assert floored.summary()["starts_hanging_m"] is None
 
 
 def test_a_handover_is_measured_in_its_own_double_support():

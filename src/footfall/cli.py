@@ -298,7 +298,10 @@ def _describe(summary: dict, output: str) -> str:
                      f"{', '.join(f'{a}-{b}' for a, b in grips[:6])}{', ...' if len(grips) > 6 else ''}): "
                      "both hands at the chin or above holding their distance, where the feet would swing the body "
                      "harder than friction allows or it would fall; they hold its height too, and let go above the "
-                     "floor it falls")
+                     "floor it falls" + (f"; the take starts hanging, its feet {summary['starts_hanging_m']:.2f} m over "
+                                         "the floor (no stance before tells how high: as high as its release's fall "
+                                         "to the landing after it says, no lower than its feet allow)"
+                                         if summary.get("starts_hanging_m") is not None else ""))
     if summary.get("seats"):
         seats = summary["seats"]
         lines.append(f"  seated      in {len(seats)} phases (frames "

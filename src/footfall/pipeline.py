@@ -165,6 +165,8 @@ class Result:
             "loop": self.grounding.loop,
             "ends_in_air": self.grounding.ends_in_air,
             "grips": [[int(a), int(b)] for a, b in self.grounding.grips],
+            "starts_hanging_m": (None if self.grounding.starts_hanging_m is None
+                                 else round(float(self.grounding.starts_hanging_m), 3)),
             "seats": [[int(a), int(b)] for a, b in self.grounding.seats],
             "toes_held_frames": self.grounding.toes_held,
             "footholds": [{"frames": [h.start, h.stop], "foot": self.body.contact_points[
@@ -433,6 +435,8 @@ def _solve_at_size(data: GroundingInput, method: str, size: float) -> GroundingR
         result.input_jitter *= size
     if result.likely_fps:
         result.likely_fps = result.likely_fps / np.sqrt(size)
+    if result.starts_hanging_m is not None:
+        result.starts_hanging_m *= size
     result.footholds = [replace(h, height=h.height * size, position=(h.position[0] * size, h.position[1] * size))
                         for h in result.footholds]
     return result
@@ -578,6 +582,7 @@ def _sliced(grounding: GroundingResult, frames: slice) -> GroundingResult:
                              for h in grounding.footholds if h.stop > start and h.start < stop])
     out.starts_in_air = bool(out.airborne[0]) if len(out.airborne) else False
     out.ends_in_air = bool(out.airborne[-1]) if len(out.airborne) else False
+    out.starts_hanging_m = grounding.starts_hanging_m if start == 0 else None
     return out
 
 

@@ -103,6 +103,7 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     if seated:
         seated, seat_falls, _ = hanging.held_heights(y, support.glued_y, np.zeros(len(y)), seated, dt, first, g)
         falls = falls + seat_falls
+    hung_from_start = _starts_hanging(points, support.radii, y, floor, grips, dt, first)
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
     if grips or seated:  # held, not in the air, and no pad planted; a fall after a release in the air
@@ -124,7 +125,8 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                              likely_fps=likely_fps, grips=grips, seats=seated, toes_held=int(held[first:].sum()),
                              gravity_ratio=gravity_ratio, gravity_flights=gravity_flights,
                              starts_in_air=bool(leading is not None and ranges and ranges[0][0] <= first),
-                             ends_in_air=bool(cut_in_air and ranges and ranges[-1][1] == len(points)))
+                             ends_in_air=bool(cut_in_air and ranges and ranges[-1][1] == len(points)),
+                             starts_hanging_m=hung_from_start)
     if warning:
         result.warnings.append(warning)
     return result, support, feet_reading
@@ -140,6 +142,19 @@ def _feet_alone(flights: list[tuple[int, int]], data: GroundingInput, hands: "ha
     candidates = hands.candidates if hands is not None else []
     prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
     return np.array([not any(a < k and b > k - prior for a, b in candidates) for k, _ in flights], bool)
+
+
+def _starts_hanging(points: np.ndarray, radii: np.ndarray, height: np.ndarray, floor, grips: list[tuple[int, int]],
+                    dt: float, first: int) -> float | None:
+    """The feet's median height over their floor in the grip the take starts in
+    (hanging._starts_the_take), when it holds them above it by more than LEVEL_TOLERANCE (the
+    report says so: nothing but the fall after the release told that height); else None."""
+    if not grips or not hanging._starts_the_take(grips[0][0], first, dt):
+        return None
+    a, b = grips[0]
+    above = (pad_bottoms(points, radii) + height[:, None] - floor).min(axis=1)
+    feet = float(np.median(above[a:b]))
+    return feet if feet > terrain.LEVEL_TOLERANCE else None
 
 
 def _two_feet(data: GroundingInput) -> bool:

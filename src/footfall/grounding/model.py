@@ -59,6 +59,7 @@ class GroundingResult:
     gravity_flights: int = 0  # how many flights told it
     starts_in_air: bool = False  # the take is cut in the air at its start: its first flight falls from frame `first`
     ends_in_air: bool = False  # ... at its end: its last flight runs to the last frame
+    starts_hanging_m: float | None = None  # the take starts hanging (its first grip): the feet's median height over the floor there
     loop: dict | None = None  # one cycle of a loop: period_frames, stride_m, velocity_mps (x, z), speed_mps
     footholds: list = field(default_factory=list)  # terrain.Foothold per support: foot, [start, stop), height, position
 
