@@ -104,17 +104,7 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
     while pending:
         a, b = pending.pop(0)
         holds.append((a, b))
-        relative = -hands_height[a:b]  # the carrier under hands held still, up to a constant
-        if _starts_the_take(a, first, dt):  # no stance before it told the body's height: its fall does
-            offset = max(float(np.max(standing[a:b] - relative)),
-                         _offset_from_fall(relative, standing, flights, b, dt, gravity))
-        else:
-            offset = float(height[a] - relative[0])
-        floor = _floor_under_hands(standing, stepped_off, relative + offset, a) if a > first else standing
-        held = np.maximum(relative + offset, floor[a:b])
-        if first < a and _starts_the_take(a, first, dt):  # the frames before it hang with it
-            height[first:a] += held[0] - height[a]
-        height[a:b] = held
+        held, floor = _hold(height, standing, stepped_off, -hands_height[a:b], a, first, dt, gravity, flights)
         if not (b < len(height) and b - a > 2 and held[-1] > floor[b - 1]):
             continue
         fall = _released(held, len(height) - b, dt, gravity)
@@ -135,6 +125,23 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
         if stop > b:
             falls.append((b, stop))
     return holds, falls, stood
+
+
+def _hold(height: np.ndarray, standing: np.ndarray, stepped_off: np.ndarray | None, relative: np.ndarray, a: int,
+          first: int, dt: float, gravity: float, flights: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
+    """One grip's heights from frame ``a``, written into ``height``, and the floor under its feet
+    (held_heights). ``relative``: the carrier's height under the held hands, up to a constant."""
+    if _starts_the_take(a, first, dt):  # no stance before it told the body's height: its fall does
+        offset = max(float(np.max(standing[a:a + len(relative)] - relative)),
+                     _offset_from_fall(relative, standing, flights, a + len(relative), dt, gravity))
+    else:
+        offset = float(height[a] - relative[0])
+    floor = _floor_under_hands(standing, stepped_off, relative + offset, a) if a > first else standing
+    held = np.maximum(relative + offset, floor[a:a + len(relative)])
+    if first < a and _starts_the_take(a, first, dt):  # the frames before it hang with it
+        height[first:a] += held[0] - height[a]
+    height[a:a + len(relative)] = held
+    return held, floor
 
 
 def _starts_the_take(a: int, first: int, dt: float) -> bool:
