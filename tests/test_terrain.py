@@ -123,7 +123,7 @@ def test_a_take_that_starts_hanging_hangs_as_high_as_its_fall_says(monkeypatch):
         return float(np.sqrt(np.mean((result.grounding.translation[window, 1] - truth.translation[window, 1]) ** 2)))
 
     fallen = ground_motion(stripped(MONKEY_BARS))
-    monkeypatch.setattr(hanging, "_starts_the_take", lambda a, first, dt: a <= first)  # as before
+    monkeypatch.setattr(hanging, "starts_the_take", lambda a, first, dt: a <= first)  # as before
     floored = ground_motion(stripped(MONKEY_BARS))
     assert fallen.grounding.grips[0][0] == 17 and floored.grounding.grips[0][0] == 17
     assert error(fallen) < 0.3 < 1.0 < error(floored), (error(fallen), error(floored))

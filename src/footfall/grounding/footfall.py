@@ -94,16 +94,17 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                           flight_allowance(step, com_h, dt), dt)
     # hanging: the hands hold a body that hangs from them, where the feet would need more than friction
     # and its height: the hands hold it, and a body let go above the floor falls to it
-    stepped_off = None if left_floor is None else -(pad_bottoms(points, support.radii) - left_floor).min(axis=1)
+    bottoms = pad_bottoms(points, support.radii)  # body-relative
+    stepped_off = None if left_floor is None else -(bottoms - left_floor).min(axis=1)
     grips, falls, stood = hanging.hang(horizontal, com_h, hands, dt, first, g,
                                        y, support.glued_y, flights, support.com_glued, stepped_off)
     # sitting: where two feet cannot carry the body (the COM far outside their support), the seat holds its height
-    seated = seating.seats(points, pad_bottoms(points, support.radii), com, horizontal, airborne, dt, g, first,
+    seated = seating.seats(points, bottoms, com, horizontal, airborne, dt, g, first,
                            grips) if data.seats and _two_feet(data) else []
     if seated:
         seated, seat_falls, _ = hanging.held_heights(y, support.glued_y, np.zeros(len(y)), seated, dt, first, g)
         falls = falls + seat_falls
-    hung_from_start = _starts_hanging(points, support.radii, y, floor, grips, dt, first)
+    hung_from_start = _starts_hanging(bottoms, y, floor, grips, dt, first)
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
     if grips or seated:  # held, not in the air, and no pad planted; a fall after a release in the air
@@ -144,15 +145,15 @@ def _feet_alone(flights: list[tuple[int, int]], data: GroundingInput, hands: "ha
     return np.array([not any(a < k and b > k - prior for a, b in candidates) for k, _ in flights], bool)
 
 
-def _starts_hanging(points: np.ndarray, radii: np.ndarray, height: np.ndarray, floor, grips: list[tuple[int, int]],
+def _starts_hanging(bottoms: np.ndarray, height: np.ndarray, floor, grips: list[tuple[int, int]],
                     dt: float, first: int) -> float | None:
     """The feet's median height over their floor in the grip the take starts in
-    (hanging._starts_the_take), when it holds them above it by more than LEVEL_TOLERANCE (the
+    (hanging.starts_the_take), when it holds them above it by more than LEVEL_TOLERANCE (the
     report says so: nothing but the fall after the release told that height); else None."""
-    if not grips or not hanging._starts_the_take(grips[0][0], first, dt):
+    if not grips or not hanging.starts_the_take(grips[0][0], first, dt):
         return None
     a, b = grips[0]
-    above = (pad_bottoms(points, radii) + height[:, None] - floor).min(axis=1)
+    above = (bottoms + height[:, None] - floor).min(axis=1)
     feet = float(np.median(above[a:b]))
     return feet if feet > terrain.LEVEL_TOLERANCE else None
 

@@ -85,7 +85,7 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
     """The carrier's height where the body hangs from its hands: in each grip [a, b) the hands hold
     their height, and the feet only keep the body from going under their floor (``standing``, (F,):
     the height that puts the lowest pad on it; hands re-gripping higher, a climb, follow it). A
-    grip that the take starts in (_starts_the_take) hangs as high as the fall after its release
+    grip that the take starts in (starts_the_take) hangs as high as the fall after its release
     takes to land (_offset_from_fall), and no lower than its feet allow (they touch their floor
     once); others start at the height the body had. A body let go with its feet above their floor falls
     under gravity until they meet it, unless the hands hold again first: the next grip, or one of
@@ -131,20 +131,21 @@ def _hold(height: np.ndarray, standing: np.ndarray, stepped_off: np.ndarray | No
           first: int, dt: float, gravity: float, flights: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
     """One grip's heights from frame ``a``, written into ``height``, and the floor under its feet
     (held_heights). ``relative``: the carrier's height under the held hands, up to a constant."""
-    if _starts_the_take(a, first, dt):  # no stance before it told the body's height: its fall does
+    starts = starts_the_take(a, first, dt)
+    if starts:  # no stance before it told the body's height: its fall does
         offset = max(float(np.max(standing[a:a + len(relative)] - relative)),
                      _offset_from_fall(relative, standing, flights, a + len(relative), dt, gravity))
     else:
         offset = float(height[a] - relative[0])
     floor = _floor_under_hands(standing, stepped_off, relative + offset, a) if a > first else standing
     held = np.maximum(relative + offset, floor[a:a + len(relative)])
-    if first < a and _starts_the_take(a, first, dt):  # the frames before it hang with it
+    if starts and first < a:  # the frames before it hang with it
         height[first:a] += held[0] - height[a]
     height[a:a + len(relative)] = held
     return held, floor
 
 
-def _starts_the_take(a: int, first: int, dt: float) -> bool:
+def starts_the_take(a: int, first: int, dt: float) -> bool:
     """Whether a grip from frame ``a`` is one the take starts in: it begins before the feet could
     have stood a stance of their own (shortest_stance) and the hands' rigidity been measured over
     GRIP_SECONDS (CMU 01_14 starts hanging from monkey bars, its hands under its chin for the
