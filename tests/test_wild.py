@@ -119,6 +119,29 @@ def test_a_childs_jump_is_read_in_inches_from_its_flight():
     assert scores["drift_pct"] < 1.2 * original["drift_pct"]
 
 
+def test_a_childs_walk_is_read_in_inches_from_its_stride():
+    """A walk has no flight to weigh the scale by. Read in CMU's unit (hips 1.13 m, the nearer an
+    adult's) the child's walk strides every 0.82 s, a 0.47 m hip height's stride by dynamic
+    similarity: inches (0.51 m) fit it, and the walk then grounds as the original does."""
+    child = _child(WALK)
+    result = _ground(child)
+    assert result.body.unit_name == "in" and "dynamic similarity" in result.body.units.how
+    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
+                             truth_options=Options(units="in"))["methods"]["footfall"]
+    original = evaluate_motion(WALK, ["footfall"], Options(), name="walk")["methods"]["footfall"]
+    assert scores["drift_pct"] < 1.2 * original["drift_pct"] + 0.3
+
+
+def test_a_tall_adults_walk_stays_in_cmus_unit():
+    """The same walk as a tall adult's (1.25x: hips 1.15 m in CMU's unit, 0.52 m in inches, both a
+    human's): its stride, every 1.23 s, is a 1.06 m hip height's, so CMU's unit stays."""
+    import math
+
+    tall = _ground(variants.scaled(WALK, 1.25, math.sqrt(1.25)))
+    assert tall.body.unit_candidates == ("cmu", "in")
+    assert tall.body.unit_name == "cmu" and "dynamic similarity" in tall.body.units.how
+
+
 def test_a_character_scaled_twice_in_its_rig_is_read_at_an_adults_size():
     """A 2x character in cm has hips 1.99 m up, no human's: read as cm its flights and pads were a
     giant's (drift 4.9 % against 1.4 %); no common unit gives a human's size, so the scale that

@@ -15,7 +15,7 @@ from . import bvh
 from .body import (TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYPICAL_LEG_LENGTH_M, UNIT_NAMES, UNITS_TO_M, BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
                    knee_of, leg_root, positions_needed, rolling_joint, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
-from .grounding import GRAVITY, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
+from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
 from .kinematics import forward_kinematics
 
 
@@ -450,8 +450,8 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     """Where more than one common unit gives a human's size (hips 19.7 units: 1.11 m in CMU's unit,
     0.50 m in inches, a child's), the scale at which the long flights fall under gravity: a body
     read 2.2x too big falls at 0.3-0.5 g in the flight search (its parabolas stretched), one read
-    right at 0.86-1.06 g. Without long flights at every candidate (walks, runs), the size nearest an
-    adult's stays, and the report says which others were possible."""
+    right at 0.86-1.06 g. Without long flights at every candidate (walks, runs), a steady walk's
+    stride tells (_scale_from_walk)."""
     scale = float(body.units.value)
     tries = {body.unit_name: grounding}
     for name in body.unit_candidates:
@@ -467,8 +467,7 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     others = ", ".join(f"{body.measure[1] * UNITS_TO_M[n]:.2f} m in {n}" for n in body.unit_candidates
                        if n != body.unit_name)
     if any(r is None for r in ratios.values()):
-        how = f"{body.units.how}; also a human's {body.measure[0]}: {others} (no long flight to tell by gravity)"
-        return replace(body, units=Inferred(scale, how)), grounding
+        return _scale_from_walk(body, data, grounding, tries, others)
     best = min(ratios, key=lambda n: abs(np.log(max(ratios[n], 1e-6))))
     fits = ", ".join(f"{ratios[n]:.2f} g in {n}" for n in ratios)
     if best == body.unit_name or abs(np.log(max(ratios[best], 1e-6))) > SCALE_FIT:
@@ -476,6 +475,37 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
         return replace(body, units=Inferred(scale, how)), grounding
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
            f"({body.measure[1] * scale:.2f} m) and {others}; the long flights fall at {fits}: {UNIT_NAMES.get(best, best)}")
+    return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
+
+
+WALK_FIT = 0.4  # |log| of the hip height a walk's stride gives over a candidate's, at most, to choose it
+# (CMU's five steady walks at their true scale: 0.28 at most; the common units lie 0.79 or more apart)
+
+
+def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: GroundingResult,
+                     tries: dict[str, GroundingResult], others: str) -> tuple[BodyModel, GroundingResult]:
+    """Where no long flight tells the scale, a steady walk's stride does: a child's walk, read as a
+    tall adult's, strides as often as a child's (gait.walking_leg_length). Otherwise the size
+    nearest an adult's stays, and the report says which others were possible."""
+    scale = float(body.units.value)
+    feet = sorted({f for f in data.point_feet if f >= 0})
+    walk = gait.stride([data.points[data.first:, [i for i, f in enumerate(data.point_feet) if f == foot]]
+                        for foot in feet], grounding.translation[data.first:], data.frame_time)
+    airborne = float(np.mean(grounding.airborne[data.first:])) if len(grounding.airborne) > data.first else 1.0
+    if walk is None or walk.steadiness < gait.STEADY or airborne > gait.WALK_AIRBORNE:
+        how = f"{body.units.how}; also a human's {body.measure[0]}: {others} (no long flight or steady walk to tell by)"
+        return replace(body, units=Inferred(scale, how)), grounding
+    leg = body.measure[1] * scale
+    similar = gait.walking_leg_length(walk, leg, GRAVITY)
+    misfit = {name: abs(np.log(similar / (body.measure[1] * UNITS_TO_M[name]))) for name in tries}
+    best = min(misfit, key=misfit.get)
+    told = (f"the walk's stride, {walk.length / leg:.2f} hip heights every {walk.period_s:.2f} s, is a "
+            f"{similar:.2f} m hip height's by dynamic similarity")
+    if best == body.unit_name or misfit[best] > WALK_FIT:
+        return replace(body, units=Inferred(scale, f"{body.units.how}; also a human's {body.measure[0]}: "
+                                                   f"{others}; {told}")), grounding
+    how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
+           f"({leg:.2f} m) and {others}; {told}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
 
 

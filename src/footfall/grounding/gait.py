@@ -1,0 +1,61 @@
+"""Grounding stage, gait: a steady walk's stride (its period and length) and the leg length that
+dynamic similarity gives them, which tells a child's walk from a tall adult's where the file's
+units leave both possible. Canonical axes (+Y up, X/Z horizontal), metres at the scale read,
+seconds; frames from ``first`` on.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+STRIDE_SECONDS = (0.3, 3.0)  # a stride's period: a toddler's fast run to a slow walk
+STEADY = 0.9  # the feet's split correlates this well with itself one stride later in a steady gait
+# (CMU's straight walks: 0.94-1.00; turns, side steps, dance: under 0.65)
+WALK_AIRBORNE = 0.25  # share of the frames airborne, at most, in a walk (runs: 0.43-0.65)
+STRIDE_LAW = (2.5, 0.3)  # Alexander's relative stride length = c Fr^0.3 (c = 2.3 over mammals and
+# humans; CMU's five steady walks at 120 and 30 fps: 2.3-2.7): lambda = s / L, Fr = v^2 / (g L)
+
+
+@dataclass(frozen=True)
+class Stride:
+    period_s: float  # one stride: a foot's touch-down to its next
+    length: float  # the body's travel over it, in the units of ``translation``
+    steadiness: float  # the feet's split against itself one stride later (1: the same)
+
+
+def stride(foot_points: list[np.ndarray], translation: np.ndarray, frame_time: float) -> Stride | None:
+    """The stride of a two-footed gait: the lag at which the horizontal split between the feet
+    (each foot's points, relative to the carrier: (frames, points, 3)) best repeats after it has
+    first reversed, and how far the carrier travels over that lag (its median). None without two
+    feet or two strides' frames."""
+    if len(foot_points) != 2:
+        return None
+    split = foot_points[0][:, :, [0, 2]].mean(axis=1) - foot_points[1][:, :, [0, 2]].mean(axis=1)
+    split = split - split.mean(axis=0)
+    shortest, longest = (int(round(s / frame_time)) for s in STRIDE_SECONDS)
+    lags = np.arange(1, min(len(split) // 2, longest) + 1)
+    if len(lags) <= shortest:
+        return None
+    correlation = np.array([np.sum(split[:-k] * split[k:]) / max(
+        np.sqrt(np.sum(split[:-k] ** 2) * np.sum(split[k:] ** 2)), 1e-12) for k in lags])
+    reversed_at = np.flatnonzero(correlation < 0)
+    if not len(reversed_at):
+        return None
+    best = reversed_at[0] + int(np.argmax(correlation[reversed_at[0]:]))
+    lag = int(lags[best])
+    if lag < shortest:
+        return None
+    travel = np.linalg.norm(translation[lag:, [0, 2]] - translation[:-lag, [0, 2]], axis=1)
+    return Stride(lag * frame_time, float(np.median(travel)), float(correlation[best]))
+
+
+def walking_leg_length(walk: Stride, leg: float, gravity: float) -> float:
+    """The hip height, in metres, at which a walk of this stride is a human's by dynamic
+    similarity (``leg``: the hip height in the units of the stride's length, at any scale): with
+    lambda = s / L, which the scale cancels in, and Fr = lambda^2 L / (g T^2), the law lambda =
+    c Fr^a gives L = g T^2 lambda^(1/a - 2) / c^(1/a); gravity fixes the metre."""
+    c, a = STRIDE_LAW
+    relative = walk.length / leg
+    return float(gravity * walk.period_s ** 2 * relative ** (1.0 / a - 2.0) / c ** (1.0 / a))
