@@ -126,6 +126,8 @@ def test_a_childs_walk_is_read_in_inches_from_its_stride():
     child = _child(WALK)
     result = _ground(child)
     assert result.body.unit_name == "in" and "dynamic similarity" in result.body.units.how
+    # the knees were measured in the first unit read: 2.2x too long, "13 cm below the floor"
+    assert not any("below the floor" in w for w in result.warnings) and not result.sinking.any()
     scores = evaluate_motion(child, ["footfall"], Options(), name="child",
                              truth_options=Options(units="in"))["methods"]["footfall"]
     original = evaluate_motion(WALK, ["footfall"], Options(), name="walk")["methods"]["footfall"]

@@ -380,7 +380,12 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                           hold_toes=options.hold_toes, terrain=options.floor, seats=options.hang)
     grounding = _solve_at_size(data, options.method, body_size(body))
     if options.units is None and len(body.unit_candidates) > 1 and options.method == "footfall":
+        read_at = float(body.units.value)
         body, grounding = _scale_from_flights(body, data, grounding, options)
+        rescale = float(body.units.value) / read_at  # the motion chose another unit: every metre read so far
+        if rescale != 1.0:
+            others = None if others is None else {part: h * rescale for part, h in others.items()}
+            lowest, input_travel = lowest * rescale, input_travel * rescale
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
     warnings = list(body.warnings) + list(grounding.warnings) + _clip_warnings(grounding, frame_time, first)
