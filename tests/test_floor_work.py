@@ -22,20 +22,20 @@ def _scores(path, contacts):
     return row["methods"]["footfall"]
 
 
-def test_a_crawl_is_carried_on_its_hands_by_default():
-    """On its feet alone the crawling body's hands and fingers go 2-4 cm through the floor in 13
-    frames, and the body, pinned on the squatting feet only, drifts 62 % of its 0.47 m path. By
-    default footfall sees the body under the floor and lets the hands carry it: no joint more than
-    2 cm under the floor, and the drift falls by more than half (19 %: the squat's heel-to-toe roll
-    still moves the body 8 cm while the hands come down)."""
-    feet, auto = _scores(CRAWL, "feet"), _scores(CRAWL, None)
-    assert feet["below_floor_frames"] >= 10, feet
-    assert auto["below_floor_frames"] == 0, auto
-    assert auto["drift_pct"] < min(25.0, feet["drift_pct"] / 2), (auto["drift_pct"], feet["drift_pct"])
+def test_a_crawl_stands_on_both_hands():
+    """The crawl's hands are down with its feet for most of the take: both stand as legs, as a
+    quadruped's front legs do, though one spine carries them (the legs were told apart by the joint
+    below the hips, the spine for both, so one hand stood and the other sank 2-4 cm through the
+    floor until floor work carried it: 18.6 % drift, 4.7 cm vertical RMSE, paper-pin 17.0 %). On
+    four limbs: no joint more than 2 cm under the floor, and better than paper-pin."""
     result = ground_motion(stripped(CRAWL))
-    how = result.contacts_how
-    assert how.startswith("feet, and") and "hands 3" in how, how  # the hands come down at about frame 38
-    assert result.summary()["contacts_how"] == how
+    names = {result.body.contact_points[k].name for k in range(len(result.body.contact_points))}
+    assert len(result.body.feet) == 4 and {"LeftHandIndex1_End", "RightHandIndex1_End"} <= names, names
+    assert result.contacts_how == "feet"
+    ours = _scores(CRAWL, None)
+    pin = evaluate_motion(bvh.load(CRAWL), ["paper-pin"], Options(), None, CRAWL.name)["methods"]["paper-pin"]
+    assert ours["below_floor_frames"] == 0, ours
+    assert ours["drift_pct"] < min(15.0, pin["drift_pct"]) and ours["v_rmse_m"] < 0.04, (ours, pin)
     assert not [w for w in result.warnings if "below the floor" in w]
 
 
@@ -54,14 +54,10 @@ def test_all_adds_knees_hands_elbows_and_the_seat():
     assert feet_kinds <= {"ankle", "toe", "toe tip", "heel"}, feet_kinds
 
 
-def test_the_report_says_what_carried_the_body(tmp_path):
+def test_an_unknown_contacts_is_refused(tmp_path):
     from typer.testing import CliRunner
     source = tmp_path / "crawl.bvh"
     source.write_bytes(strip_bytes(bvh.load(CRAWL)))
-    out = CliRunner().invoke(app, ["ground", str(source), "-o", str(tmp_path / "out.bvh")])
-    assert out.exit_code == 0, out.output
-    line = next(l for l in out.output.splitlines() if l.strip().startswith("floor work"))
-    assert "hands" in line and "under the floor (frames" in line, line
     refused = CliRunner().invoke(app, ["ground", str(source), "-o", str(tmp_path / "x.bvh"), "--contacts", "knees"])
     assert refused.exit_code == 2 and "auto, feet, ends or all" in refused.output
 
@@ -73,20 +69,9 @@ def test_a_given_contacts_is_used_as_given(contacts):
     assert np.all(np.isfinite(result.translation))
 
 
-def test_the_floor_work_line_gives_the_hands_planted_runs():
-    """The report's ranges are the hands' planted runs, [start, stop) as everywhere."""
-    from footfall.pipeline import _runs
-
-    result = ground_motion(stripped(CRAWL))
-    hands = [k for k, p in enumerate(result.body.contact_points) if p.kind == "hand"]
-    down = (result.grounding.contact[:, hands].max(axis=1) > 0.5) & ~result.grounding.airborne
-    expected = ", ".join(f"{a}-{b}" for a, b in _runs(down)[:4])
-    assert f"hands {expected}" in result.contacts_how, (expected, result.contacts_how)
-
-
 def test_an_arm_standing_as_a_leg_has_no_knee():
-    """The crawl's left arm is down a quarter of the time: it stands as a leg (its hand a foot),
-    but its wrist is no kneecap."""
+    """The crawl's arms are down most of the time: they stand as legs (their hands feet), but
+    their wrists are no kneecaps."""
     points = ground_motion(stripped(CRAWL), Options(contacts="all")).body.contact_points
     from footfall.body import _HAND_NAME
     assert not [p.name for p in points if p.kind == "knee" and _HAND_NAME.search(p.name)]

@@ -422,24 +422,22 @@ def test_every_shared_clip_grounds(path):
 
 
 def test_hands_through_the_floor_are_told():
-    """Feet-only contacts cannot carry a body on its knees or hands: the walk with forearms five
-    times as long drags its hands 10 cm through the floor, and the report must say so (with the
-    flag that fixes it); with --contacts all the hands carry the body instead, and nothing is told.
-    The bundled clips, which neither kneel nor crawl, are told nothing."""
+    """The walk with forearms five times as long drags its hands along the floor a third of the
+    time: both stand as legs (one stood, and the other went 10 cm through the floor until floor
+    work carried it), so nothing goes under it, with the feet's contacts or all of them. The
+    bundled clips, which neither kneel nor crawl, are told nothing."""
     from dataclasses import replace
 
     clip = stripped(WALK)
     joints = tuple(replace(j, offset=j.offset * 5.0) if j.name in ("LeftHand", "RightHand") else j
                    for j in clip.skeleton.joints)
     long_armed = bvh.parse_bvh(bvh.format_bvh(replace(clip.skeleton, joints=joints), clip.values, clip.frame_time))
-    told = [w for w in ground_motion(long_armed, Options(contacts="feet")).warnings if "below the floor" in w]
-    assert len(told) == 1 and told[0].startswith("the hands go") and "--contacts all" in told[0]
-    auto = ground_motion(long_armed)  # the default sees it and lets the hands carry the body there
-    assert auto.contacts_how.startswith("feet, and") and "hands" in auto.contacts_how, auto.contacts_how
-    assert not [w for w in auto.warnings if "below the floor" in w]
-    carried = ground_motion(long_armed, Options(contacts="all"))
-    assert not [w for w in carried.warnings if "below the floor" in w]
-    assert carried.grounding.clearance[carried.body.motion_start:].min() > -0.02
+    for contacts in ("feet", "all"):
+        result = ground_motion(long_armed, Options(contacts=contacts))
+        legs = [w for w in result.warnings if w.startswith("more legs stand")]
+        assert len(result.body.feet) == 4 and "LeftHandIndex1_End" in legs[0] and "RightHandIndex1_End" in legs[0]
+        assert not [w for w in result.warnings if "below the floor" in w]
+        assert result.grounding.clearance[result.body.motion_start:].min() > -0.02
     for path in BUNDLED:
         assert not [w for w in ground_motion(stripped(path)).warnings if "below the floor" in w], path.name
 

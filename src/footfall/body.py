@@ -401,17 +401,24 @@ def limbs_on_the_floor(skeleton: Skeleton, carrier: int, pose, feet, up: np.ndar
     hips = leg_root(skeleton, carrier, feet)
     leg = float(np.median([np.linalg.norm(rest[chain[-1]] - rest[hips]) for chain in feet]))
     lowest = np.min([pose.at(chain[-1]) @ up for chain in feet], axis=0)
-    out, legs = [], {_branch(skeleton, chain[0], hips) for chain in feet}
+    out: list[tuple[int, ...]] = []
     for end in _end_sites_below(skeleton, carrier):
         if end in on_feet or end not in pose.kept or _HEAD_NAME.search(skeleton.joints[skeleton.joints[end].parent].name):
             continue
         if np.percentile(pose.at(end) @ up - lowest, 100 * FLOOR_SHARE) > FLOOR_REACH * leg:
             continue
-        branch = _branch(skeleton, end, hips)
-        if branch not in legs:
+        if not any(_same_leg(skeleton, rest, end, chain[-1], leg) for chain in (*feet, *out)):
             out.append(_foot_chain(skeleton, end, carrier, rest))
-            legs.add(branch)
     return tuple(out)
+
+
+def _same_leg(skeleton: Skeleton, rest: np.ndarray, end: int, other: int, leg: float) -> bool:
+    """Whether two chain ends are on one leg: their ways up meet within half a leg of ``end`` in
+    the rest pose (a foot's two toes meet at the foot; two front legs meet at the chest, a leg's
+    length up, even where one spine carries both, as an animal's does)."""
+    theirs = set(skeleton.ancestors(other))
+    meet = next((j for j in skeleton.ancestors(end) if j in theirs), None)
+    return meet is not None and float(np.linalg.norm(rest[meet] - rest[end])) < 0.5 * leg
 
 
 def rest_up(rest_positions: np.ndarray, carrier: int, feet) -> np.ndarray:

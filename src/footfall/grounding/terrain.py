@@ -211,8 +211,8 @@ def footholds(motion: np.ndarray, bottoms: np.ndarray, feet, com_y: np.ndarray, 
     ``bottoms``: (F, K) their bottoms' heights; ``contact``, ``airborne``: a flat grounding's;
     ``com_y``: (F,) the body-relative centre of mass height."""
     feet = np.asarray(feet if feet is not None else [-1] * bottoms.shape[1])
-    if len(set(feet[feet >= 0].tolist())) < 2:
-        return None
+    if len(set(feet[feet >= 0].tolist())) != 2:  # one foot: nothing to link; more (a quadruped, a crawl on
+        return None  # hands and feet): the pads' disagreement between unlike limbs reads as steps
     runs = _planted_runs(contact, airborne, feet, dt, first)
     if len(runs) < 2:
         return None
