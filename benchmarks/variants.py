@@ -269,10 +269,42 @@ def head_and_hands(motion: bvh.Motion) -> bvh.Motion:
     return build(without(nodes, set(_named(nodes, r"finger|thumb"))), motion.frame_time, motion.n_frames)
 
 
+def _rotations(node: Node):
+    """A node's local rotations, (frames,) scipy Rotations from its rotation channels (intrinsic,
+    in the listed order); the identity when it has none."""
+    from scipy.spatial.transform import Rotation
+
+    named = [(c[0], col) for c, col in zip(node.channels, node.columns) if c.endswith("rotation")]
+    frames = len(node.columns[0]) if node.columns else 1
+    if not named:
+        return Rotation.identity(frames)
+    return Rotation.from_euler("".join(a for a, _ in named), np.column_stack([col for _, col in named]), degrees=True)
+
+
+def _as_channels(rotations, order: str = "ZYX") -> tuple[tuple, list]:
+    """Rotation channels (``order``, intrinsic) and their columns for (frames,) Rotations."""
+    angles = rotations.as_euler(order, degrees=True)
+    return tuple(a + "rotation" for a in order), [angles[:, k].copy() for k in range(3)]
+
+
+def _path_from(nodes: list[Node], ancestor: int, index: int) -> list[int]:
+    """The joints strictly between ``ancestor`` and ``index``, nearest ``index`` first."""
+    path = []
+    while nodes[index].parent != ancestor:
+        index = nodes[index].parent
+        path.append(index)
+    return path
+
+
 def quadruped(motion: bvh.Motion, reach: float = 0.55) -> bvh.Motion:
-    """Four legs: a copy of each leg under the hips, ``reach`` of the leg's length ahead of them
-    (along the feet), named like arms (LeftFrontArm, ...FrontHand, ...FrontFinger) and moving as
-    the opposite hind leg (a trot): its foot stands still in the world when that one does."""
+    """Four legs: a copy of each leg, ``reach`` of the leg's length ahead of the hips (along the
+    feet), named like arms (LeftFrontArm, ...FrontForeArm, ...FrontHand, ...FrontFinger) and moving
+    as the hind leg on its side (a pace, as camels and ambling elephants move). A FrontChest joint
+    under the hips undoes their rotation to a fixed heading (the hips' median, about +Y up), so
+    each front leg turns in the world as its hind leg does and its foot stands still whenever that
+    one does, a constant step ahead of it. Y-up files (the suite's)."""
+    from scipy.spatial.transform import Rotation
+
     nodes = nodes_of(motion)
     hips = 0
     thighs = [i for i in _named(nodes, r"upleg|thigh") if _below(nodes, i, hips)][:2]
@@ -283,24 +315,39 @@ def quadruped(motion: bvh.Motion, reach: float = 0.55) -> bvh.Motion:
     toe = nodes[feet[0][1]].offset.copy()
     toe[1] = 0.0  # the feet point forward in the rest pose
     forward = toe / (np.linalg.norm(toe) or 1.0) * reach * leg_length
+    hips_rotation = _rotations(nodes[hips])
+    facing = hips_rotation.apply(forward / (np.linalg.norm(forward) or 1.0))
+    yaw = np.arctan2(np.median(facing[:, 0]), np.median(facing[:, 2])) - np.arctan2(forward[0], forward[2])
+    heading = Rotation.from_euler("Y", np.full((motion.n_frames, 1), yaw))
+    chest_channels, chest_columns = _as_channels(hips_rotation.inv() * heading)
+    nodes.append(Node("FrontChest", hips, np.zeros(3), chest_channels, chest_columns))
+    chest = len(nodes) - 1
     names = ("FrontArm", "FrontForeArm", "FrontHand", "FrontFinger")
-    for thigh, other in ((thighs[0], thighs[1]), (thighs[1], thighs[0])):
-        chain = [other]
+    for thigh in thighs:
+        above = hips_rotation  # the hind thigh's parent's rotation in the world
+        for joint in reversed(_path_from(nodes, hips, thigh)):
+            above = above * _rotations(nodes[joint])
+        hip = sum((nodes[j].offset for j in _path_from(nodes, hips, thigh)), np.zeros(3))
+        chain = [thigh]
         while True:
             kids = [i for i, n in enumerate(nodes) if n.parent == chain[-1]]
             if not kids:
                 break
             chain.append(kids[0])
         side = "Left" if "left" in nodes[thigh].name.lower() else "Right"
-        parent = hips
+        parent = chest
         for depth, index in enumerate(chain):
             source = nodes[index]
-            offset = nodes[thigh].offset + forward if depth == 0 else source.offset
             if source.end_site:
-                nodes.append(Node(nodes[parent].name + "_End", parent, offset, end_site=True))
+                nodes.append(Node(nodes[parent].name + "_End", parent, source.offset, end_site=True))
                 break
+            if depth == 0:  # the hind thigh's world rotation, under the fixed heading
+                channels, columns = _as_channels(heading.inv() * above * _rotations(source))
+                offset = hip + source.offset + forward
+            else:
+                channels, columns, offset = source.channels, [c.copy() for c in source.columns], source.offset
             nodes.append(Node(side + names[min(depth, 3)] + ("" if depth < 4 else str(depth)), parent, offset,
-                              source.channels, [c.copy() for c in source.columns]))
+                              channels, columns))
             parent = len(nodes) - 1
     return build(_depth_first(nodes), motion.frame_time, motion.n_frames)
 
