@@ -13,6 +13,7 @@ import numpy as np
 STRIDE_SECONDS = (0.3, 3.0)  # a stride's period: a toddler's fast run to a slow walk
 STEADY = 0.9  # the feet's split correlates this well with itself one stride later in a steady gait
 # (CMU's straight walks: 0.94-1.00; turns, side steps, dance: under 0.65)
+REPEAT_TIE = 0.02  # a later lag repeating the split no better than this is a multiple of the stride
 WALK_AIRBORNE = 0.25  # share of the frames airborne, at most, in a walk (runs: 0.43-0.65)
 STRIDE_LAW = (2.5, 0.3)  # Alexander's relative stride length = c Fr^0.3 (c = 2.3 over mammals and
 # humans; CMU's five steady walks at 120 and 30 fps: 2.3-2.7): lambda = s / L, Fr = v^2 / (g L)
@@ -38,17 +39,30 @@ def stride(foot_points: list[np.ndarray], translation: np.ndarray, frame_time: f
     lags = np.arange(1, min(len(split) // 2, longest) + 1)
     if len(lags) <= shortest:
         return None
-    correlation = np.array([np.sum(split[:-k] * split[k:]) / max(
-        np.sqrt(np.sum(split[:-k] ** 2) * np.sum(split[k:] ** 2)), 1e-12) for k in lags])
+    correlation = _correlation(split, lags)
     reversed_at = np.flatnonzero(correlation < 0)
     if not len(reversed_at):
         return None
-    best = reversed_at[0] + int(np.argmax(correlation[reversed_at[0]:]))
+    after = correlation[reversed_at[0]:]
+    peaks = np.flatnonzero((after >= np.roll(after, 1)) & (after >= np.roll(after, -1)))  # the ends count too
+    best = reversed_at[0] + int(peaks[np.argmax(after[peaks] >= after.max() - REPEAT_TIE)])  # one stride, not two
     lag = int(lags[best])
     if lag < shortest:
         return None
     travel = np.linalg.norm(translation[lag:, [0, 2]] - translation[:-lag, [0, 2]], axis=1)
     return Stride(lag * frame_time, float(np.median(travel)), float(correlation[best]))
+
+
+def _correlation(series: np.ndarray, lags: np.ndarray) -> np.ndarray:
+    """(lags,) the (frames, 2) ``series``' correlation with itself ``lag`` frames on, over the
+    frames both cover: the products' sums from one FFT, the energies from cumulative sums."""
+    n = len(series)
+    size = 1 << int(np.ceil(np.log2(2 * n)))
+    spectrum = np.fft.rfft(series, size, axis=0)
+    products = np.fft.irfft(spectrum * np.conj(spectrum), size, axis=0)[:n].sum(axis=1)
+    energy = np.concatenate([[0.0], np.cumsum(np.sum(series ** 2, axis=1))])
+    early, late = energy[n - lags], energy[n] - energy[lags]  # frames [0, n - lag) and [lag, n)
+    return products[lags] / np.maximum(np.sqrt(early * late), 1e-12)
 
 
 def walking_leg_length(walk: Stride, leg: float, gravity: float) -> float:
