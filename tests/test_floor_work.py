@@ -14,6 +14,7 @@ from footfall.evaluate import evaluate_motion
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
 CRAWL = DATA / "cmu_111_03_crawl_excerpt_30fps.bvh"
+BARS = DATA / "cmu_01_14_monkey_bars_excerpt.bvh"  # with --no-hang its hips go under the floor: floor work
 WALK = DATA / "cmu_02_01_walk.bvh"
 
 
@@ -60,6 +61,32 @@ def test_an_unknown_contacts_is_refused(tmp_path):
     source.write_bytes(strip_bytes(bvh.load(CRAWL)))
     refused = CliRunner().invoke(app, ["ground", str(source), "-o", str(tmp_path / "x.bvh"), "--contacts", "knees"])
     assert refused.exit_code == 2 and "auto, feet, ends or all" in refused.output
+
+
+def test_the_report_says_what_carried_the_body(tmp_path):
+    """The monkey-bar excerpt with --no-hang (the hands may not hold it) leaves its hips under the
+    floor on its feet alone while it hangs; by default floor work lets the seat carry it there,
+    and the report's floor-work line says where the feet alone failed and what carried the body."""
+    from typer.testing import CliRunner
+    source = tmp_path / "bars.bvh"
+    source.write_bytes(strip_bytes(bvh.load(BARS)))
+    out = CliRunner().invoke(app, ["ground", str(source), "-o", str(tmp_path / "out.bvh"), "--no-hang"])
+    assert out.exit_code == 0, out.output
+    line = next(l for l in out.output.splitlines() if l.strip().startswith("floor work"))
+    assert "under the floor (frames 0-" in line and "seats" in line, line
+    feet = ground_motion(stripped(BARS), Options(hang=False, contacts="feet"))
+    assert feet.sinking.sum() * feet.frame_time >= 0.1 and feet.contacts_how == "feet"
+
+
+def test_the_floor_work_line_gives_the_parts_planted_runs():
+    """The report's ranges are the carrying part's planted runs, [start, stop) as everywhere."""
+    from footfall.pipeline import _runs
+
+    result = ground_motion(stripped(BARS), Options(hang=False))
+    seats = [k for k, p in enumerate(result.body.contact_points) if p.kind == "seat"]
+    down = (result.grounding.contact[:, seats].max(axis=1) > 0.5) & ~result.grounding.airborne
+    expected = ", ".join(f"{a}-{b}" for a, b in _runs(down)[:4])
+    assert expected and f"seats {expected}" in result.contacts_how, (expected, result.contacts_how)
 
 
 @pytest.mark.parametrize("contacts", ["feet", "all"])
