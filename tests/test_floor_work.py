@@ -33,6 +33,7 @@ def test_a_crawl_stands_on_both_hands():
     names = {result.body.contact_points[k].name for k in range(len(result.body.contact_points))}
     assert len(result.body.feet) == 4 and {"LeftHandIndex1_End", "RightHandIndex1_End"} <= names, names
     assert result.contacts_how == "feet"
+    assert not result.grounding.footholds  # a hand's pads against a foot's are no step (13.5 cm, pooled)
     ours = _scores(CRAWL, None)
     pin = evaluate_motion(bvh.load(CRAWL), ["paper-pin"], Options(), None, CRAWL.name)["methods"]["paper-pin"]
     assert ours["below_floor_frames"] == 0, ours

@@ -132,7 +132,8 @@ def _steps(holds: list, links: list, bottoms: np.ndarray, feet: np.ndarray) -> l
     disagreement. A landing heel beside a pushing-off toe reads a step wherever their pads'
     radii are off (by 1-5 cm in CMU's walks, the same way at every step: over a 16 s walk that adds
     up to 0.6 m), so the median step of each pairing of pad kinds is taken off its steps: real
-    steps go up and down. None for a link without a double support."""
+    steps go up and down. Pairings are per pair of limbs: a crawl's hand against a foot is no foot
+    against a foot. None for a link without a double support."""
     by_foot = {f: bottoms[:, feet == f] for f in set(feet[feet >= 0].tolist())}
     raw, pairs = [], []
     for j, i, frames in links:
@@ -142,13 +143,13 @@ def _steps(holds: list, links: list, bottoms: np.ndarray, feet: np.ndarray) -> l
             continue
         lower = {k: by_foot[holds[k][2]][frames] for k in (i, j)}
         raw.append(float(np.median(lower[i].min(axis=1) - lower[j].min(axis=1))))
-        pairs.append(tuple(int(np.bincount(lower[k].argmin(axis=1)).argmax()) for k in (i, j)))
-    known = [r for r in raw if r is not None]
-    overall = float(np.median(known)) if known else 0.0
+        limbs = tuple(sorted((holds[i][2], holds[j][2])))
+        pairs.append((limbs,) + tuple(int(np.bincount(lower[k].argmin(axis=1)).argmax()) for k in (i, j)))
     bias = {}
-    for pair in set(p for p in pairs if p is not None):
+    for pair in set(p for p in pairs if p is not None):  # per pairing of limbs (a hand's pads are no foot's)
+        alike = [r for r, p in zip(raw, pairs) if p is not None and p[0] == pair[0]]
         same = [r for r, p in zip(raw, pairs) if p == pair]
-        bias[pair] = float(np.median(same)) if len(same) >= BIAS_SAMPLES else overall
+        bias[pair] = float(np.median(same)) if len(same) >= BIAS_SAMPLES else float(np.median(alike))
     return [None if r is None else r - bias[p] for r, p in zip(raw, pairs)]
 
 
@@ -211,8 +212,8 @@ def footholds(motion: np.ndarray, bottoms: np.ndarray, feet, com_y: np.ndarray, 
     ``bottoms``: (F, K) their bottoms' heights; ``contact``, ``airborne``: a flat grounding's;
     ``com_y``: (F,) the body-relative centre of mass height."""
     feet = np.asarray(feet if feet is not None else [-1] * bottoms.shape[1])
-    if len(set(feet[feet >= 0].tolist())) != 2:  # one foot: nothing to link; more (a quadruped, a crawl on
-        return None  # hands and feet): the pads' disagreement between unlike limbs reads as steps
+    if len(set(feet[feet >= 0].tolist())) < 2:
+        return None
     runs = _planted_runs(contact, airborne, feet, dt, first)
     if len(runs) < 2:
         return None
