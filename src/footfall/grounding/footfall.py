@@ -28,7 +28,8 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
     # filter: single-frame spikes out; input that jitters (pose estimation) low-passed at 6 Hz
     points, com, noise, smoothed = clean_input(data.points, data.com, data.frame_time, data.gravity, data.first,
                                                data.smooth)
-    result, support, feet_reading = _ground(points, com, data, smoothed, data.ground)
+    hands = hanging.held_hands(data.hands, data.head_height, data.frame_time, data.first, smoothed)  # both readings'
+    result, support, feet_reading = _ground(points, com, data, smoothed, hands, data.ground)
     # terrain: where the feet stand at several heights, the floor under each is its foothold's
     holds = (None if data.terrain == "flat" else
              terrain.footholds(contact_displacements(points, data.point_rotations,
@@ -38,7 +39,7 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
                                data.first))
     if holds:
         levels = terrain.level_field(holds, data.point_feet, len(points))
-        stepped, _, stepped_reading = _ground(points, com, data, smoothed, data.ground + levels,
+        stepped, _, stepped_reading = _ground(points, com, data, smoothed, hands, data.ground + levels,
                                               data.ground + terrain.level_field(holds, data.point_feet, len(points),
                                                                                 left=True))
         if data.terrain == "terrain" or _more_physical(stepped_reading, feet_reading):
@@ -49,11 +50,12 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
 
 
 def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed: str | None,
-            floor, left_floor: np.ndarray | None = None) -> tuple[GroundingResult, "Support", "FeetReading"]:
-    """The method's stages on cleaned input, over a floor at ``floor``: one height, or (F, K) one
-    under each pad at each frame (terrain; ``left_floor``, (F, K): the level each foot steps off
-    to, terrain.level_field's ``left``). Also what the feet alone say, before the hands hold the
-    body anywhere (terrain reads its footholds from it)."""
+            hands: "hanging.Hands | None", floor,
+            left_floor: np.ndarray | None = None) -> tuple[GroundingResult, "Support", "FeetReading"]:
+    """The method's stages on cleaned input (``hands``: hanging.held_hands), over a floor at
+    ``floor``: one height, or (F, K) one under each pad at each frame (terrain; ``left_floor``,
+    (F, K): the level each foot steps off to, terrain.level_field's ``left``). Also what the feet
+    alone say, before the hands hold the body anywhere (terrain reads its footholds from it)."""
     dt, g, first = data.frame_time, data.gravity, data.first
     # pads and flights: the heel pads that leave the least fall beyond gravity, on stance frames
     support = _calibrated_support(points, com, data, floor)
@@ -81,7 +83,6 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
     com_h = com[:, [0, 2]]
     braking = pendulum_velocity_change(lever, support.com_glued - support.floor, dt, g, first)
-    hands = hanging.held_hands(data.hands, data.head_height, dt, first, smoothed)
     feet_alone = _feet_alone(flights, data, hands, dt)
     pushing = (pendulum_velocity_change(weighted_support_lever(weights, points, com, lever),
                                         support.com_glued - support.floor, dt, g, first, pushes_only=True)

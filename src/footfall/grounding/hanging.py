@@ -229,8 +229,8 @@ class Hands(NamedTuple):
 def held_hands(hands: np.ndarray | None, head_height: np.ndarray | None, dt: float, first: int,
                smoothed: str | None) -> Hands | None:
     """The hands and head as the grips read them (low-passed like the rest when the input was) and
-    their grip candidates, found once per grounding; None without hands and head (none named, or
-    --no-hang)."""
+    their grip candidates, found once per grounding (the flat and the terrain reading share
+    them); None without hands and head (none named, or --no-hang)."""
     if hands is None or head_height is None:
         return None
     if smoothed:

@@ -145,11 +145,13 @@ def _steps(holds: list, links: list, bottoms: np.ndarray, feet: np.ndarray) -> l
         raw.append(float(np.median(lower[i].min(axis=1) - lower[j].min(axis=1))))
         limbs = tuple(sorted((holds[i][2], holds[j][2])))
         pairs.append((limbs,) + tuple(int(np.bincount(lower[k].argmin(axis=1)).argmax()) for k in (i, j)))
-    bias = {}
-    for pair in set(p for p in pairs if p is not None):  # per pairing of limbs (a hand's pads are no foot's)
-        alike = [r for r, p in zip(raw, pairs) if p is not None and p[0] == pair[0]]
-        same = [r for r, p in zip(raw, pairs) if p == pair]
-        bias[pair] = float(np.median(same)) if len(same) >= BIAS_SAMPLES else float(np.median(alike))
+    by_pair: dict[tuple, list[float]] = {}
+    by_limbs: dict[tuple, list[float]] = {}  # a hand's pads are no foot's: pooled per pairing of limbs
+    for r, p in zip(raw, pairs):
+        if p is not None:
+            by_pair.setdefault(p, []).append(r)
+            by_limbs.setdefault(p[0], []).append(r)
+    bias = {p: float(np.median(same if len(same) >= BIAS_SAMPLES else by_limbs[p[0]])) for p, same in by_pair.items()}
     return [None if r is None else r - bias[p] for r, p in zip(raw, pairs)]
 
 
