@@ -424,3 +424,20 @@ def test_a_symmetric_set_pose_is_a_reference_in_any_skeleton(path):
     with_pose = infer_body(bones_along_x(motion, scale, step=4, skip=0))
     assert with_pose.tpose_frame.value == 0 and "symmetric" in with_pose.tpose_frame.how
     assert infer_body(bones_along_x(motion, scale, step=4, skip=1)).tpose_frame.value is None
+
+
+def test_a_clip_cut_in_fast_symmetric_motion_starts_with_motion():
+    """The bundled vertical jump at 30 fps, cut to start in its push-off (frame 25): both feet,
+    knees and hands are level, as in a set pose, and frame 0 moves 3.5 typical steps to frame 1.
+    But the next frames move faster still (2.3 degrees, then 2.7), where a set pose's jump is a
+    cut: frame 0 is motion, and the jump grounds within 10 % (24.5 % with frame 0 left out as a
+    set pose)."""
+    import variants
+    from footfall.evaluate import score, truth_from
+
+    clip = variants.cut(variants.decimated(bvh.load(JUMP), 4), 25, 115)
+    body = infer_body(clip)
+    assert body.tpose_frame.value is None and body.motion_start == 0, body.tpose_frame.how
+    truth, _ = truth_from(clip, Options())
+    grounding = ground_motion(bvh.parse_bvh(strip_bytes(clip))).grounding
+    assert score(truth, grounding.translation, 0.0)["drift_pct"] < 10.0

@@ -202,22 +202,28 @@ def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
 
 
 SYMMETRIC_POSE = 0.03  # m: a set pose holds its left and right feet, knees and hands level within this
+SET_POSE_FOLLOWING = 3  # frame steps after the first, each of which a set pose's jump is 3 times too: the jump
+# is a cut, and the motion after it moves at its own pace (a jump shot cut in its flight, hands together on
+# the ball, is as symmetric as a set pose and as fast in its next frames)
 
 
 def find_symmetric_reference(skeleton: Skeleton, values: np.ndarray, pose, feet, up_vector: np.ndarray,
                              metres_per_unit: float) -> Inferred | None:
-    """Frame 0 is a reference pose when it jumps more than 3 typical steps to frame 1 and is
-    left-right symmetric: both feet, both knees and both hands level within SYMMETRIC_POSE (a T-,
-    A- or N-pose; a CMU T-pose: 0.6-2.4 cm, its first motion frames 3-58 cm). For skeletons whose
-    set pose has neither whole-degree nor zero angles (joint axes along the bones), where at 30 fps
-    the jump from it is only ~5-10 typical steps. None when it does not tell."""
+    """Frame 0 is a reference pose when it jumps more than 3 typical steps to frame 1, and more
+    than 3 of each of the SET_POSE_FOLLOWING steps after it (the bundled clips' T-poses in that
+    form: 4.9-10.3), and is left-right symmetric: both feet, both knees and both hands level
+    within SYMMETRIC_POSE (a T-, A- or N-pose; a CMU T-pose: 0.6-2.4 cm, its first motion frames
+    3-58 cm). For skeletons whose set pose has neither whole-degree nor zero angles (joint axes
+    along the bones), where at 30 fps the jump from it is only ~5-10 typical steps. None when it
+    does not tell."""
     if len(feet) != 2 or values.shape[0] < 3:
         return None
     _, step = _rotation_steps(skeleton, values)
     if step is None:
         return None
     first, typical = step[0], float(np.median(step[1:]))
-    if not first > max(3.0 * typical, 1.0):
+    following = float(step[1:1 + SET_POSE_FOLLOWING].max())  # motion fast where the clip starts stays fast
+    if not first > max(3.0 * max(typical, following), 1.0):
         return None
     sides = {side: [h for h in hand_end_sites(skeleton) if _side(skeleton.joints[skeleton.joints[h].parent].name) == side]
              for side in ("l", "r")}
