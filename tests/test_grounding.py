@@ -976,6 +976,26 @@ def test_a_loop_reads_the_same_wherever_its_cycle_was_cut():
     assert abs(np.median(strides) / true_stride - 1.0) < 0.05, (strides, true_stride)
 
 
+def test_a_clean_loop_is_not_read_as_jittery_at_its_joins():
+    """The bundled DAZ run at 30 fps: its suite cycle (23 frames) and the cycles begun 8 and 9
+    frames later, laid end to end, jump by the cycle's mismatch at each join of the copies. Those
+    frames had put the clean capture's frame noise over the jitter bound (1.61 mm against 1.59),
+    and the filter for a video solve's jitter smoothed it: stride errors 3.7-4.0 %, where the
+    other phases of the same cycle score 1.4-3.2. Left out of the noise measure, the joins leave
+    them clean, and within 2.5 %."""
+    import suite
+    import variants
+
+    run = variants.decimated(bvh.load(DAZ_RUN), 4)
+    a, b = suite.loop_cycle(run)
+    for shift in (0, 8, 9):
+        cycle = variants.cut(run, a + shift, b + shift + 1)
+        truth, _ = truth_from(cycle, Options(), flights=[])
+        looped = ground_motion(bvh.parse_bvh(strip_bytes(cycle)))
+        assert looped.grounding.loop and looped.grounding.smoothed_how is None, shift
+        assert score(truth, looped.grounding.translation, 0.0)["net_err_pct"] < 2.5, shift
+
+
 def test_a_take_is_no_loop():
     """The bundled takes start with a reference pose, or stand still at both ends: no loop."""
     from footfall.pipeline import loop_period

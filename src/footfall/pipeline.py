@@ -280,21 +280,23 @@ def body_relative_points(motion: Motion, body: BodyModel, pose,
     return centres, frames
 
 
-def ground_motion(motion: Motion, options: Options = Options(), *, release: bool = False) -> Result:
+def ground_motion(motion: Motion, options: Options = Options(), *, release: bool = False,
+                  joins: tuple[int, ...] = ()) -> Result:
     """Ground one motion. ``release``: drop the value table once the kinematics are done, as
-    ``Result.release`` (for a caller that holds no other reference: less peak memory)."""
+    ``Result.release`` (for a caller that holds no other reference: less peak memory). ``joins``:
+    the frames at which one copy of a loop's cycle follows another (_ground_loop)."""
     if options.loop is not False and motion.n_frames <= LOOP_MAX_FRAMES:
         period = loop_period(motion, options)
         if period is not None or options.loop:
             return _ground_loop(motion, options, period or motion.n_frames)
     contacts = options.contacts or ("ends" if options.method.startswith("paper") else "auto")
     if contacts != "auto":
-        return _ground(motion, options, contacts, release=release)
+        return _ground(motion, options, contacts, release=release, joins=joins)
     started = time.perf_counter()
-    result = _ground(motion, options, "feet")
+    result = _ground(motion, options, "feet", joins=joins)
     if result.sinking.sum() * result.frame_time >= BELOW_FLOOR_SECONDS:  # floor work: the knees, hands,
         # elbows and seat may carry the body too
-        floor = _ground(motion, options, "all")
+        floor = _ground(motion, options, "all", joins=joins)
         if floor.sinking.sum() < result.sinking.sum():
             floor.contacts_how = _floor_work(floor, result.sinking)
             result = floor
@@ -330,7 +332,8 @@ def _ranges(runs: list[tuple[int, int]], most: int = 4) -> str:
     return text + (f" and {len(runs) - most} more" if len(runs) > most else "")
 
 
-def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = False) -> Result:
+def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = False,
+            joins: tuple[int, ...] = ()) -> Result:
     """ground_motion with the contact points of ``contacts`` (feet, ends or all)."""
     started = time.perf_counter()
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
@@ -377,7 +380,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                           radii=np.array([p.radius * float(body.units.value) + options.sole
                                           for p in body.contact_points]),
                           smooth=options.smooth, hands=hands, head_height=head_height,
-                          hold_toes=options.hold_toes, terrain=options.floor, seats=options.hang)
+                          hold_toes=options.hold_toes, terrain=options.floor, seats=options.hang, joins=joins)
     grounding = _solve_at_size(data, options.method, body_size(body))
     if options.units is None and len(body.unit_candidates) > 1 and options.method == "footfall":
         read_at = float(body.units.value)
@@ -570,7 +573,8 @@ def _ground_loop(motion: Motion, options: Options, period: int) -> Result:
     cycle = motion.values[:period]
     tiled = np.vstack([cycle] * LOOP_COPIES + [motion.values[period:]])
     copies = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, tiled, motion.frame_time), path=motion.path)
-    middle = ground_motion(copies, replace(options, loop=False))
+    middle = ground_motion(copies, replace(options, loop=False),
+                           joins=tuple(range(period, LOOP_COPIES * period, period)))
     start = (LOOP_COPIES // 2) * period
     frames = slice(start, start + motion.n_frames)
     grounding = _sliced(middle.grounding, frames)

@@ -27,7 +27,7 @@ from .signal import clean_input
 def ground_footfall(data: GroundingInput) -> GroundingResult:
     # filter: single-frame spikes out; input that jitters (pose estimation) low-passed at 6 Hz
     points, com, noise, smoothed = clean_input(data.points, data.com, data.frame_time, data.gravity, data.first,
-                                               data.smooth)
+                                               data.smooth, data.joins)
     hands = hanging.held_hands(data.hands, data.head_height, data.frame_time, data.first, smoothed)  # both readings'
     result, support, feet_reading = _ground(points, com, data, smoothed, hands, data.ground)
     # terrain: where the feet stand at several heights, the floor under each is its foothold's

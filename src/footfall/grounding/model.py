@@ -35,6 +35,8 @@ class GroundingInput:
     head_height: np.ndarray | None = None  # (frames,) the head's top, body-relative height
     hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (pinning.hold_planted_toes)
     seats: bool = True  # a seat may carry a body its feet cannot (seating.py); False: the feet alone
+    joins: tuple[int, ...] = ()  # frames at which one copy of a loop's cycle follows another: the pose
+    # jumps there by the cycle's mismatch, a cut, not by motion
     terrain: str = "auto"  # "auto": footholds at distinct heights are terrain; "flat": one floor; "terrain"
 
 

@@ -25,31 +25,46 @@ SPIKE = 0.03  # m: a contact point this far from its 3-frame median (relative to
 # foot travels 3 cm against its two neighbour frames' path and back (a 120 fps frame is 8 ms)
 
 
-def frame_noise(series: np.ndarray) -> float:
+def frame_noise(series: np.ndarray, dropped: np.ndarray | None = None) -> float:
     """Robust frame-to-frame noise (m) of (frames, ...) positions: the spread (MAD) of their 4th
     differences, which white noise of sigma gives as sqrt(70) sigma and smooth motion barely
-    moves; the mean over the columns."""
+    moves; the mean over the columns. ``dropped``: (frames - 4,) differences to leave out."""
     if len(series) < 20:
         return 0.0
     fourth = np.diff(series, n=4, axis=0)
+    if dropped is not None:
+        fourth = fourth[~dropped]
     spread = 1.4826 * np.median(np.abs(fourth - np.median(fourth, axis=0)), axis=0)
     return float(np.mean(spread) / np.sqrt(70.0))
 
 
-def jitters(com: np.ndarray, dt: float, gravity: float, first: int) -> float | None:
+def jitters(com: np.ndarray, dt: float, gravity: float, first: int, joins: tuple[int, ...] = ()) -> float | None:
     """The body-relative COM's horizontal frame-to-frame noise (m) when it is beyond what motion
     explains (JITTER_FLOOR + JITTER_MOTION g dt^2), else None. The 23 shared captures: 0.05-0.29 mm
     at 120 fps and up to 1.2 mm at 30; with 0.5 degrees of jitter on every joint angle 1.3 mm and more.
     Measured at the file's rate and, for a file at 60-120 fps, at SOLVE_MIN_FPS, every n-th frame
     from each phase: a video solve resampled to 120 fps jitters over 2-4 frames, smooth from one
     frame to the next (the shared clips at 120 fps, every 4th frame: at most 0.78 of the bound,
-    their 3 s cuts 0.90; 1 degree of jitter drawn every 2nd or 4th frame and interpolated: 1.1-2.3)."""
+    their 3 s cuts 0.90; 1 degree of jitter drawn every 2nd or 4th frame and interpolated: 1.1-2.3).
+    The differences across ``joins`` (a loop's copies laid end to end: the cycle's mismatch in one
+    frame) are left out: 09_01's DAZ cycle at 30 fps read 1.61 mm with them, 1.17 without."""
     resampled = int(round(1.0 / (dt * SOLVE_MIN_FPS)))  # file frames per solve frame
     for stride in (1, resampled) if 2 <= resampled <= RESAMPLED_MAX else (1,):
-        noise = max(frame_noise(com[first + offset::stride, [0, 2]]) for offset in range(stride))
+        noise = max(frame_noise(com[first + offset::stride, [0, 2]],
+                                _across(len(com), first + offset, stride, joins)) for offset in range(stride))
         if noise > JITTER_FLOOR + JITTER_MOTION * gravity * (stride * dt) ** 2:
             return noise
     return None
+
+
+def _across(n_frames: int, start: int, stride: int, joins: tuple[int, ...]) -> np.ndarray | None:
+    """Which 4th differences of frames start, start + stride, ... reach across a join (frame j
+    following j - 1 from another copy); None without joins."""
+    if not joins:
+        return None
+    frames = np.arange(start, n_frames, stride)
+    lo, hi = frames[:-4], frames[4:]
+    return np.any([(lo < j) & (hi >= j) for j in joins], axis=0) if len(lo) else np.zeros(0, bool)
 
 
 def low_pass(series: np.ndarray, dt: float, first: int, sigma: float | None = None) -> np.ndarray:
@@ -103,7 +118,7 @@ def despike(series: np.ndarray, threshold: float) -> np.ndarray:
 
 
 def clean_input(points: np.ndarray, com: np.ndarray, dt: float, gravity: float, first: int,
-                smooth: bool | None) -> tuple[np.ndarray, np.ndarray, float | None, str | None]:
+                smooth: bool | None, joins: tuple[int, ...] = ()) -> tuple[np.ndarray, np.ndarray, float | None, str | None]:
     """The contact points despiked and, when the input jitters beyond what motion explains (or
     ``smooth`` is True), both they and the centre of mass low-passed at 6 Hz. Returns (points,
     com, the jitter measured (m) or None, how it was smoothed: "jitter", "given" or None).
@@ -112,7 +127,7 @@ def clean_input(points: np.ndarray, com: np.ndarray, dt: float, gravity: float, 
     and a 3-frame median read a 30 fps leap's turn as a spike)."""
     points = despike(points - com[:, None, :], SPIKE) + com[:, None, :]
     if smooth is None:  # inferred: the input jitters beyond what motion explains, or not
-        noise = jitters(com, dt, gravity, first)
+        noise = jitters(com, dt, gravity, first, joins)
         smoothed = "jitter" if noise is not None else None
     else:
         noise, smoothed = None, ("given" if smooth else None)
