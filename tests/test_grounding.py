@@ -334,14 +334,14 @@ def test_a_flight_searched_again_after_the_long_one_before_it():
         assert any(k < b and a < n for k, n in found), ((a, b), found)
 
 
-def _jittered(path, degrees: float, step: int = 1) -> bvh.Motion:
+def _jittered(path, degrees: float, step: int = 1, seed: int = 0) -> bvh.Motion:
     """The clip (every ``step``-th frame) with white noise on every joint angle, as pose estimation
-    gives (each frame solved on its own), its carrier's translation stripped."""
+    gives (each frame solved on its own; ``seed`` draws it), its carrier's translation stripped."""
     motion = bvh.load(path)
     values = np.concatenate([motion.values[:1], motion.values[step::step]])
     columns = [j.first_channel + k for j in motion.skeleton.joints for k, c in enumerate(j.channels)
                if c.endswith("rotation")]
-    values[1:, columns] += np.random.default_rng(0).normal(0.0, degrees, (len(values) - 1, len(columns)))
+    values[1:, columns] += np.random.default_rng(seed).normal(0.0, degrees, (len(values) - 1, len(columns)))
     noisy = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * step))
     return bvh.parse_bvh(strip_bytes(noisy))
 
@@ -653,18 +653,37 @@ def _every(path, step: int) -> bvh.Motion:
     return bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * step))
 
 
-@pytest.mark.parametrize("path", [RUN, DAZ_RUN, JUMP], ids=lambda p: p.name)
-def test_jitter_at_30_fps_does_not_shorten_the_path(path):
-    """At 30 fps the 6 Hz filter leaves much of each frame's noise (its kernel spans 1.3 frames),
-    and contact weights found from that motion favour whichever point the noise moved along with
-    the consensus: with 1 degree of noise on every angle the shared clips' paths came out 12 %
-    short (2 % clean), the bundled runs drifting 6.9 and 10.7 %, the jump 17.9 %. The weights now
+@pytest.mark.parametrize("path, most", [(RUN, 4.0), (DAZ_RUN, 4.0), (JUMP, 15.0)], ids=lambda p: getattr(p, "name", p))
+def test_jitter_at_30_fps_does_not_shorten_the_path(path, most):
+    """At 30 fps the 6 Hz filter leaves much of each frame's noise, and contact weights found from
+    that motion favour whichever point the noise moved along with the consensus: with 1 degree of
+    noise on every angle the shared clips' paths came out 12 % short (2 % clean). The weights now
     come from the motion smoothed over 1.4 frames (the contact state changes no faster than
-    ~40 ms), the step from those weights and each frame's own motion: 2.4, 5.5 and 5.7 %."""
+    ~40 ms), the step from those weights and each frame's own motion. One noise draw's drift
+    varies 2-34 % on the same clip, so the median of five is held: the runs 3.3 and 2.8 %, the
+    jump (a 0.35 m path) 10.2 %; with the weights from the filtered motion alone 4.6, 4.6 and
+    22.7."""
     truth, _ = truth_from(_every(path, 4), Options())
-    result = ground_motion(_jittered(path, 1.0, step=4))
-    assert result.grounding.smoothed_how == "jitter"
-    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 6.0
+    drifts = []
+    for seed in range(5):
+        result = ground_motion(_jittered(path, 1.0, step=4, seed=seed))
+        assert result.grounding.smoothed_how == "jitter"
+        drifts.append(score(truth, result.grounding.translation, 0.0)["drift_pct"])
+    assert np.median(drifts) < most, drifts
+
+
+@pytest.mark.parametrize("path, most", [(WALK, 1.0), (JUMP, 1.0), (RUN, 2.0)], ids=lambda p: getattr(p, "name", p))
+def test_the_jitter_filter_keeps_a_clean_captures_path(path, most):
+    """Smoothed though clean (``--smooth``), a capture keeps its path: the filter, Winter's 6 Hz
+    Butterworth run both ways, passes what moves under ~5 Hz nearly whole. The bundled walk and
+    jump drift within 0.2 points of their unsmoothed readings, the fast run 1.5. The Gaussian of
+    the same 3 dB point took the stance's edges with the noise: 1.8, 2.9 and 3.1 points more."""
+    motion = bvh.load(path)
+    truth, _ = truth_from(motion, Options())
+    clip = bvh.parse_bvh(strip_bytes(motion))
+    drift = [score(truth, ground_motion(clip, Options(smooth=smooth)).grounding.translation, 0.0)["drift_pct"]
+             for smooth in (False, True)]
+    assert abs(drift[1] - drift[0]) < most, drift
 
 
 def _two_feet_walking(heel_above_toes: np.ndarray, frames: int = 240, dt: float = 1 / 120):

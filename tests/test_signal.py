@@ -57,6 +57,19 @@ def test_gaussian_without_scipy_is_scipys():
         assert np.array_equal(signal.low_pass(series, 1 / 120, 0, sigma), scipys)
 
 
+def test_the_butterworth_without_scipy_is_scipys():
+    """The jitter filter's Butterworth, designed and run both ways in numpy, is scipy.signal's
+    butter and sosfiltfilt (odd extension, steady-state start) at the rates footfall meets."""
+    from scipy.signal import butter, sosfiltfilt
+
+    rng = np.random.default_rng(2)
+    series = np.cumsum(rng.normal(0, 0.01, (300, 4, 3)), axis=0)
+    cutoff = signal.JITTER_CUTOFF_HZ / signal.WINTER_DUAL_PASS
+    for dt in (1 / 240, 1 / 120, 1 / 60, 1 / 30, 1 / 24):
+        sos = butter(2, cutoff * 2 * dt, output="sos")
+        assert np.abs(signal.butterworth_both_ways(series, cutoff, dt) - sosfiltfilt(sos, series, axis=0)).max() < 1e-12
+
+
 def test_a_clean_clip_is_grounded_without_importing_scipy():
     """Start-up: a clip that does not jitter never imports scipy (0.3 s a run, more than the
     bundled walk's whole grounding)."""

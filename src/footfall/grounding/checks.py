@@ -35,6 +35,14 @@ def supported_falls(com_y: np.ndarray, flights: list[tuple[int, int]], dt: float
     return -smoothed_acceleration(com_y, dt, first)[supported] / gravity
 
 
+RATE_WARNING = "while supported the body falls faster than gravity allows"
+
+
+def is_rate_warning(warning: str) -> bool:
+    """Whether a warning is frame_rate_check's."""
+    return warning.startswith(RATE_WARNING)
+
+
 def frame_rate_check(falls: np.ndarray, dt: float) -> tuple[float | None, str | None]:
     """(likely frame rate, warning) when the supported body falls faster than gravity allows
     (``falls``: from supported_falls): the rate is the highest common one at which it would not
@@ -51,7 +59,7 @@ def frame_rate_check(falls: np.ndarray, dt: float) -> tuple[float | None, str | 
     likely = float(max(lower)) if lower else 0.0
     named = (f"likely about {likely:g} fps, the highest common rate at which those falls stay within "
              f"gravity" if lower else "likely below 24 fps: even there those falls exceed gravity")
-    return likely, (f"while supported the body falls faster than gravity allows (by {excess:.1f} g on average "
+    return likely, (f"{RATE_WARNING} (by {excess:.1f} g on average "
                     f"over {len(falls)} supported frames, up to {np.percentile(falls, 99):.0f} g): the frame "
                     f"rate used, {rate:.4g} fps, looks too high; {named}. Check the file's Frame Time, or "
                     f"pass --fps")

@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import hanging, seating, terrain
-from .checks import frame_rate_check, supported_falls
+from .checks import frame_rate_check, is_rate_warning, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
 from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
                       near_flights, solve_flights, started_in_air, vertical_path)
@@ -45,7 +45,23 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
         if data.terrain == "terrain" or _more_physical(stepped_reading, feet_reading):
             result = stepped
             result.footholds = terrain.placed(holds, points, result.translation, data.point_feet)
+    if smoothed == "jitter" and result.likely_fps is not None:
+        result = _rate_as_captured(result, data)
     result.input_jitter, result.smoothed_how = noise, smoothed
+    return result
+
+
+def _rate_as_captured(result: GroundingResult, data: GroundingInput) -> GroundingResult:
+    """The frame rate judged on the motion as captured, where the filtered one falls faster than
+    gravity: the jitter was found against the declared rate, and motion played too fast jitters
+    as much. The filter, at a rate 4x too high, passes ~1.9 Hz of the motion's own time and takes
+    part of the falls with it (the bundled 30 fps jump declared at 120 fps: 50 fps named for 30)."""
+    points, com, _, _ = clean_input(data.points, data.com, data.frame_time, data.gravity, data.first, False)
+    hands = hanging.held_hands(data.hands, data.head_height, data.frame_time, data.first, None)
+    captured = _ground(points, com, data, None, hands, data.ground)[0]
+    result.likely_fps = captured.likely_fps
+    result.warnings = ([w for w in result.warnings if not is_rate_warning(w)]
+                       + [w for w in captured.warnings if is_rate_warning(w)])
     return result
 
 
