@@ -109,17 +109,33 @@ def _butterworth(cutoff_hz: float, dt: float) -> tuple[np.ndarray, np.ndarray]:
     return np.array([b0, 2.0 * b0, b0]), np.array([1.0, 2.0 * (k * k - 1.0) * norm, (1.0 - math.sqrt(2.0) * k + k * k) * norm])
 
 
+BIQUAD_BLOCK = 128  # frames the filter runs over at once: its state carried from block to block
+
+
 def _biquad(x: np.ndarray, b: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """One pass of the filter (b, a) along axis 0, from the steady state of x[0] (a step's):
-    scipy.signal.sosfilt with sosfilt_zi(...) * x[0]. Frame by frame, the columns at once."""
+    """One pass of the filter (b, a) along axis 0 of (frames, columns) ``x``, from the steady
+    state of x[0] (a step's): scipy.signal.sosfilt with sosfilt_zi(...) * x[0]. The recursion's
+    state (transposed direct form II) is carried block to block, each block of BIQUAD_BLOCK
+    frames one product with its impulse response: a frame-by-frame loop took 4.4 s for 100,000."""
+    step = np.array([[-a[1], 1.0], [-a[2], 0.0]])  # state' = step @ state + gain * x; y = state[0] + b0 x
+    gain = np.array([b[1] - a[1] * b[0], b[2] - a[2] * b[0]])
+    size = min(BIQUAD_BLOCK, len(x))
+    powers = [np.eye(2)]
+    for _ in range(size):
+        powers.append(step @ powers[-1])
+    from_state = np.array([p[0] for p in powers[:size]])  # (size, 2): y[k] from the block's start state
+    response = np.concatenate([[b[0]], [(p @ gain)[0] for p in powers[:size - 1]]])  # impulse response
+    lags = np.arange(size)[:, None] - np.arange(size)[None, :]
+    from_input = np.where(lags >= 0, response[np.clip(lags, 0, None)], 0.0)  # (size, size)
+    carry = np.array([powers[size - 1 - j] @ gain for j in range(size)]).T  # (2, size): the input's share of the end state
+    state = np.outer([b[1] + b[2] - a[1] - a[2], b[2] - a[2]], x[0])  # (2, columns)
     out = np.empty_like(x)
-    z0 = (b[1] + b[2] - a[1] - a[2]) * x[0]
-    z1 = (b[2] - a[2]) * x[0]
-    for n in range(len(x)):
-        y = b[0] * x[n] + z0
-        z0 = b[1] * x[n] - a[1] * y + z1
-        z1 = b[2] * x[n] - a[2] * y
-        out[n] = y
+    for start in range(0, len(x), size):
+        block = x[start:start + size]
+        n = len(block)
+        out[start:start + n] = from_state[:n] @ state + from_input[:n, :n] @ block
+        if n == size:  # a last, shorter block leaves no state to carry
+            state = powers[size] @ state + carry @ block
     return out
 
 
