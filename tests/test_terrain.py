@@ -157,6 +157,28 @@ def test_a_climb_down_in_two_steps_ends_on_the_floor():
     assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.08
 
 
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_04_playground.bvh").exists(), reason="../shared/terrain is not here")
+@pytest.mark.parametrize("step", [1, 4])
+def test_a_step_down_is_read_where_the_lowered_foot_has_landed(step):
+    """01_04 steps down from a 0.6 m platform onto a 0.3 m block, then to the floor, and walks
+    there for 8 s. The lowered foot is the lowest from the moment it passes under the platform, so
+    its planted run starts 0.4 s before it lands; the two feet were still against each other
+    (under 0.8 m/s) for 10 frames while it came down at 0.6 m/s, which was read as the double
+    support: the first step down measured 0 m, and the 8 s on the floor stood 0.3 m up (vertical
+    RMSE 22 cm). The handover is now the window in which the feet are stillest against each
+    other, and a window that starts after the earlier foot's planted run and runs on into its next
+    foothold is that foothold's."""
+    import variants
+
+    motion = bvh.load(SHARED_TERRAIN / "cmu_01_04_playground.bvh")
+    motion = variants.decimated(motion, step) if step > 1 else motion
+    truth, _ = truth_from(motion, Options(), flights=[])
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    on_floor = [h.height for h in result.grounding.footholds if 1800 // step <= h.start < 2600 // step]
+    assert on_floor and max(on_floor) < 0.1  # was 0.30
+    assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.06  # was 0.22 / 0.23
+
+
 def test_nothing_stands_under_a_chains_floor():
     """A chain's floor is the lowest level it stands on 0.3 s or more; a level read below it for
     less (a random-angle take's 0.2 s, 14 cm under) is that floor too, as one just under it is:

@@ -85,8 +85,13 @@ def _still_windows(speed: np.ndarray, together: np.ndarray, dt: float) -> list[t
 def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tuple[list, list]:
     """The footholds (start, stop, foot) and the links between consecutive ones. From one foot's
     planted run to the next run, of another foot, the weight passes across a double support: the
-    longest window in which the two feet stand still against each other (_still_windows) within
-    HANDOVER_SECONDS of the first one's end and the next one's start. Both feet stand there,
+    window in which the two feet stand stillest against each other (_still_windows; each frame
+    counts 1 - speed / STILL_SPEED) within HANDOVER_SECONDS of the first one's end and the next
+    one's start. A foot stepping down is the lowest, so planted on one floor, 0.3-0.5 s before it
+    lands, while still coming down under STILL_SPEED (CMU 01_04: 0.6 m/s, its step read as 0).
+    A window that starts after the earlier foot's run and runs on into its next foothold is that
+    foothold's double support (the earlier foot has moved there), as one that starts in the later
+    foot's previous foothold and ends before its run is that one's. Both feet stand there,
     whatever the body does: both runs are stretched over it (a foot that lands on a step above
     the other is planted before it is the lowest, where the first grounding's contact starts; one
     left on the step above stays planted after it stops being the lowest), and the link's frames
@@ -113,17 +118,33 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
         # before, beside the same other foot), before the earlier foot's next one
         after = max([h[1] for h in holds[:i - 1] if h[2] == b_foot], default=0)
         before = min([h[0] for h in holds[i + 1:] if h[2] == a_foot], default=len(airborne))
-        lo, hi = max(a_start, b_start - reach), min(b_stop, a_stop + reach)
-        candidates = [(max(s, after), min(e, before)) for s, e in windows[tuple(sorted((a_foot, b_foot)))]
-                      if s < hi and e > lo and max(s, after) < min(e, before)]
+        pair = tuple(sorted((a_foot, b_foot)))
+        window = _double_support(windows[pair], still[pair], holds[i - 1], holds[i], after, before, reach)
         frames = None
-        if candidates:
-            s, e = max(candidates, key=lambda w: min(w[1], hi) - max(w[0], lo))
+        if window is not None:
+            s, e = window
             holds[i][0], holds[i - 1][1] = min(b_start, s), max(a_stop, e)
             grounded = np.arange(s, e)[~airborne[s:e]]
             frames = grounded if len(grounded) else np.arange(s, e)
         links.append((i - 1, i, frames))
     return [tuple(h) for h in holds], links
+
+
+def _double_support(windows: list, speed: np.ndarray, earlier: list, later: list, after: int, before: int,
+                    reach: int) -> tuple[int, int] | None:
+    """The handover's window (_handovers) among ``windows`` of the two feet still against each
+    other: near the earlier run's end and the later's start (``reach`` frames), within [``after``,
+    ``before``), the stillest there (``speed``: their relative speed); None without one."""
+    (a_start, a_stop, _), (b_start, b_stop, _) = earlier, later
+    lo, hi = max(a_start, b_start - reach), min(b_stop, a_stop + reach)
+    near = [(s, e) for s, e in windows if s < hi and e > lo and max(s, after) < min(e, before)]
+    # one that starts after the earlier run and runs on into its next foothold is that one's (and the
+    # converse): taken only when there is no other, since a link with none breaks the chain
+    own = [(s, e) for s, e in near if not (e > before and s >= a_stop) and not (s < after and e <= b_start)]
+    candidates = [(max(s, after), min(e, before)) for s, e in own or near]
+    if not candidates:
+        return None
+    return max(candidates, key=lambda w: float(np.sum(1.0 - speed[max(w[0], lo):min(w[1], hi)] / STILL_SPEED)))
 
 
 def _steps(holds: list, links: list, bottoms: np.ndarray, feet: np.ndarray) -> list:
