@@ -305,10 +305,12 @@ def _path_from(nodes: list[Node], ancestor: int, index: int) -> list[int]:
 def quadruped(motion: bvh.Motion, reach: float = 0.55) -> bvh.Motion:
     """Four legs: a copy of each leg, ``reach`` of the leg's length ahead of the hips (along the
     feet), named like arms (LeftFrontArm, ...FrontForeArm, ...FrontHand, ...FrontFinger) and moving
-    as the hind leg on its side (a pace, as camels and ambling elephants move). A FrontChest joint
-    under the hips undoes their rotation to a fixed heading (the hips' median, about +Y up), so
-    each front leg turns in the world as its hind leg does and its foot stands still whenever that
-    one does, a constant step ahead of it. Y-up files (the suite's)."""
+    as the hind leg on its side (a pace, as camels and ambling elephants move). Each hangs from a
+    FrontShoulder under the hips at its hind thigh's base (position channels: the joints between
+    follow) turned to a fixed heading (the hips' median, about +Y up), so each front leg is its
+    hind leg moved a constant step ahead, and its foot stands still whenever that one does
+    (exactly: with one chest at the hips, the hips' turns swung the hip offset, and the front feet
+    slid 2.5-4.8 cm against the hind ones in 05_16). Y-up files (the suite's)."""
     from scipy.spatial.transform import Rotation
 
     nodes = nodes_of(motion)
@@ -325,23 +327,29 @@ def quadruped(motion: bvh.Motion, reach: float = 0.55) -> bvh.Motion:
     facing = hips_rotation.apply(forward / (np.linalg.norm(forward) or 1.0))
     yaw = np.arctan2(np.median(facing[:, 0]), np.median(facing[:, 2])) - np.arctan2(forward[0], forward[2])
     heading = Rotation.from_euler("Y", np.full((motion.n_frames, 1), yaw))
-    chest_channels, chest_columns = _as_channels(hips_rotation.inv() * heading)
-    nodes.append(Node("FrontChest", hips, np.zeros(3), chest_channels, chest_columns))
-    chest = len(nodes) - 1
     names = ("FrontArm", "FrontForeArm", "FrontHand", "FrontFinger")
     for thigh in thighs:
-        above = hips_rotation  # the hind thigh's parent's rotation in the world
+        # the hind thigh's base in the hips' frame, frame by frame, and its parent's world rotation
+        base, within = np.zeros((motion.n_frames, 3)), Rotation.identity(motion.n_frames)
         for joint in reversed(_path_from(nodes, hips, thigh)):
-            above = above * _rotations(nodes[joint])
-        hip = sum((nodes[j].offset for j in _path_from(nodes, hips, thigh)), np.zeros(3))
+            base += within.apply(nodes[joint].offset)
+            within = within * _rotations(nodes[joint])
+        base += within.apply(nodes[thigh].offset)
+        above = hips_rotation * within
+        side = "Left" if "left" in nodes[thigh].name.lower() else "Right"
+        # a shoulder at the hind thigh's base, turned to the fixed heading: the front leg is the hind
+        # one moved ``forward`` along it, so its foot stands still whenever the hind one does
+        turn_channels, turn_columns = _as_channels(hips_rotation.inv() * heading)
+        nodes.append(Node(side + "FrontShoulder", hips, np.zeros(3),
+                          ("Xposition", "Yposition", "Zposition") + turn_channels,
+                          [base[:, k].copy() for k in range(3)] + turn_columns))
+        parent = len(nodes) - 1
         chain = [thigh]
         while True:
             kids = [i for i, n in enumerate(nodes) if n.parent == chain[-1]]
             if not kids:
                 break
             chain.append(kids[0])
-        side = "Left" if "left" in nodes[thigh].name.lower() else "Right"
-        parent = chest
         for depth, index in enumerate(chain):
             source = nodes[index]
             if source.end_site:
@@ -349,7 +357,7 @@ def quadruped(motion: bvh.Motion, reach: float = 0.55) -> bvh.Motion:
                 break
             if depth == 0:  # the hind thigh's world rotation, under the fixed heading
                 channels, columns = _as_channels(heading.inv() * above * _rotations(source))
-                offset = hip + source.offset + forward
+                offset = forward
             else:
                 channels, columns, offset = source.channels, [c.copy() for c in source.columns], source.offset
             nodes.append(Node(side + names[min(depth, 3)] + ("" if depth < 4 else str(depth)), parent, offset,
