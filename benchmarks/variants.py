@@ -328,6 +328,7 @@ def quadruped(motion: bvh.Motion, reach: float = 0.55) -> bvh.Motion:
     yaw = np.arctan2(np.median(facing[:, 0]), np.median(facing[:, 2])) - np.arctan2(forward[0], forward[2])
     heading = Rotation.from_euler("Y", np.full((motion.n_frames, 1), yaw))
     names = ("FrontArm", "FrontForeArm", "FrontHand", "FrontFinger")
+    turn_channels, turn_columns = _as_channels(hips_rotation.inv() * heading)  # the hips' turn undone
     for thigh in thighs:
         # the hind thigh's base in the hips' frame, frame by frame, and its parent's world rotation
         base, within = np.zeros((motion.n_frames, 3)), Rotation.identity(motion.n_frames)
@@ -339,10 +340,9 @@ def quadruped(motion: bvh.Motion, reach: float = 0.55) -> bvh.Motion:
         side = "Left" if "left" in nodes[thigh].name.lower() else "Right"
         # a shoulder at the hind thigh's base, turned to the fixed heading: the front leg is the hind
         # one moved ``forward`` along it, so its foot stands still whenever the hind one does
-        turn_channels, turn_columns = _as_channels(hips_rotation.inv() * heading)
         nodes.append(Node(side + "FrontShoulder", hips, np.zeros(3),
                           ("Xposition", "Yposition", "Zposition") + turn_channels,
-                          [base[:, k].copy() for k in range(3)] + turn_columns))
+                          [base[:, k].copy() for k in range(3)] + [c.copy() for c in turn_columns]))
         parent = len(nodes) - 1
         chain = [thigh]
         while True:
