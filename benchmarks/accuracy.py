@@ -101,10 +101,10 @@ def main() -> int:
     text += ("\n## The same clips at 30 fps\n\nEvery 4th frame of each clip (frame times x4, the "
              "manifest's flight frames scaled alike): the frame rate many other captures have.\n\n"
              + evaluate.markdown_tables(low_rows, low_summary, low_methods) + "\n")
-    text += ("\n## The same clips at 60 and 24 fps\n\nEvery 2nd and every 5th frame, as above; median drift % / "
-             "vertical RMSE m per class, footfall vs paper-pin.\n\n")
+    text += ("\n## The same clips at 60, 24 and 20 fps\n\nEvery 2nd, 5th and 6th frame, as above (20 fps: the rate "
+             "of many text-to-motion outputs); median drift % / vertical RMSE m per class, footfall vs paper-pin.\n\n")
     other_rates = {}
-    for step, rate in ((2, "60 fps"), (5, "24 fps")):
+    for step, rate in ((2, "60 fps"), (5, "24 fps"), (6, "20 fps")):
         _, other_rates[rate] = evaluate_variant(files, info, step, low_methods)
     labels = list(low_summary)
     text += "| rate | " + " | ".join(f"{label} ({low_summary[label]['clips']})" for label in labels) + " |\n"

@@ -945,6 +945,22 @@ def test_the_squat_after_a_first_landing_is_no_flight():
     assert 0.6 < speed < 1.1  # the truth: 0.86 m/s
 
 
+@pytest.mark.parametrize("step", [5, 6], ids=["24fps", "20fps"])
+def test_a_run_at_a_text_to_motion_rate_keeps_its_speed_through_a_misread_flight(step):
+    """The bundled run at 24 and 20 fps (every 5th and 6th frame): a flight of three frames was
+    found late, read as stance on the landing foot, and its steps (0-0.1 m/s against the run's
+    3.5) carried the running median of the COM velocity, which then let them through (19 and
+    24 % drift). A median of PRIOR_MIN_STEPS outvotes them: the body keeps its speed."""
+    import variants
+
+    motion = variants.decimated(bvh.load(RUN), step)
+    truth, _ = truth_from(motion, Options(), flights=[])
+    g = ground_motion(bvh.parse_bvh(strip_bytes(motion))).grounding
+    steps = np.linalg.norm(np.diff(g.translation[truth.first:, [0, 2]], axis=0), axis=1) / motion.frame_time
+    assert steps.min() > 1.5  # m/s: no transition stands still (the run: 3.2-3.8 m/s)
+    assert score(truth, g.translation, 0.0)["drift_pct"] < 15.0
+
+
 def test_a_run_starting_in_its_stance_is_not_read_as_cut_in_the_air():
     """Backwards, a take-off looks like a landing (the supported body drops as the feet leave): the
     bundled run, from its first stance, takes off upward at ~1 m/s right after, so it stands."""

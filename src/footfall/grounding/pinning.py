@@ -20,6 +20,9 @@ from .signal import JITTER_SIGMA_SECONDS, WEIGHT_SMOOTH_FRAMES, frame_noise, low
 HEIGHT_SCALE = 0.02  # m: a pad's weight falls as a Gaussian of this sigma with its height above the floor
 SPEED_SCALE = 0.15  # m/s: a pad sliding this fast against the consensus step counts half
 ROBUST_ITERATIONS = 3  # reweightings of the robust step (the weights settle within three)
+PRIOR_MIN_STEPS = 9  # transitions, at least, in the running median of the COM velocity: it outvotes four
+# wrong steps, a run's flight (0.1-0.15 s) misread as stance at 20-30 fps, where 0.2 s holds 5-7 and two or
+# three wrong steps carried the median (CMU 09_06 at 20 fps: 24 % drift; 5.4 % with nine)
 TOE_HOLD_HEIGHT = 0.05  # m: a toe pad this near the floor may be planted (in flat-foot stance the calibrated
 # heel pad carries the body, and the toe pads stand up to ~4 cm over the floor in that geometry) ...
 TOE_HOLD_SPEED = 0.5  # m/s: ... when the pinned solution moves it this slowly (a swinging toe moves 2-5 m/s)
@@ -188,7 +191,7 @@ def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_st
         agree = np.hypot(*(forward - backward).T) < 0.5 * speed_scale * dt
         step, robust = pinning.refine(np.where(agree[:, None], forward, step))
         del forward, backward
-    window = int(round(COM_PRIOR_SECONDS / dt)) | 1
+    window = max(int(round(COM_PRIOR_SECONDS / dt)), PRIOR_MIN_STEPS) | 1
     if com_steps is not None and window >= 3 and len(step) > window:
         prior = _supported_median(step + com_steps, low.min(axis=1) < height_scale, window) - com_steps
         step, robust = pinning.refine(prior)
