@@ -305,6 +305,18 @@ def markdown(rows: list[dict], methods: list[str]) -> str:
         text += f"Jittered clips ({JITTER_DEGREES:g} degree on every joint angle): " + "; ".join(shaken) + ".\n\n"
     text += (f"Loop cycles: stride error median {medians(rows, lead, 'net_err_pct', family='loop')[0]:.1f} % "
              f"(target 2 %); runs over 4 %: {', '.join(runs_over) or 'none'}.\n\n" if loops else "")
+    airborne_starts = []
+    for rate in sorted({r["rate"] for r in rows if r["family"] == "cut-start"}, reverse=True):
+        started = [r["methods"][lead] for r in rows if r["family"] == "cut-start" and r["rate"] == rate
+                   and "error" not in r and any(a == 0 for a, _ in r.get("flights_true", []))]
+        if started:
+            plain = np.median([s["v_rmse_m"] for s in started]) * 100
+            aligned = np.median([s["v_rmse_aligned_m"] for s in started]) * 100
+            airborne_starts.append(f"at {rate} fps {plain:.1f} cm ({aligned:.1f} floor-aligned) over {len(started)}")
+    if airborne_starts:
+        text += ("Cut clips that start in the air (a true flight at their first frame): vertical RMSE median "
+                 + "; ".join(airborne_starts) + " (target 3 cm; the floor-aligned figure leaves out the "
+                 "capture's own floor, which no grounding can know).\n\n")
     if errors:
         text += "Cases that failed: " + "; ".join(f"{r['file']}: {r['error'][:80]}" for r in errors) + ".\n"
     return text
