@@ -7,7 +7,7 @@ crawling forward on them) keeps its true translation, so every check here is aga
 import numpy as np
 import pytest
 
-from conftest import DATA, stripped
+from conftest import DATA, needs_shared, stripped
 from footfall import bvh
 from footfall.cli import app
 from footfall.evaluate import evaluate_motion
@@ -104,3 +104,31 @@ def test_an_arm_standing_as_a_leg_has_no_knee():
     from footfall.body import _HAND_NAME
     assert not [p.name for p in points if p.kind == "knee" and _HAND_NAME.search(p.name)]
     assert sum(p.kind == "knee" for p in points) == 2
+
+
+@needs_shared
+def test_a_glitch_frame_is_lifted_out_of_the_floor(monkeypatch):
+    """CMU 01_14 at 30 fps: frame 514 is a capture glitch (the true root drops 8 cm for that frame
+    and the left leg stretches 5.7 cm, its toe tip 7 cm under the true floor). The grounding
+    smooths the spike over, so the toe tip went 4.2 cm under footfall's floor there. Nothing goes
+    through the floor: that frame is lifted until no joint is more than 2 cm under it, the report
+    says so, and no other frame moves."""
+    import variants
+
+    from conftest import SHARED
+    from footfall.evaluate import truth_from
+
+    motion = variants.decimated(bvh.load(SHARED / "cmu_01_14_playground_climb_jump_down.bvh"), 4)
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    truth, _ = truth_from(motion, Options(), flights=[])
+    lowest = (truth.joints[:, :, 1] + result.grounding.translation[:, None, 1]).min(axis=1)
+    assert lowest[truth.first:].min() >= -0.02
+    lifted = [w for w in result.warnings if w.startswith("lifted the body")]
+    assert len(lifted) == 1 and "(514-515)" in lifted[0], result.warnings
+    from footfall import pipeline
+
+    monkeypatch.setattr(pipeline, "_floor_lift", lambda lowest, *_: np.zeros(len(lowest)))
+    unlifted = ground_motion(bvh.parse_bvh(strip_bytes(motion))).grounding.translation
+    moved = np.flatnonzero(result.grounding.translation[:, 1] != unlifted[:, 1])
+    assert moved.tolist() == [514] and 0.0 < result.grounding.translation[514, 1] - unlifted[514, 1] < 0.03
+    assert np.array_equal(result.grounding.translation[:, [0, 2]], unlifted[:, [0, 2]])

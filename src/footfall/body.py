@@ -860,14 +860,16 @@ def segment_masses(skeleton: Skeleton, carrier: int) -> tuple[tuple[int, int, fl
 
 def positions_needed(skeleton: Skeleton, carrier: int) -> list[int]:
     """The joints whose positions body inference and grounding read: the carrier, every End
-    Site (or leaf joint) below it, the named foot chains and their knees."""
+    Site (or leaf joint) below it, the named foot chains, their knees and hips."""
     needed = {carrier}
     parents = {j.parent for j in skeleton.joints}
     needed.update(i for i, j in enumerate(skeleton.joints) if i not in parents and skeleton.is_descendant(i, carrier))
     chains = feet_by_name(skeleton, carrier)
     for chain in chains:
         needed.update(chain)
-        needed.add(knee_of(skeleton, chain))
+        knee = knee_of(skeleton, chain)
+        needed.update((knee, skeleton.joints[knee].parent if knee >= 0 else -1))  # the thigh's joint: the hip a
+        # body sits or lies on
     needed.add(leg_root(skeleton, carrier, chains))
     needed.update(elbow_of(skeleton, hand)[0] for hand in hand_end_sites(skeleton))  # floor work's contacts
     return sorted(j for j in needed if j >= 0)

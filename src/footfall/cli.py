@@ -294,7 +294,7 @@ def _describe(summary: dict, output: str) -> str:
         lines.append(f"  in the air  the take {' and '.join(e for e in ends if e)} (cut mid-flight?)")
     if summary.get("grips"):
         grips = summary["grips"]
-        lines.append(f"  hanging     from the hands in {len(grips)} phases (frames "
+        lines.append(f"  hanging     from the hands in {len(grips)} phase{'s' if len(grips) > 1 else ''} (frames "
                      f"{', '.join(f'{a}-{b}' for a, b in grips[:6])}{', ...' if len(grips) > 6 else ''}): "
                      "both hands at the chin or above holding their distance, where the feet would swing the body "
                      "harder than friction allows or it would fall; they hold its height too, and let go above the "
@@ -304,7 +304,7 @@ def _describe(summary: dict, output: str) -> str:
                                          if summary.get("starts_hanging_m") is not None else ""))
     if summary.get("seats"):
         seats = summary["seats"]
-        lines.append(f"  seated      in {len(seats)} phases (frames "
+        lines.append(f"  seated      in {len(seats)} phase{'s' if len(seats) > 1 else ''} (frames "
                      f"{', '.join(f'{a}-{b}' for a, b in seats[:6])}{', ...' if len(seats) > 6 else ''}): "
                      "the centre of mass far outside what the feet stand on for 0.5 s or more, the body not "
                      "falling as it would: a seat carries it (an edge, legs dangling) and holds its height")

@@ -365,7 +365,8 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     hands, head_height = (_grip_parts(motion, body, pose, grip) if options.method == "footfall" and options.hang
                           else (None, None))
     com = pose.com @ body.canonical.T
-    lowest = (pose.at_many(sorted(pose.kept)) @ body.canonical[1]).min(axis=1)  # any joint's height, carrier left out
+    lowest = (pose.at_many(sorted(set(pose.kept) - {carrier.value})) @ body.canonical[1]).min(axis=1)  # any joint's
+    # height but the carrier's (a floor root, which sits at the floor: no body part)
     rotations = None
     pose.kept.clear()  # every position needed is in `points` now
     input_travel = _input_travel_m(motion, body, pose)
@@ -389,16 +390,24 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
         if rescale != 1.0:
             others = None if others is None else {part: h * rescale for part, h in others.items()}
             lowest, input_travel = lowest * rescale, input_travel * rescale
-    world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
-    local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
     warnings = list(body.warnings) + list(grounding.warnings) + _clip_warnings(grounding, frame_time, first)
     if others is not None:
         warnings += _parts_below_floor(others, grounding.translation[:, 1] - options.ground, frame_time, first)
+    sinking = lowest + grounding.translation[:, 1] - options.ground < -SINK_DEPTH  # before any lift: floor work's cue
+    sinking[:first] = False
+    lift = (_floor_lift(lowest, grounding.translation[:, 1], options.ground, sinking)
+            if options.method == "footfall" else np.zeros(len(sinking)))
+    if lift.any():  # nothing goes through the floor: a glitch's frame, what floor work left under it
+        grounding.translation[:, 1] += lift
+        warnings.append(f"lifted the body by up to {100 * lift.max():.1f} cm in {int(sinking.sum())} frame{'s' if sinking.sum() > 1 else ''} "
+                        f"({_ranges(_runs(sinking))}) where a joint would go more than "
+                        f"{100 * SINK_DEPTH:.0f} cm under the floor")
+    world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
+    local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
     result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
                     fps_how=fps_how, warnings=warnings, carrier_values=carrier_values,
                     input_travel_m=input_travel, floor_how=_floor_how(options), contacts_how=contacts,
-                    sinking=lowest + grounding.translation[:, 1] - options.ground < -SINK_DEPTH)
-    result.sinking[:first] = False
+                    sinking=sinking)
     result.seconds = time.perf_counter() - started
     return result
 
@@ -678,6 +687,14 @@ BELOW_FLOOR = 0.03  # m: a knee or hand joint centre this far under the floor is
 SINK_DEPTH = 0.02  # m: any joint centre this far under the floor, for BELOW_FLOOR_SECONDS in all, asks for
 # floor work's contacts (the evaluation's penetration depth: a pad is 1-2 cm of tissue under a joint)
 BELOW_FLOOR_SECONDS = 0.1  # ... for this long (a glitch is shorter)
+LIFTED_TO = SINK_DEPTH - 1e-4  # m under the floor: where a joint deeper than SINK_DEPTH is lifted to, at the last
+# (a one-frame glitch of the capture, what floor work's contacts leave under it)
+
+
+def _floor_lift(lowest: np.ndarray, height: np.ndarray, ground: float, sinking: np.ndarray) -> np.ndarray:
+    """(F,) metres to lift the carrier by on the ``sinking`` frames: its ``lowest`` joint (carrier
+    height left out) to LIFTED_TO under the floor at ``ground``; 0 elsewhere."""
+    return np.where(sinking, ground - LIFTED_TO - lowest - height, 0.0)
 
 
 def _other_parts_heights(motion: Motion, body: BodyModel, pose, grip, limbs: bool = True) -> dict[str, np.ndarray] | None:
