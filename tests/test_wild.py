@@ -96,6 +96,18 @@ def test_every_leg_that_reaches_the_floor_is_a_foot():
     assert abs(result.summary()["distance_m"] - PLAIN.summary()["distance_m"]) < 0.1
 
 
+def test_four_legs_push_off_into_a_jump_as_two_do():
+    """The bundled vertical jump on four legs (each front foot its hind foot moved a constant
+    step): the push-off's pendulum was a biped's only, so on four legs the flight kept the
+    stance's velocity and the path came out 14.5 % off against the biped's 8.0 (CMU 01_01's
+    forward jumps: 8.0 against 2.3). The feet push alike however many: within 1.2x of the biped."""
+    jump = bvh.load(DATA / "cmu_02_04_jump_vertical_balance.bvh")
+    biped = evaluate_motion(jump, ["footfall"], Options(), None, "jump")["methods"]["footfall"]
+    quadruped = evaluate_motion(variants.quadruped(jump), ["footfall"], Options(), None, "quad")["methods"]["footfall"]
+    assert quadruped["flights_found"] == biped["flights_found"] == 1
+    assert quadruped["drift_pct"] < 1.2 * biped["drift_pct"], (quadruped["drift_pct"], biped["drift_pct"])
+
+
 def _child(motion: bvh.Motion) -> bvh.Motion:
     """The capture as a child's: 0.55 the size in inches (hips 0.50 m), sqrt(0.55) the time (the
     same motion under the same gravity)."""

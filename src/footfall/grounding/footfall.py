@@ -152,10 +152,12 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
 
 def _feet_alone(flights: list[tuple[int, int]], data: GroundingInput, hands: "hanging.Hands | None",
                 dt: float) -> np.ndarray:
-    """(flights,) whether each take-off is pushed by two feet alone: a body on more than two feet
-    (the pendulum is a biped's), or with its hands up at a bar (``hands``'s grip candidates) within
-    COM_PRIOR_SECONDS before it, is pushed or pulled by more than the ground under its feet."""
-    if not _two_feet(data):
+    """(flights,) whether each take-off is pushed by the feet alone: a body with its hands up at a
+    bar (``hands``'s grip candidates) within COM_PRIOR_SECONDS before it is pulled by more than the
+    ground under its feet. Two feet or four: the pendulum about the weighted support is any legged
+    body's (on four legs without it the quadruped variant's jumps came out 2.6x the biped's drift,
+    01_01 8.0 % against 2.3)."""
+    if data.point_feet is None or not any(f >= 0 for f in data.point_feet):
         return np.zeros(len(flights), bool)
     candidates = hands.candidates if hands is not None else []
     prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
