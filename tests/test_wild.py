@@ -131,6 +131,20 @@ def test_a_childs_jump_is_read_in_inches_from_its_flight():
     assert scores["drift_pct"] < 1.2 * original["drift_pct"]
 
 
+def test_a_childs_run_that_nothing_scales_says_its_units_are_unconfirmed():
+    """A child's 1.2 s run (the bundled run at 0.55 the size, in inches): its flights are too
+    short to weigh gravity by and it is no walk, so the nearer an adult's size stays (CMU's unit,
+    hips 1.15 m) and the path comes out 21 % off. That was said only inside the units line; a
+    warning now says the units are unconfirmed and names the other size. A child's jump, which
+    its flight scales, and the CMU walk, which only one unit makes human, say nothing."""
+    run = bvh.load(next(p for p in DATA.glob("cmu_09_06_run*.bvh")))
+    warned = [w for w in _ground(_child(run)).warnings if w.startswith("units unconfirmed")]
+    assert len(warned) == 1 and "0.52 m in in" in warned[0] and "--units" in warned[0], warned
+    jump = bvh.load(next(p for p in DATA.glob("cmu_02_04*.bvh")))
+    for confirmed in (_child(jump), WALK, _child(WALK)):
+        assert not [w for w in _ground(confirmed).warnings if w.startswith("units unconfirmed")]
+
+
 def test_a_childs_walk_is_read_in_inches_from_its_stride():
     """A walk has no flight to weigh the scale by. Read in CMU's unit (hips 1.13 m, the nearer an
     adult's) the child's walk strides every 0.82 s, a 0.47 m hip height's stride by dynamic

@@ -489,7 +489,9 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     fits = ", ".join(f"{ratios[n]:.2f} g in {n}" for n in ratios)
     if best == body.unit_name or abs(np.log(max(ratios[best], 1e-6))) > SCALE_FIT:
         how = f"{body.units.how}; the long flights fall at {fits}"
-        return replace(body, units=Inferred(scale, how)), grounding
+        kept = replace(body, units=Inferred(scale, how))
+        return (kept if best == body.unit_name and abs(np.log(max(ratios[best], 1e-6))) <= SCALE_FIT
+                else _unconfirmed(kept, others, f"the long flights fall at {fits}")), grounding
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
            f"({body.measure[1] * scale:.2f} m) and {others}; the long flights fall at {fits}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
@@ -511,7 +513,8 @@ def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: Grounding
     airborne = float(np.mean(grounding.airborne[data.first:])) if len(grounding.airborne) > data.first else 1.0
     if walk is None or walk.steadiness < gait.STEADY or airborne > gait.WALK_AIRBORNE:
         how = f"{body.units.how}; also a human's {body.measure[0]}: {others} (no long flight or steady walk to tell by)"
-        return replace(body, units=Inferred(scale, how)), grounding
+        return _unconfirmed(replace(body, units=Inferred(scale, how)), others,
+                            "no flight of 0.3 s or more and no steady walk tells them apart"), grounding
     leg = body.measure[1] * scale
     similar = gait.walking_leg_length(walk, leg, GRAVITY)
     misfit = {name: abs(np.log(similar / (body.measure[1] * UNITS_TO_M[name]))) for name in tries}
@@ -519,11 +522,22 @@ def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: Grounding
     told = (f"the walk's stride, {walk.length / leg:.2f} hip heights every {walk.period_s:.2f} s, is a "
             f"{similar:.2f} m hip height's by dynamic similarity")
     if best == body.unit_name or misfit[best] > WALK_FIT:
-        return replace(body, units=Inferred(scale, f"{body.units.how}; also a human's {body.measure[0]}: "
-                                                   f"{others}; {told}")), grounding
+        kept = replace(body, units=Inferred(scale, f"{body.units.how}; also a human's {body.measure[0]}: "
+                                                   f"{others}; {told}"))
+        return (kept if best == body.unit_name and misfit[best] <= WALK_FIT else _unconfirmed(kept, others, told)), grounding
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
            f"({leg:.2f} m) and {others}; {told}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
+
+
+def _unconfirmed(body: BodyModel, others: str, why: str) -> BodyModel:
+    """The body with a warning that its units are the nearest an adult's size and nothing in the
+    motion confirmed them against another common unit's human size (a child's capture in inches
+    reads as a tall adult's in CMU's unit: check)."""
+    size = f"{body.measure[1] * float(body.units.value):.2f} m"
+    return replace(body, warnings=tuple(body.warnings) + (
+        f"units unconfirmed: the {body.measure[0]} is a human's in {body.unit_name} ({size}, kept: the nearer an "
+        f"adult's) and {others}; {why}. If the body is not that size, pass --units",))
 
 
 LOOP_COPIES = 5  # cycles laid end to end; the middle one is the loop's grounding
