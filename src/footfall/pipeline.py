@@ -399,8 +399,9 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
             if options.method == "footfall" else np.zeros(len(sinking)))
     if lift.any():  # nothing goes through the floor: a glitch's frame, what floor work left under it
         grounding.translation[:, 1] += lift
-        warnings.append(f"lifted the body by up to {100 * lift.max():.1f} cm in {int(sinking.sum())} frame{'s' if sinking.sum() > 1 else ''} "
-                        f"({_ranges(_runs(sinking))}) where a joint would go more than "
+        lifted = int(np.count_nonzero(lift))
+        warnings.append(f"lifted the body by up to {100 * lift.max():.1f} cm in {lifted} frame{'s' if lifted > 1 else ''} "
+                        f"({_ranges(_runs(lift > 0))}) where a joint would go more than "
                         f"{100 * SINK_DEPTH:.0f} cm under the floor")
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
@@ -487,11 +488,10 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
         return _scale_from_walk(body, data, grounding, tries, others)
     best = min(ratios, key=lambda n: abs(np.log(max(ratios[n], 1e-6))))
     fits = ", ".join(f"{ratios[n]:.2f} g in {n}" for n in ratios)
-    if best == body.unit_name or abs(np.log(max(ratios[best], 1e-6))) > SCALE_FIT:
-        how = f"{body.units.how}; the long flights fall at {fits}"
-        kept = replace(body, units=Inferred(scale, how))
-        return (kept if best == body.unit_name and abs(np.log(max(ratios[best], 1e-6))) <= SCALE_FIT
-                else _unconfirmed(kept, others, f"the long flights fall at {fits}")), grounding
+    fits_best = abs(np.log(max(ratios[best], 1e-6))) <= SCALE_FIT
+    if best == body.unit_name or not fits_best:
+        kept = replace(body, units=Inferred(scale, f"{body.units.how}; the long flights fall at {fits}"))
+        return (kept if fits_best else _unconfirmed(kept, others, f"the long flights fall at {fits}")), grounding
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
            f"({body.measure[1] * scale:.2f} m) and {others}; the long flights fall at {fits}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
@@ -521,10 +521,11 @@ def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: Grounding
     best = min(misfit, key=misfit.get)
     told = (f"the walk's stride, {walk.length / leg:.2f} hip heights every {walk.period_s:.2f} s, is a "
             f"{similar:.2f} m hip height's by dynamic similarity")
-    if best == body.unit_name or misfit[best] > WALK_FIT:
+    fits_best = misfit[best] <= WALK_FIT
+    if best == body.unit_name or not fits_best:
         kept = replace(body, units=Inferred(scale, f"{body.units.how}; also a human's {body.measure[0]}: "
                                                    f"{others}; {told}"))
-        return (kept if best == body.unit_name and misfit[best] <= WALK_FIT else _unconfirmed(kept, others, told)), grounding
+        return (kept if fits_best else _unconfirmed(kept, others, told)), grounding
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
            f"({leg:.2f} m) and {others}; {told}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
