@@ -179,6 +179,34 @@ def test_a_step_down_is_read_where_the_lowered_foot_has_landed(step):
     assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.06  # was 0.22 / 0.23
 
 
+def test_a_surface_stood_on_again_is_read_at_its_height():
+    """A chain that steps up 0.3 m onto a block, down to the floor and up onto the same block
+    again reads the second step 0.34 m: the block is the one it stood on, not a new one 4 cm
+    higher. A level within 5 cm of one stood on before is that surface; a step to a level 8 cm
+    from every other is a new one."""
+    from footfall.grounding.terrain import _levels_of
+
+    holds = [(0, 10, 0), (5, 20, 1), (15, 30, 0), (25, 40, 1), (35, 50, 0)]
+    links = [(k, k + 1, np.arange(holds[k + 1][0], holds[k][1])) for k in range(4)]
+    levels, chains = _levels_of(holds, links, [0.3, 0.0, -0.3, 0.34])
+    assert levels == pytest.approx([0.0, 0.3, 0.3, 0.0, 0.3]) and chains == [0] * 5
+    levels, _ = _levels_of(holds, links, [0.3, 0.0, -0.3, 0.38])
+    assert levels[-1] == pytest.approx(0.38)
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_03_03_terrain_walk.bvh").exists(), reason="../shared/terrain is not here")
+def test_a_walk_back_and_forth_over_blocks_keeps_its_height():
+    """CMU 03_03 walks 38 s back and forth over blocks 5-42 cm high. At 30 fps each step's reading
+    scatters by a few cm and the chain of steps rose 20-30 cm above the truth by the take's middle
+    (vertical RMSE 18 cm); read as the same surfaces when the chain comes back to them, 11 cm."""
+    import variants
+
+    motion = variants.decimated(bvh.load(SHARED_TERRAIN / "cmu_03_03_terrain_walk.bvh"), 4)
+    truth, _ = truth_from(motion, Options(), flights=[])
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.14  # was 0.182
+
+
 def test_nothing_stands_under_a_chains_floor():
     """A chain's floor is the lowest level it stands on 0.3 s or more; a level read below it for
     less (a random-angle take's 0.2 s, 14 cm under) is that floor too, as one just under it is:

@@ -20,6 +20,8 @@ LEVEL_TOLERANCE = 0.1  # m: a step between two planted feet under this is no sup
 # capture's feet disagree on one floor by up to 10 cm (CMU's dances and jumps: a foot on pointe, or landing on its
 # heel, beside a flat one), and its floor drifts ~5 cm in 3 m; stairs rise 15-18 cm, a curb 10-15
 STILL_SPEED = 0.8  # m/s: two feet whose pads move this slowly against each other both stand (a swing: 1-5 m/s)
+SURFACE_MATCH = 0.05  # m: a level read this near one its chain has stood on is that surface, revisited (a step's
+# reading scatters ~2 cm; terrain's distinct surfaces lie 5 cm apart and more: CMU's blocks 5-42 cm, stairs 15-18)
 FOOTHOLD_SECONDS = 0.05  # a foot planted this long is a foothold (a heel strike's impact: ~40 ms)
 HANDOVER_SECONDS = 0.35  # the double support between two feet's planted runs lies this near them (pass-1
 # contact starts late on a foot landing on a step above the other, ends early on one left above)
@@ -181,16 +183,25 @@ def _levels_of(holds: list, links: list, steps: list) -> tuple[list[float], list
     by double supports form one chain, each its link's step (_steps) above the last when the step
     is over LEVEL_TOLERANCE and the upper one bears the body alone at some time (_carries_alone);
     else on the same level (the feet's own noise on one floor, which would add up over a walk, or
-    a foot held up). A handover with no double support (a flight, a gap) starts another chain,
-    since nothing measured links the heights across it (a flight's take-off and landing velocities
-    are biased by the push-off and the impact by as much as its fall)."""
+    a foot held up). A level so reached within SURFACE_MATCH of one the chain has already stood on
+    is that one: the same surface revisited (a walk back and forth over blocks, whose steps' errors
+    added up to 20-30 cm over CMU 03_03's 38 s at 30 fps). A handover with no double support (a
+    flight, a gap) starts another chain, since nothing measured links the heights across it (a
+    flight's take-off and landing velocities are biased by the push-off and the impact by as much
+    as its fall)."""
     levels, chains = [0.0] * len(holds), list(range(len(holds)))
     for (j, i, frames), step in zip(links, steps):
         if step is None:
             continue
         upper = i if step > 0 else j
-        levels[i] = levels[j] + (step if abs(step) > LEVEL_TOLERANCE and _carries_alone(holds, upper) else 0.0)
         chains[i] = chains[j]
+        if abs(step) <= LEVEL_TOLERANCE or not _carries_alone(holds, upper):
+            levels[i] = levels[j]
+            continue
+        reached = levels[j] + step
+        stood = [levels[k] for k in range(i) if chains[k] == chains[i]]
+        nearest = min(stood, key=lambda level: abs(level - reached))
+        levels[i] = nearest if abs(nearest - reached) <= SURFACE_MATCH else reached
     return levels, chains
 
 
