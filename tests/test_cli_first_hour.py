@@ -140,3 +140,24 @@ def test_one_ctrl_c_stops_a_batch_and_reports_what_finished(tmp_path):
     assert 0 < len(written) < 150 and len(rows) == len(written)
     assert sorted(row["output"].rsplit("/", 1)[-1] for row in rows) == written
     assert not list(out.rglob(".*.tmp"))
+
+
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")  # the interrupt dropped, as meant
+def test_an_interrupt_dropped_in_a_finaliser_still_stops_the_batch():
+    """A Ctrl-C that fires while the interpreter runs a finaliser is printed there and dropped
+    (the pool's futures and pipes have them): the batch of 150 takes once ran on to its end with
+    exit 0. The batch's interrupt is a flag too, which it checks between results."""
+    import os
+
+    from footfall.cli import _InterruptFlag
+
+    class Finalised:
+        def __del__(self):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)  # the handler runs here, and its KeyboardInterrupt is dropped
+
+    with pytest.raises(KeyboardInterrupt):
+        with _InterruptFlag() as stop:
+            Finalised()
+            stop.check()
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # put back
