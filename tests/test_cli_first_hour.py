@@ -116,7 +116,9 @@ def test_units_are_read_in_any_case_and_checked_against_the_body(tmp_path):
 def test_one_ctrl_c_stops_a_batch_and_reports_what_finished(tmp_path):
     """150 takes on the default pool: one SIGINT once a few are written stops it within 2 s, exit 130,
     one line saying so, the report holding exactly the files written, no temporary file left,
-    no traceback from the workers."""
+    no traceback from the workers. The batch is started as from a terminal, Ctrl-C not ignored: a
+    job started in the background (``cmd &``) inherits SIGINT ignored, and the batch, rightly,
+    ran on to its end with exit 0 there."""
     folder = tmp_path / "takes"
     folder.mkdir()
     source = DATA / "cmu_03_01_walk_uneven_terrain.bvh"
@@ -124,7 +126,8 @@ def test_one_ctrl_c_stops_a_batch_and_reports_what_finished(tmp_path):
         shutil.copy(source, folder / f"t{k:03d}.bvh")
     out, report = tmp_path / "out", tmp_path / "report.jsonl"
     process = subprocess.Popen([FOOTFALL, "ground", str(folder), "-o", str(out), "--report", str(report)],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (out.is_dir() and len(list(out.glob("*.bvh"))) >= 4):
         time.sleep(0.05)  # under way: some files written, most not
@@ -140,24 +143,3 @@ def test_one_ctrl_c_stops_a_batch_and_reports_what_finished(tmp_path):
     assert 0 < len(written) < 150 and len(rows) == len(written)
     assert sorted(row["output"].rsplit("/", 1)[-1] for row in rows) == written
     assert not list(out.rglob(".*.tmp"))
-
-
-@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")  # the interrupt dropped, as meant
-def test_an_interrupt_dropped_in_a_finaliser_still_stops_the_batch():
-    """A Ctrl-C that fires while the interpreter runs a finaliser is printed there and dropped
-    (the pool's futures and pipes have them): the batch of 150 takes once ran on to its end with
-    exit 0. The batch's interrupt is a flag too, which it checks between results."""
-    import os
-
-    from footfall.cli import _InterruptFlag
-
-    class Finalised:
-        def __del__(self):
-            os.kill(os.getpid(), signal.SIGINT)
-            time.sleep(0.05)  # the handler runs here, and its KeyboardInterrupt is dropped
-
-    with pytest.raises(KeyboardInterrupt):
-        with _InterruptFlag() as stop:
-            Finalised()
-            stop.check()
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # put back

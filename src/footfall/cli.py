@@ -493,23 +493,19 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
         bar = progress.add_task("ground", total=len(tasks), failed=0)
         results = []
 
-        stop = _InterruptFlag()
-
         def finished(result) -> None:
             nonlocal failed
             results.append(result)
             failed += result[2] is not None
             progress.update(bar, advance=1, failed=failed)
-            stop.check()
 
         interrupted = False
         try:
-            with stop:
-                if jobs > 1 and len(tasks) > 1:
-                    _parallel(tasks, min(jobs, len(tasks)), finished, stop)
-                else:
-                    for task in tasks:
-                        finished(_batch_job(task))
+            if jobs > 1 and len(tasks) > 1:
+                _parallel(tasks, min(jobs, len(tasks)), finished)
+            else:
+                for task in tasks:
+                    finished(_batch_job(task))
         except KeyboardInterrupt:  # one Ctrl-C: stop now, and report what finished
             interrupted = True
     if interrupted:
@@ -541,60 +537,21 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
         raise typer.Exit(1)
 
 
-class _InterruptFlag:
-    """Ctrl-C as a flag as well as a KeyboardInterrupt, while the batch runs: an interrupt that
-    fires while the interpreter runs a finaliser (a future's or a pipe's, in the pool's
-    bookkeeping) is printed and dropped there, and the batch ran on to its end with exit 0 (seen
-    once in 150 takes under load). ``check`` raises it again where the batch can act on it."""
-
-    def __init__(self) -> None:
-        self.raised = False
-        self.previous = None
-
-    def _handle(self, signum, frame) -> None:
-        self.raised = True
-        raise KeyboardInterrupt
-
-    def check(self) -> None:
-        if self.raised:
-            raise KeyboardInterrupt
-
-    def __enter__(self) -> "_InterruptFlag":
-        import signal
-        import threading
-
-        if threading.current_thread() is threading.main_thread():
-            self.previous = signal.signal(signal.SIGINT, self._handle)
-        return self
-
-    def __exit__(self, *exc) -> None:
-        import signal
-
-        if self.previous is not None:
-            signal.signal(signal.SIGINT, self.previous)
-
-
 def _ignore_interrupts() -> None:  # in each worker: Ctrl-C is the parent's to handle, once
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _parallel(tasks: list, workers: int, finished, stop: _InterruptFlag | None = None) -> None:
+def _parallel(tasks: list, workers: int, finished) -> None:
     """Run _batch_job over ``tasks`` in a process pool, calling ``finished`` as each completes; on
-    Ctrl-C (or ``stop`` raised: _InterruptFlag) the pending ones are cancelled and the running
-    ones stopped at once."""
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait  # only for --jobs
+    Ctrl-C the pending ones are cancelled and the running ones stopped at once."""
+    from concurrent.futures import ProcessPoolExecutor, as_completed  # only for --jobs
 
     pool = ProcessPoolExecutor(max_workers=workers, initializer=_ignore_interrupts)
     try:
-        pending = {pool.submit(_batch_job, task) for task in tasks}
-        while pending:
-            done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
-            for future in done:
-                finished(future.result())
-            if stop is not None:
-                stop.check()
+        for future in as_completed([pool.submit(_batch_job, task) for task in tasks]):
+            finished(future.result())
     except KeyboardInterrupt:
         processes = list(getattr(pool, "_processes", {}).values())
         pool.shutdown(wait=False, cancel_futures=True)
