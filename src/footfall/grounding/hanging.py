@@ -15,7 +15,7 @@ import numpy as np
 
 from .flights import shortest_stance, takeoff_velocity
 from .model import FRICTION, GRAVITY
-from .signal import low_pass, mask_runs, smoothed_acceleration
+from .signal import low_pass, mask_runs, physics_window, smoothed_acceleration
 from .terrain import LEVEL_TOLERANCE
 
 CHIN_SHARE = 0.3  # of the head top's height over the carrier: the chin lies this far below the top (an adult's
@@ -75,7 +75,15 @@ def hang_from_grips(horizontal: np.ndarray, com_h: np.ndarray, hands: np.ndarray
 
 
 def _mean_square_acceleration(path: np.ndarray, dt: float) -> float:
-    """Mean over frames of a (frames, 2) horizontal path's squared acceleration (smoothed)."""
+    """Mean over frames of a (frames, 2) horizontal path's squared acceleration over ~75 ms (the
+    physics window): smoothed (smoothed_acceleration) where the window spans 5 frames or more;
+    where it spans fewer (30 fps and below) the 3-point second difference, over 2 frames (67 ms
+    at 30 fps), not two central differences' 4 (133 ms), which read a path half as hard as at
+    120 fps: CMU 01_08's grip of 2.2 s needed 11 (m/s^2)^2 at 30 fps against friction's 24 and
+    was read as a seat (82 now; 77 at 120 fps), and 01_14 at 20 fps started on a seat 0.9 m up,
+    not hanging from the bars."""
+    if physics_window(dt) < 5 and len(path) > 2:
+        return float(np.mean(np.sum((np.diff(path, n=2, axis=0) / (dt * dt)) ** 2, axis=1)))
     return float(sum(np.mean(smoothed_acceleration(path[:, axis], dt, 0) ** 2) for axis in range(path.shape[1])))
 
 

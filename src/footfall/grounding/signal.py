@@ -212,12 +212,17 @@ def _savgol_kernel(window: int) -> np.ndarray:
     return np.linalg.pinv(design)[0]
 
 
+def physics_window(dt: float) -> int:
+    """The frames, odd, that PHYSICS_WINDOW_SECONDS spans (3 at 30 fps and below: too few to smooth)."""
+    return int(round(PHYSICS_WINDOW_SECONDS / dt)) | 1
+
+
 def smoothed(series: np.ndarray, dt: float, first: int) -> np.ndarray:
     """Savitzky-Golay (quadratic) over ~75 ms: keeps parabolas exact, removes jitter. The
     ends use the quadratic fitted to the first and last window: scipy.signal.savgol_filter with
     mode="interp" to 1e-15 (tested), here in numpy because every grounding runs it and importing
     scipy.signal costs a run 1.1 s, twice the bundled walk's whole grounding."""
-    window = int(round(PHYSICS_WINDOW_SECONDS / dt)) | 1
+    window = physics_window(dt)
     out = series.copy()
     if window >= 5 and len(series) - first > window:
         part = series[first:]
