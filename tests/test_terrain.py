@@ -207,6 +207,29 @@ def test_a_walk_back_and_forth_over_blocks_keeps_its_height():
     assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.14  # was 0.182
 
 
+def test_a_staircase_climbed_one_way_keeps_its_rise():
+    """Eight stairs of 17 cm, each climbed landing on the heel beside the other foot's pushing toe.
+    Every step pairs the same pads, and their median, which _steps takes off as the pads' own
+    disagreement, is the rise itself: the stairs read flat. The disagreement taken off is at most
+    5 cm (a pairing's on one floor: 1-5 cm in CMU's walks), so each stair reads 12 cm at least
+    (the median still takes 5 cm of each: a climb's pads cannot be told from its steps)."""
+    from footfall.grounding.terrain import _steps
+
+    rise, n = 0.17, 8
+    feet = np.array([0, 0, 1, 1])  # each foot's heel and toe tip
+    holds = [(10 * k, 10 * k + 15, k % 2) for k in range(n)]
+    bottoms = np.ones((10 * n + 20, 4))
+    links = []
+    for k in range(1, n):
+        frames = np.arange(10 * k, 10 * k + 5)
+        later, earlier = 2 * holds[k][2], 2 * holds[k - 1][2]
+        bottoms[frames, later], bottoms[frames, later + 1] = rise * k, rise * k + 0.05  # the landing heel
+        bottoms[frames, earlier + 1], bottoms[frames, earlier] = rise * (k - 1), rise * (k - 1) + 0.05  # the toe
+        links.append((k - 1, k, frames))
+    steps = _steps(holds, links, bottoms, feet)
+    assert min(steps) > 0.11  # was 0.0 each
+
+
 def test_nothing_stands_under_a_chains_floor():
     """A chain's floor is the lowest level it stands on 0.3 s or more; a level read below it for
     less (a random-angle take's 0.2 s, 14 cm under) is that floor too, as one just under it is:

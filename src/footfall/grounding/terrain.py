@@ -16,6 +16,8 @@ import numpy as np
 from .signal import mask_runs
 
 BIAS_SAMPLES = 3  # links of one pairing of pad kinds, at least, to measure its disagreement on
+DISAGREEMENT_MAX = 0.05  # m: the pads' own disagreement taken off the steps, at most (CMU's walks: 1-5 cm, 03_01's
+# 4-5: at 3 cm its drift went 3.4 -> 17 %); a pairing's median beyond it holds real steps, all one way (a climb)
 LEVEL_TOLERANCE = 0.1  # m: a step between two planted feet under this is no support above the other: a
 # capture's feet disagree on one floor by up to 10 cm (CMU's dances and jumps: a foot on pointe, or landing on its
 # heel, beside a flat one), and its floor drifts ~5 cm in 3 m; stairs rise 15-18 cm, a curb 10-15
@@ -155,8 +157,11 @@ def _steps(holds: list, links: list, bottoms: np.ndarray, feet: np.ndarray) -> l
     disagreement. A landing heel beside a pushing-off toe reads a step wherever their pads'
     radii are off (by 1-5 cm in CMU's walks, the same way at every step: over a 16 s walk that adds
     up to 0.6 m), so the median step of each pairing of pad kinds is taken off its steps: real
-    steps go up and down. Pairings are per pair of limbs: a crawl's hand against a foot is no foot
-    against a foot. None for a link without a double support."""
+    steps go up and down. Where they all go one way (a ladder, a staircase), the median holds the
+    climb: the disagreement taken off is at most DISAGREEMENT_MAX (01_06's ladder read each of its
+    steps 0.4-10 cm short, and a staircase of 17 cm steps would read flat). Pairings are per pair
+    of limbs: a crawl's hand against a foot is no foot against a foot. None for a link without a
+    double support."""
     by_foot = {f: bottoms[:, feet == f] for f in set(feet[feet >= 0].tolist())}
     raw, pairs = [], []
     for j, i, frames in links:
@@ -174,7 +179,8 @@ def _steps(holds: list, links: list, bottoms: np.ndarray, feet: np.ndarray) -> l
         if p is not None:
             by_pair.setdefault(p, []).append(r)
             by_limbs.setdefault(p[0], []).append(r)
-    bias = {p: float(np.median(same if len(same) >= BIAS_SAMPLES else by_limbs[p[0]])) for p, same in by_pair.items()}
+    bias = {p: float(np.clip(np.median(same if len(same) >= BIAS_SAMPLES else by_limbs[p[0]]),
+                             -DISAGREEMENT_MAX, DISAGREEMENT_MAX)) for p, same in by_pair.items()}
     return [None if r is None else r - bias[p] for r, p in zip(raw, pairs)]
 
 
