@@ -39,11 +39,13 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
                                data.first))
     if holds:
         levels = terrain.level_field(holds, data.point_feet, len(points))
-        stepped, _, stepped_reading = _ground(points, com, data, smoothed, hands, data.ground + levels,
-                                              data.ground + terrain.level_field(holds, data.point_feet, len(points),
-                                                                                left=True))
-        if data.terrain == "terrain" or _more_physical(stepped_reading, feet_reading):
-            result = stepped
+        # the footholds' heights are taken where they leave no more frames in the air than one floor
+        # (_more_physical), which the heights alone tell: the rest of the stages runs only then
+        vertical = _vertical(points, com, data, data.ground + levels)
+        if data.terrain == "terrain" or _more_physical(vertical.airborne, feet_reading.airborne):
+            result, _, _ = _ground(points, com, data, smoothed, hands, data.ground + levels,
+                                   data.ground + terrain.level_field(holds, data.point_feet, len(points), left=True),
+                                   vertical)
             result.footholds = terrain.placed(holds, points, result.translation, data.point_feet)
     if smoothed == "jitter" and result.likely_fps is not None:
         result = _rate_as_captured(result, data)
@@ -65,13 +67,20 @@ def _rate_as_captured(result: GroundingResult, data: GroundingInput) -> Groundin
     return result
 
 
-def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed: str | None,
-            hands: "hanging.Hands | None", floor,
-            left_floor: np.ndarray | None = None) -> tuple[GroundingResult, "Support", "FeetReading"]:
-    """The method's stages on cleaned input (``hands``: hanging.held_hands), over a floor at
-    ``floor``: one height, or (F, K) one under each pad at each frame (terrain; ``left_floor``,
-    (F, K): the level each foot steps off to, terrain.level_field's ``left``). Also what the feet
-    alone say, before the hands hold the body anywhere (terrain reads its footholds from it)."""
+class Vertical(NamedTuple):
+    """The heights' stages (_vertical): what the rest of _ground starts from."""
+    support: "Support"
+    lever: np.ndarray  # (F, 2) the COM's offset from the lowest pad
+    flights: list  # (k, n) each flight's take-off and landing
+    leading: tuple | None  # started_in_air's answer
+    y: np.ndarray  # (F,) the carrier's height
+    airborne: np.ndarray  # (F,) the flights' frames
+    cut_in_air: bool
+
+
+def _vertical(points: np.ndarray, com: np.ndarray, data: GroundingInput, floor) -> Vertical:
+    """The pads, the flights and the carrier's height over a floor at ``floor`` (one height, or
+    (F, K) one under each pad: terrain), before any pinning."""
     dt, g, first = data.frame_time, data.gravity, data.first
     # pads and flights: the heel pads that leave the least fall beyond gravity, on stance frames
     support = _calibrated_support(points, com, data, floor)
@@ -87,6 +96,20 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
         flights = solve_flights(support.com_glued, after, lever, dt, g, leading[0])
     y, airborne, flights, cut_in_air = vertical_path(support.com_glued, com[:, 1], support.glued_y, flights,
                                                      support.unlanded, dt, g, first, leading)
+    return Vertical(support, lever, flights, leading, y, airborne, cut_in_air)
+
+
+def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed: str | None,
+            hands: "hanging.Hands | None", floor, left_floor: np.ndarray | None = None,
+            vertical: Vertical | None = None) -> tuple[GroundingResult, "Support", "FeetReading"]:
+    """The method's stages on cleaned input (``hands``: hanging.held_hands), over a floor at
+    ``floor``: one height, or (F, K) one under each pad at each frame (terrain; ``left_floor``,
+    (F, K): the level each foot steps off to, terrain.level_field's ``left``), from its heights
+    (``vertical``: _vertical's, computed here when not given). Also what the feet alone say,
+    before the hands hold the body anywhere (terrain reads its footholds from it)."""
+    dt, g, first = data.frame_time, data.gravity, data.first
+    support, lever, flights, leading, y, airborne, cut_in_air = vertical or _vertical(points, com, data, floor)
+    y, airborne = y.copy(), airborne.copy()  # the later stages change them in place
     above_floor = support.heights + y[:, None] - support.floor  # pad bottoms above the floor
     # pinning: the horizontal step that keeps what stands on the floor still, the pads rolling
     pinned_step, weights = pin_contacts(points, com, data.point_rotations,
@@ -182,11 +205,12 @@ def _two_feet(data: GroundingInput) -> bool:
     return data.point_feet is not None and len({f for f in data.point_feet if f >= 0}) == 2
 
 
-def _more_physical(stepped: "FeetReading", flat: "FeetReading") -> bool:
+def _more_physical(stepped: np.ndarray, flat: np.ndarray) -> bool:
     """Whether the footholds at their heights explain the motion at least as well as one floor:
-    no more frames in the air. A step onto a support below, read on one floor, is a fall faster
-    than gravity, a flight; footholds taken at wrong heights make falls of their own."""
-    return int(stepped.airborne.sum()) <= int(flat.airborne.sum())
+    no more frames in the air (``stepped``, ``flat``: (F,) each reading's airborne frames, before any
+    grip). A step onto a support below, read on one floor, is a fall faster than gravity, a
+    flight; footholds taken at wrong heights make falls of their own."""
+    return int(stepped.sum()) <= int(flat.sum())
 
 
 class FeetReading(NamedTuple):
