@@ -10,7 +10,7 @@ from footfall import bvh
 from footfall.evaluate import score, truth_from
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
-from conftest import BUNDLED, DATA, stripped
+from conftest import BUNDLED, DATA, SHARED, needs_shared, stripped
 
 TERRAIN = DATA / "cmu_03_01_walk_uneven_terrain.bvh"  # supports 17-41 cm above the take's lowest floor
 
@@ -348,11 +348,7 @@ def test_a_let_down_takes_off_from_a_stance():
     assert not _let_down((361, 380), [(300, 330), (369, 387)], rising, dt, 0, 9.81)
 
 
-SHARED_DATA = DATA.parent.parent / "shared" / "data"
-
-
-@pytest.mark.skipif(not (SHARED_DATA / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh").exists(),
-                    reason="../shared/data is not here")
+@needs_shared
 def test_a_grip_at_30_fps_is_read_as_at_120():
     """CMU 01_08 hangs 2.2 s from bars (frames 1851-2115 at 120 fps, 463-529 at 30). At 120 fps the
     feet's path through it needs 110 (m/s^2)^2, beyond friction's 24, and the hands hold the body;
@@ -362,22 +358,21 @@ def test_a_grip_at_30_fps_is_read_as_at_120():
     import variants
     from footfall.evaluate import evaluate_motion
 
-    motion = variants.decimated(bvh.load(SHARED_DATA / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh"), 4)
+    motion = variants.decimated(bvh.load(SHARED / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh"), 4)
     result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
     assert any(a <= 470 and b >= 525 for a, b in result.grounding.grips)
     row = evaluate_motion(motion, ["footfall", "paper-pin"], Options(), None, "01_08@30")["methods"]
     assert row["footfall"]["drift_pct"] < row["paper-pin"]["drift_pct"]
 
 
-@pytest.mark.skipif(not (SHARED_DATA / "cmu_01_14_playground_climb_jump_down.bvh").exists(),
-                    reason="../shared/data is not here")
+@needs_shared
 def test_a_take_that_starts_on_the_bars_hangs_at_20_fps():
     """01_14 starts hanging from monkey bars, its hips 1.55-1.77 m up for 1.3 s. At 20 fps (a
     text-to-motion rate) that grip read as a seat 0.9 m up (vertical RMSE 23 cm, drift 10.8 %);
     now it hangs as at 30 and 120 fps."""
     import variants
 
-    motion = variants.decimated(bvh.load(SHARED_DATA / "cmu_01_14_playground_climb_jump_down.bvh"), 6)
+    motion = variants.decimated(bvh.load(SHARED / "cmu_01_14_playground_climb_jump_down.bvh"), 6)
     truth, _ = truth_from(motion, Options(), flights=[])
     result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
     assert result.grounding.starts_hanging_m is not None and not any(a <= 5 for a, _ in result.grounding.seats)

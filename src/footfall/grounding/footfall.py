@@ -105,11 +105,11 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     """The method's stages on cleaned input (``hands``: hanging.held_hands), over a floor at
     ``floor``: one height, or (F, K) one under each pad at each frame (terrain; ``left_floor``,
     (F, K): the level each foot steps off to, terrain.level_field's ``left``), from its heights
-    (``vertical``: _vertical's, computed here when not given). Also what the feet alone say,
-    before the hands hold the body anywhere (terrain reads its footholds from it)."""
+    (``vertical``: _vertical's, computed here when not given; its height and airborne mask are
+    changed in place). Also what the feet alone say, before the hands hold the body anywhere
+    (terrain reads its footholds from it)."""
     dt, g, first = data.frame_time, data.gravity, data.first
     support, lever, flights, leading, y, airborne, cut_in_air = vertical or _vertical(points, com, data, floor)
-    y, airborne = y.copy(), airborne.copy()  # the later stages change them in place
     above_floor = support.heights + y[:, None] - support.floor  # pad bottoms above the floor
     # pinning: the horizontal step that keeps what stands on the floor still, the pads rolling
     pinned_step, weights = pin_contacts(points, com, data.point_rotations,

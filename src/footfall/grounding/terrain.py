@@ -196,7 +196,7 @@ def _levels_of(holds: list, links: list, steps: list) -> tuple[list[float], list
     flight's take-off and landing velocities are biased by the push-off and the impact by as much
     as its fall)."""
     levels, chains = [0.0] * len(holds), list(range(len(holds)))
-    surfaces = {k: [0.0] for k in range(len(holds))}  # per chain, the distinct levels it has stood on
+    surfaces: dict[int, list[float]] = {}  # per chain (its first foothold's index), the distinct levels it stood on
     for (j, i, frames), step in zip(links, steps):
         if step is None:
             continue
@@ -206,10 +206,11 @@ def _levels_of(holds: list, links: list, steps: list) -> tuple[list[float], list
             levels[i] = levels[j]
             continue
         reached = levels[j] + step
-        nearest = min(surfaces[chains[i]], key=lambda level: abs(level - reached))
+        stood = surfaces.setdefault(chains[i], [0.0])  # a chain starts at 0
+        nearest = min(stood, key=lambda level: abs(level - reached))
         levels[i] = nearest if abs(nearest - reached) <= SURFACE_MATCH else reached
         if levels[i] != nearest:
-            surfaces[chains[i]].append(levels[i])
+            stood.append(levels[i])
     return levels, chains
 
 
