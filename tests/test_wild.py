@@ -14,7 +14,7 @@ from footfall import bvh
 from footfall.evaluate import evaluate_motion
 from footfall.pipeline import Options, ground_motion, strip_bytes
 
-from conftest import DATA
+from conftest import DATA, SHARED, needs_shared
 
 WALK = bvh.load(DATA / "cmu_02_01_walk.bvh")
 PLAIN = ground_motion(bvh.parse_bvh(strip_bytes(WALK)))
@@ -158,6 +158,29 @@ def test_a_childs_walk_is_read_in_inches_from_its_stride():
                              truth_options=Options(units="in"))["methods"]["footfall"]
     original = evaluate_motion(WALK, ["footfall"], Options(), name="walk")["methods"]["footfall"]
     assert scores["drift_pct"] < 1.2 * original["drift_pct"] + 0.3
+
+
+@needs_shared
+def test_a_childs_run_is_read_in_inches_from_its_stride():
+    """CMU 02_03's jog as a child's (hips 1.13 m in CMU's unit, 0.51 m in inches): its flights are
+    too short to weigh gravity by and it is no walk, so it was read in CMU's unit, its path 12 % off
+    (the original: 2.7 %). Each unit judged on its own grounding, a run's stride by the run's law
+    (Alexander's lambda = 2.3 Fr^0.3), inches fit it: 2.04 hip heights every 0.53 s, a 0.45 m hip
+    height's; read in CMU's unit the giant's grounding strides 1.67, a 0.34 m one's."""
+    import math
+
+    run = bvh.load(SHARED / "cmu_02_03_run_jog.bvh")
+    child = _child(run)
+    result = _ground(child)
+    assert result.body.unit_name == "in" and "as a run in in" in result.body.units.how, result.body.units.how
+    assert not [w for w in result.warnings if w.startswith("units unconfirmed")]
+    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
+                             truth_options=Options(units="in"))["methods"]["footfall"]
+    original = evaluate_motion(run, ["footfall"], Options(), name="run")["methods"]["footfall"]
+    assert scores["drift_pct"] < 1.2 * original["drift_pct"] + 0.3, (scores["drift_pct"], original["drift_pct"])
+    # the same run as a tall adult's (1.25x: hips 1.15 m in CMU's unit, 0.52 m in inches) stays in CMU's
+    tall = _ground(variants.scaled(run, 1.25, math.sqrt(1.25)))
+    assert tall.body.unit_candidates == ("cmu", "in") and tall.body.unit_name == "cmu", tall.body.units.how
 
 
 def test_a_tall_adults_walk_stays_in_cmus_unit():

@@ -497,37 +497,46 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
 
 
-WALK_FIT = 0.4  # |log| of the hip height a walk's stride gives over a candidate's, at most, to choose it
-# (CMU's five steady walks at their true scale: 0.28 at most; the common units lie 0.79 or more apart)
+WALK_FIT = 0.4  # |log| of the hip height a gait's stride gives over a candidate's, at most, to choose it
+# (CMU's five steady walks at their true scale: 0.28 at most, its four runs 0.42; the common units lie 0.79 or
+# more apart)
 
 
 def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: GroundingResult,
                      tries: dict[str, GroundingResult], others: str) -> tuple[BodyModel, GroundingResult]:
-    """Where no long flight tells the scale, a steady walk's stride does: a child's walk, read as a
-    tall adult's, strides as often as a child's (gait.walking_leg_length). Otherwise the size
-    nearest an adult's stays, and the report says which others were possible."""
+    """Where no long flight tells the scale, a steady walk's or run's stride does: a child's gait,
+    read as a tall adult's, strides as often as a child's (gait.similar_leg_length; a run, over
+    gait.WALK_AIRBORNE of its frames in the air, by the run's law). Each unit is judged on its own
+    grounding (``tries``): read 2.2x too big, a run's flights and pads are a giant's and its path
+    comes out short. Otherwise the size nearest an adult's stays, and the report says which others
+    were possible."""
     scale = float(body.units.value)
     feet = sorted({f for f in data.point_feet if f >= 0})
-    walk = gait.stride([data.points[data.first:, [i for i, f in enumerate(data.point_feet) if f == foot]]
-                        for foot in feet], grounding.translation[data.first:], data.frame_time)
-    airborne = float(np.mean(grounding.airborne[data.first:])) if len(grounding.airborne) > data.first else 1.0
-    if walk is None or walk.steadiness < gait.STEADY or airborne > gait.WALK_AIRBORNE:
-        how = f"{body.units.how}; also a human's {body.measure[0]}: {others} (no long flight or steady walk to tell by)"
+    foot_points = [data.points[data.first:, [i for i, f in enumerate(data.point_feet) if f == foot]] for foot in feet]
+    gaits = {name: gait.stride(foot_points, tried.translation[data.first:], data.frame_time)
+             for name, tried in tries.items()}
+    if any(walk is None or walk.steadiness < gait.STEADY for walk in gaits.values()):
+        how = f"{body.units.how}; also a human's {body.measure[0]}: {others} (no long flight or steady gait to tell by)"
         return _unconfirmed(replace(body, units=Inferred(scale, how)), others,
-                            "no flight of 0.3 s or more and no steady walk tells them apart"), grounding
-    leg = body.measure[1] * scale
-    similar = gait.walking_leg_length(walk, leg, GRAVITY)
-    misfit = {name: abs(np.log(similar / (body.measure[1] * UNITS_TO_M[name]))) for name in tries}
+                            "no flight of 0.3 s or more and no steady walk or run tells them apart"), grounding
+    similar, told = {}, {}
+    for name, walk in gaits.items():
+        running = float(np.mean(tries[name].airborne[data.first:])) > gait.WALK_AIRBORNE
+        leg = body.measure[1] * UNITS_TO_M[name]
+        similar[name] = gait.similar_leg_length(walk, leg, GRAVITY, gait.RUN_STRIDE_LAW if running else gait.STRIDE_LAW)
+        told[name] = (f"as a {'run' if running else 'walk'} in {name}, {walk.length / leg:.2f} hip heights every "
+                      f"{walk.period_s:.2f} s: a {similar[name]:.2f} m hip height's")
+    misfit = {name: abs(np.log(similar[name] / (body.measure[1] * UNITS_TO_M[name]))) for name in tries}
     best = min(misfit, key=misfit.get)
-    told = (f"the walk's stride, {walk.length / leg:.2f} hip heights every {walk.period_s:.2f} s, is a "
-            f"{similar:.2f} m hip height's by dynamic similarity")
     fits_best = misfit[best] <= WALK_FIT
+    strides = "the stride by dynamic similarity, " + "; ".join(told.values())
     if best == body.unit_name or not fits_best:
         kept = replace(body, units=Inferred(scale, f"{body.units.how}; also a human's {body.measure[0]}: "
-                                                   f"{others}; {told}"))
-        return (kept if fits_best else _unconfirmed(kept, others, told)), grounding
+                                                   f"{others}; {strides}"))
+        return (kept if fits_best else _unconfirmed(kept, others, strides)), grounding
+    leg = body.measure[1] * scale
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
-           f"({leg:.2f} m) and {others}; {told}: {UNIT_NAMES.get(best, best)}")
+           f"({leg:.2f} m) and {others}; {strides}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
 
 

@@ -1,6 +1,6 @@
-"""Grounding stage, gait: a steady walk's stride (its period and length) and the leg length that
-dynamic similarity gives them, which tells a child's walk from a tall adult's where the file's
-units leave both possible. Canonical axes (+Y up, X/Z horizontal), metres at the scale read,
+"""Grounding stage, gait: a steady walk's or run's stride (its period and length) and the leg
+length that dynamic similarity gives them, which tells a child's gait from a tall adult's where
+the file's units leave both possible. Canonical axes (+Y up, X/Z horizontal), metres at the scale read,
 seconds; frames from ``first`` on.
 """
 
@@ -14,9 +14,12 @@ STRIDE_SECONDS = (0.3, 3.0)  # a stride's period: a toddler's fast run to a slow
 STEADY = 0.9  # the feet's split correlates this well with itself one stride later in a steady gait
 # (CMU's straight walks: 0.94-1.00; turns, side steps, dance: under 0.65)
 REPEAT_TIE = 0.02  # a later lag repeating the split no better than this is a multiple of the stride
-WALK_AIRBORNE = 0.25  # share of the frames airborne, at most, in a walk (runs: 0.43-0.65)
+WALK_AIRBORNE = 0.25  # share of the frames airborne, at most, in a walk (runs: 0.43-0.65); above it a run
 STRIDE_LAW = (2.5, 0.3)  # Alexander's relative stride length = c Fr^0.3 (c = 2.3 over mammals and
 # humans; CMU's five steady walks at 120 and 30 fps: 2.3-2.7): lambda = s / L, Fr = v^2 / (g L)
+RUN_STRIDE_LAW = (2.3, 0.3)  # a run's: Alexander's constant as published, not fitted here (a run strides
+# shorter for its Froude number than a walk does: ~2.1 m at 3 m/s on 0.9 m legs; CMU's four runs at their
+# true scale: 2.0-2.4, where the walk's 2.5 read their hips 0.53-0.68 m)
 
 
 @dataclass(frozen=True)
@@ -65,11 +68,12 @@ def _correlation(series: np.ndarray, lags: np.ndarray) -> np.ndarray:
     return products[lags] / np.maximum(np.sqrt(early * late), 1e-12)
 
 
-def walking_leg_length(walk: Stride, leg: float, gravity: float) -> float:
-    """The hip height, in metres, at which a walk of this stride is a human's by dynamic
-    similarity (``leg``: the hip height in the units of the stride's length, at any scale): with
+def similar_leg_length(walk: Stride, leg: float, gravity: float, law: tuple[float, float] = STRIDE_LAW) -> float:
+    """The hip height, in metres, at which a gait of this stride is a human's by dynamic
+    similarity (``leg``: the hip height in the units of the stride's length, at any scale;
+    ``law``: STRIDE_LAW for a walk, RUN_STRIDE_LAW for a run): with
     lambda = s / L, which the scale cancels in, and Fr = lambda^2 L / (g T^2), the law lambda =
     c Fr^a gives L = g T^2 lambda^(1/a - 2) / c^(1/a); gravity fixes the metre."""
-    c, a = STRIDE_LAW
+    c, a = law
     relative = walk.length / leg
     return float(gravity * walk.period_s ** 2 * relative ** (1.0 / a - 2.0) / c ** (1.0 / a))
