@@ -19,7 +19,7 @@ STRIDE_LAW = (2.5, 0.3)  # Alexander's relative stride length = c Fr^0.3 (c = 2.
 # humans; CMU's five steady walks at 120 and 30 fps: 2.3-2.7): lambda = s / L, Fr = v^2 / (g L)
 RUN_STRIDE_LAW = (2.3, 0.3)  # a run's: Alexander's constant as published, not fitted here (a run strides
 # shorter for its Froude number than a walk does: ~2.1 m at 3 m/s on 0.9 m legs; CMU's four runs at their
-# true scale: 2.0-2.4, where the walk's 2.5 read their hips 0.53-0.68 m)
+# true scale: 2.0-2.4, where the walk's 2.5 read their hips 0.47-0.68 m)
 
 
 @dataclass(frozen=True)
