@@ -990,6 +990,26 @@ def test_a_loop_cycle_is_grounded_as_one_of_several():
     assert abs(stride / true_stride - 1.0) > abs(looped.grounding.loop["stride_m"] / true_stride - 1.0)
 
 
+def test_a_loops_joins_do_not_set_its_heel():
+    """The bundled fast run at 30 fps, one pose-matched cycle of 22 frames: laid end to end, its
+    copies meet with the cycle's mismatch (1-5 cm), which at 30 fps reads as a fall of up to 2 g,
+    and the heel pad that explained those falls ran to the grid's edge (8 cm): flights read 4
+    frames late, the stride 2.04 m against the true 2.66 (23 % short). With the joins left out of
+    the heel's calibration it is 2.44 (8 %), the heel 5.5 cm."""
+    import suite
+    import variants
+
+    run = variants.decimated(bvh.load(RUN), 4)
+    first, last = suite.loop_cycle(run)
+    cycle = variants.cut(run, first, last + 1)
+    truth, _ = truth_from(cycle, Options(), flights=[])
+    true_stride = np.linalg.norm(truth.translation[-1, [0, 2]] - truth.translation[0, [0, 2]])
+    looped = ground_motion(bvh.parse_bvh(strip_bytes(cycle)))
+    assert looped.grounding.loop is not None
+    assert abs(looped.grounding.loop["stride_m"] / true_stride - 1.0) < 0.10, (looped.grounding.loop, true_stride)
+    assert looped.grounding.radii.max() < feet.ANKLE_RADII.max() - 1e-9
+
+
 def test_a_loop_reads_the_same_wherever_its_cycle_was_cut():
     """The suite's cycle of the bundled fast run (frames 6-95) and the same cycle begun a quarter,
     a half and three quarters later are one loop: their strides agree to 0.5 % and lie within 5 %

@@ -21,7 +21,7 @@ from .model import COM_PRIOR_SECONDS, GroundingInput, GroundingResult
 from .momentum import (carry_through_flights, flight_allowance, flight_velocities, friction_demand,
                        pendulum_velocity_change, support_lever, weighted_support_lever)
 from .pinning import hold_planted_toes, pin_contacts
-from .signal import clean_input
+from .signal import clean_input, physics_window
 
 
 def ground_footfall(data: GroundingInput) -> GroundingResult:
@@ -229,10 +229,21 @@ class Support(NamedTuple):
     unlanded: list  # a take-off whose parabola stays up to the clip's end: (k, velocity)
 
 
+def _away_from_joins(n_frames: int, joins: tuple[int, ...], dt: float) -> np.ndarray:
+    """(F,) False within the falls' smoothing (physics_window, and its second difference) of each
+    of a loop's joins: the cycle's mismatch there (1-5 cm) is no measured motion, and at 30 fps it
+    reads as a fall of up to 2 g."""
+    away = np.ones(n_frames, bool)
+    reach = physics_window(dt) // 2 + 2
+    for join in joins:
+        away[max(0, join - reach):join + reach] = False
+    return away
+
+
 def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInput, floor) -> Support:
-    """The pads calibrated on the stance frames (calibrate_feet), the flights found on the
-    supported COM they give (ballistic_flights), and again on the stance those flights leave.
-    ``floor``: one height, or (F, K) the level under each pad (terrain)."""
+    """The pads calibrated on the stance frames away from a loop's joins (calibrate_feet), the
+    flights found on the supported COM they give (ballistic_flights), and again on the stance
+    those flights leave. ``floor``: one height, or (F, K) the level under each pad (terrain)."""
     dt, g, first = data.frame_time, data.gravity, data.first
     rest_radii = np.zeros(points.shape[1]) if data.radii is None else np.asarray(data.radii, float)
     terrain_levels = np.ndim(floor) == 2
@@ -241,7 +252,8 @@ def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInpu
         over = points.copy()
         over[..., 1] -= floor
     offset = 0.0 if terrain_levels else floor
-    stance, heel_how = None, []
+    measured = _away_from_joins(len(points), data.joins, dt) if data.joins else None
+    stance, heel_how = measured, []
     for _ in range(2):
         radii = calibrate_feet(over, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance, heel_how,
                                data.point_feet)
@@ -251,6 +263,8 @@ def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInpu
         unlanded: list = []
         coarse = ballistic_flights(com_glued, dt, g, first, unlanded=unlanded)
         stance = ~near_flights(len(points), coarse, impact_frames(dt))
+        if measured is not None:
+            stance &= measured
     return Support(radii, heel_how[-1] if heel_how else None, heights, offset, glued_y, com_glued, coarse, unlanded)
 
 
