@@ -172,7 +172,7 @@ def test_a_childs_run_is_read_in_inches_from_its_stride():
     run = bvh.load(SHARED / "cmu_02_03_run_jog.bvh")
     child = _child(run)
     result = _ground(child)
-    assert result.body.unit_name == "in" and "as a run in in" in result.body.units.how, result.body.units.how
+    assert result.body.unit_name == "in" and "in in (a run)" in result.body.units.how, result.body.units.how
     assert not [w for w in result.warnings if w.startswith("units unconfirmed")]
     scores = evaluate_motion(child, ["footfall"], Options(), name="child",
                              truth_options=Options(units="in"))["methods"]["footfall"]

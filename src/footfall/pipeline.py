@@ -524,12 +524,12 @@ def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: Grounding
         running = float(np.mean(tries[name].airborne[data.first:])) > gait.WALK_AIRBORNE
         leg = body.measure[1] * UNITS_TO_M[name]
         similar[name] = gait.similar_leg_length(walk, leg, GRAVITY, gait.RUN_STRIDE_LAW if running else gait.STRIDE_LAW)
-        told[name] = (f"as a {'run' if running else 'walk'} in {name}, {walk.length / leg:.2f} hip heights every "
-                      f"{walk.period_s:.2f} s: a {similar[name]:.2f} m hip height's")
+        told[name] = (f"{walk.length / leg:.2f} hip heights every {walk.period_s:.2f} s in {name} "
+                      f"({'a run' if running else 'a walk'}), a {similar[name]:.2f} m hip height's")
     misfit = {name: abs(np.log(similar[name] / (body.measure[1] * UNITS_TO_M[name]))) for name in tries}
     best = min(misfit, key=misfit.get)
     fits_best = misfit[best] <= WALK_FIT
-    strides = "the stride by dynamic similarity, " + "; ".join(told.values())
+    strides = "the stride by dynamic similarity: " + "; ".join(told.values())
     if best == body.unit_name or not fits_best:
         kept = replace(body, units=Inferred(scale, f"{body.units.how}; also a human's {body.measure[0]}: "
                                                    f"{others}; {strides}"))
