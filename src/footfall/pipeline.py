@@ -512,19 +512,20 @@ def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: Grounding
     were possible."""
     scale = float(body.units.value)
     feet = sorted({f for f in data.point_feet if f >= 0})
-    foot_points = [data.points[data.first:, [i for i, f in enumerate(data.point_feet) if f == foot]] for foot in feet]
-    gaits = {name: gait.stride(foot_points, tried.translation[data.first:], data.frame_time)
-             for name, tried in tries.items()}
-    if any(walk is None or walk.steadiness < gait.STEADY for walk in gaits.values()):
+    walk = gait.stride([data.points[data.first:, [i for i, f in enumerate(data.point_feet) if f == foot]]
+                        for foot in feet], grounding.translation[data.first:], data.frame_time)
+    if walk is None or walk.steadiness < gait.STEADY:
         how = f"{body.units.how}; also a human's {body.measure[0]}: {others} (no long flight or steady gait to tell by)"
         return _unconfirmed(replace(body, units=Inferred(scale, how)), others,
                             "no flight of 0.3 s or more and no steady walk or run tells them apart"), grounding
+    lag = int(round(walk.period_s / data.frame_time))  # the feet's split sets the period; each unit its length
+    gaits = {name: replace(walk, length=gait.travel(tried.translation[data.first:], lag)) for name, tried in tries.items()}
     similar, told = {}, {}
-    for name, walk in gaits.items():
+    for name, read in gaits.items():
         running = float(np.mean(tries[name].airborne[data.first:])) > gait.WALK_AIRBORNE
         leg = body.measure[1] * UNITS_TO_M[name]
-        similar[name] = gait.similar_leg_length(walk, leg, GRAVITY, gait.RUN_STRIDE_LAW if running else gait.STRIDE_LAW)
-        told[name] = (f"{walk.length / leg:.2f} hip heights every {walk.period_s:.2f} s in {name} "
+        similar[name] = gait.similar_leg_length(read, leg, GRAVITY, gait.RUN_STRIDE_LAW if running else gait.STRIDE_LAW)
+        told[name] = (f"{read.length / leg:.2f} hip heights every {read.period_s:.2f} s in {name} "
                       f"({'a run' if running else 'a walk'}), a {similar[name]:.2f} m hip height's")
     misfit = {name: abs(np.log(similar[name] / (body.measure[1] * UNITS_TO_M[name]))) for name in tries}
     best = min(misfit, key=misfit.get)

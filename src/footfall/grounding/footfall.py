@@ -252,7 +252,7 @@ def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInpu
         over = points.copy()
         over[..., 1] -= floor
     offset = 0.0 if terrain_levels else floor
-    measured = _away_from_joins(len(points), data.joins, dt) if data.joins else None
+    measured = _away_from_joins(len(points), data.joins, dt)
     stance, heel_how = measured, []
     for _ in range(2):
         radii = calibrate_feet(over, com[:, 1], data.point_kinds, dt, g, first, rest_radii, stance, heel_how,
@@ -262,9 +262,7 @@ def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInpu
         com_glued = com[:, 1] + glued_y
         unlanded: list = []
         coarse = ballistic_flights(com_glued, dt, g, first, unlanded=unlanded)
-        stance = ~near_flights(len(points), coarse, impact_frames(dt))
-        if measured is not None:
-            stance &= measured
+        stance = ~near_flights(len(points), coarse, impact_frames(dt)) & measured
     return Support(radii, heel_how[-1] if heel_how else None, heights, offset, glued_y, com_glued, coarse, unlanded)
 
 

@@ -52,8 +52,12 @@ def stride(foot_points: list[np.ndarray], translation: np.ndarray, frame_time: f
     lag = int(lags[best])
     if lag < shortest:
         return None
-    travel = np.linalg.norm(translation[lag:, [0, 2]] - translation[:-lag, [0, 2]], axis=1)
-    return Stride(lag * frame_time, float(np.median(travel)), float(correlation[best]))
+    return Stride(lag * frame_time, travel(translation, lag), float(correlation[best]))
+
+
+def travel(translation: np.ndarray, lag: int) -> float:
+    """How far the carrier travels over ``lag`` frames: the median over the frames that allow it."""
+    return float(np.median(np.linalg.norm(translation[lag:, [0, 2]] - translation[:-lag, [0, 2]], axis=1)))
 
 
 def _correlation(series: np.ndarray, lags: np.ndarray) -> np.ndarray:
