@@ -255,6 +255,26 @@ def floor_cases(data: Path) -> list[Case]:
             for m in [bvh.load(p)]]
 
 
+def _terrain_table(rows: list[dict], lead: str) -> str:
+    """Per terrain take and rate: drift %, vertical RMSE raw and floor-aligned (cm), and the floor
+    offset, the lowest surface stood on against the capture's floor (CMU 03_01's and 03_02's lowest
+    support stands ~11 cm over it: no grounding can know that, and it is most of their raw RMSE)."""
+    terrain = sorted((r for r in rows if r["family"] == "terrain" and "error" not in r),
+                     key=lambda r: (r["clip"], -r["rate"]))
+    if not terrain:
+        return ""
+    lines = ["Terrain takes, per clip (vertical RMSE raw and with the floor offset taken out, cm):", "",
+             "| clip | fps | drift % | vertical RMSE | floor-aligned | floor offset |", "|---|---|---|---|---|---|"]
+    for r in terrain:
+        s = r["methods"][lead]
+        lines.append(f"| {r['clip']} | {r['rate']} | {s['drift_pct']:.1f} | {100 * s['v_rmse_m']:.1f} | "
+                     f"{100 * s['v_rmse_aligned_m']:.1f} | {100 * s['floor_offset_m']:+.1f} |")
+    aligned = [r["methods"][lead]["v_rmse_aligned_m"] * 100 for r in terrain]
+    lines += ["", f"Floor-aligned vertical RMSE median {np.median(aligned):.1f} cm over {len(terrain)} "
+                  f"(raw {np.median([r['methods'][lead]['v_rmse_m'] * 100 for r in terrain]):.1f}; target 3, none over 6)."]
+    return "\n".join(lines) + "\n\n"
+
+
 def markdown(rows: list[dict], methods: list[str]) -> str:
     """The suite's tables: per family and rate, each class's median drift % (a loop's stride
     error %) / vertical RMSE cm, and the frames with a joint over 2 cm under footfall's floor."""
@@ -317,6 +337,7 @@ def markdown(rows: list[dict], methods: list[str]) -> str:
         text += ("Cut clips that start in the air (a true flight at their first frame): vertical RMSE median "
                  + "; ".join(airborne_starts) + " (target 3 cm; the floor-aligned figure leaves out the "
                  "capture's own floor, which no grounding can know).\n\n")
+    text += _terrain_table(rows, lead)
     if errors:
         text += "Cases that failed: " + "; ".join(f"{r['file']}: {r['error'][:80]}" for r in errors) + ".\n"
     return text
