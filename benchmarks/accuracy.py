@@ -69,7 +69,7 @@ def generalisation(folder: Path) -> str:
             "`benchmarks/suite.py` (every case in out/suite.json): each shared clip as a whole take, cut to "
             "start mid-flight (or mid-stance) and to end mid-flight (3 s), one pose-matched loop cycle of each "
             "walk and run, in a toe-less skeleton (the End Site at the ball) and an ankle-only one, Y-down "
-            "(mirrored and turned), Z-up, child-sized (0.55 x, in inches, time x 0.74) and 2x-sized, with five "
+            "(mirrored and turned), Z-up, child-sized (0.55 x and 0.65 x, in inches, time x 0.74 and 0.81) and 2x-sized, with five "
             "toes, on four legs, with a video solve's jitter (1 degree on every joint angle; jitter-30: drawn every 4th frame at 120 "
             "fps and interpolated, a 30 fps solve resampled); the terrain takes; "
             "the bundled crawl (floor work). Each cell: footfall's median "

@@ -4,8 +4,8 @@ Families (each at 120 and 30 fps unless said): ``whole`` takes; ``cut-start`` (s
 middle of a flight, or of a stance where there is none) and ``cut-end`` (ending in the middle of a
 flight), 3 s long; ``loop``, one pose-matched cycle of a walk or run; ``toeless`` (the toes folded
 into the foot, the End Site at the ball) and ``ankle`` (the foot ends at the ankle); the wild
-forms of issue 25 at 120 fps (``y-down`` mirrored and turned, ``z-up``, ``child`` and ``giant``
-scales, ``five-toes``, ``quadruped``); ``jitter``, 1 degree of frame-to-frame noise on every joint
+forms of issue 25 at 120 fps (``y-down`` mirrored and turned, ``z-up``, ``child``, ``older-child``
+and ``giant`` scales, ``five-toes``, ``quadruped``); ``jitter``, 1 degree of frame-to-frame noise on every joint
 angle (a video solve's), and ``jitter-30`` at 120 fps, the same noise drawn every 4th frame and
 interpolated (a 30 fps solve resampled); ``terrain``, the takes whose feet stand above the floor.
 Frames 0-based; a cut keeps [start, stop); a loop [first, last], its last pose its first's.
@@ -29,7 +29,7 @@ CUT_SECONDS = 3.0
 LOOP_SECONDS = (0.5, 1.6)  # a cycle's length
 LOOP_MIN_TRAVEL = 0.6  # m the truth moves over the cycle
 JITTER_DEGREES = 1.0  # frame-to-frame noise on every joint angle: a pose-estimation solve's (1-3 degrees)
-WILD = ("y-down-mirror", "y-down-turned", "z-up", "child", "giant", "five-toes", "quadruped")
+WILD = ("y-down-mirror", "y-down-turned", "z-up", "child", "older-child", "giant", "five-toes", "quadruped")
 CMU_UNIT = UNITS_TO_M["cmu"]
 
 
@@ -136,9 +136,12 @@ def wild(motion: bvh.Motion, clip: str, cls: str, flights: list, units: float) -
         out.append(Case(family, clip, cls, fps, variants.turned_axes(motion, matrix), flights,
                         Options(units=units, up=up), expect_units=units, expect_up=up))
     inches = variants.in_units(motion, units, UNITS_TO_M["in"])
-    child = variants.scaled(inches, 0.55, math.sqrt(0.55))  # a child: 0.55 the size, sqrt(0.55) the time
-    out.append(Case("child", clip, cls, _fps(child), child, flights, Options(units="in", up="y"),
-                    expect_units=UNITS_TO_M["in"], expect_up="y"))
+    # a child: 0.55 the size, sqrt(0.55) the time (hips 0.50 m in inches, 1.11 m in CMU's unit: both a human's);
+    # an older one, 0.65 (0.59 m in inches, 1.31 m in CMU's unit: no human's, though nearer an adult's in log)
+    for family, size in (("child", 0.55), ("older-child", 0.65)):
+        child = variants.scaled(inches, size, math.sqrt(size))
+        out.append(Case(family, clip, cls, _fps(child), child, flights, Options(units="in", up="y"),
+                        expect_units=UNITS_TO_M["in"], expect_up="y"))
     giant = variants.scaled(variants.in_units(motion, units, UNITS_TO_M["cm"]), 2.0)  # a 2x character in cm
     out.append(Case("giant", clip, cls, fps, giant, flights, Options(units=0.005, up="y"), expect_units=0.005,
                     expect_up="y"))

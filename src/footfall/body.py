@@ -781,8 +781,10 @@ def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.nd
         return Inferred(UNITS_TO_M["cm"], "assumed cm: the skeleton has no leg length"), "cm", ()
     low, high = HUMAN_HEIGHTS[measured]
     scores = {u: abs(np.log(length * s / typical[1])) for u, s in UNITS_TO_M.items()}
-    best = min(scores, key=scores.get)
     human = tuple(u for u in sorted(scores, key=scores.get) if low <= length * UNITS_TO_M[u] <= high)
+    # the nearest an adult's among the units that give a human's: a child's 0.61 m hips in inches read
+    # 1.36 m in CMU's unit, nearer 0.92 m in log but no human's
+    best = human[0] if human else min(scores, key=scores.get)
     label = f"rest-pose {measured}" if measured == "hip height" else f"{measured}, hips to toe tip,"
     if not human:
         scale = typical[1] / length
