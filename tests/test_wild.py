@@ -132,17 +132,57 @@ def test_a_childs_jump_is_read_in_inches_from_its_flight():
 
 
 def test_a_childs_run_that_nothing_scales_says_its_units_are_unconfirmed():
-    """A child's 1.2 s run (the bundled run at 0.55 the size, in inches): its flights are too
-    short to weigh gravity by and it is no walk, so the nearer an adult's size stays (CMU's unit,
-    hips 1.15 m) and the path comes out 21 % off. That was said only inside the units line; a
-    warning now says the units are unconfirmed and names the other size. A child's jump, which
-    its flight scales, and the CMU walk, which only one unit makes human, say nothing."""
-    run = bvh.load(next(p for p in DATA.glob("cmu_09_06_run*.bvh")))
+    """A child's 0.8 s run (the bundled run's first 100 frames at 0.55 the size, in inches): its
+    flights are too short to weigh gravity by, two take-offs give no cadence and it is no walk, so
+    the nearer an adult's size stays (CMU's unit, hips 1.15 m). That was said only inside the units
+    line; a warning now says the units are unconfirmed and names the other size. A child's jump,
+    which its flight scales, and the CMU walk, which only one unit makes human, say nothing."""
+    run = variants.cut(bvh.load(next(p for p in DATA.glob("cmu_09_06_run*.bvh"))), 0, 100)
     warned = [w for w in _ground(_child(run)).warnings if w.startswith("units unconfirmed")]
     assert len(warned) == 1 and "0.52 m in in" in warned[0] and "--units" in warned[0], warned
     jump = bvh.load(next(p for p in DATA.glob("cmu_02_04*.bvh")))
     for confirmed in (_child(jump), WALK, _child(WALK)):
         assert not [w for w in _ground(confirmed).warnings if w.startswith("units unconfirmed")]
+
+
+def test_a_childs_short_run_is_read_in_inches_from_its_flights_cadence():
+    """The bundled 1.2 s run as a child's (hips 1.15 m in CMU's unit, 0.52 m in inches): too short
+    for the feet's split to repeat steadily (0.01 against 0.9), it stayed in CMU's unit with the
+    warning and its path came out 21 % off. Its take-offs come every 0.27 s, within 1 % of each
+    other, only in inches (read 2.2x too big, the grounding's take-offs come up to 33 % off their
+    median interval): two steps are a stride, and by the run's law it is a 0.70 m hip height's. The
+    same run as a tall adult's (1.25x: hips 1.18 m in CMU's unit, 0.53 m in inches, both a human's)
+    stays in CMU's, where its cadence gives a 1.59 m hip height's (0.32 off in log, within 0.4)."""
+    import math
+
+    run = bvh.load(next(p for p in DATA.glob("cmu_09_06_run*.bvh")))
+    child = _child(run)
+    result = _ground(child)
+    assert result.body.unit_name == "in" and "flights' cadence" in result.body.units.how, result.body.units.how
+    assert not [w for w in result.warnings if w.startswith("units unconfirmed")]
+    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
+                             truth_options=Options(units="in"))["methods"]["footfall"]
+    original = evaluate_motion(run, ["footfall"], Options(), name="run")["methods"]["footfall"]
+    assert scores["drift_pct"] < 1.2 * original["drift_pct"] + 0.3, (scores["drift_pct"], original["drift_pct"])
+    tall = _ground(variants.scaled(run, 1.25, math.sqrt(1.25)))
+    assert tall.body.unit_candidates == ("cmu", "in") and tall.body.unit_name == "cmu", tall.body.units.how
+
+
+def test_a_child_no_adult_could_be_is_read_in_inches():
+    """The bundled walk as an older child's (0.65 the size in inches: hips 0.60 m; in CMU's unit
+    1.33 m, no human's). CMU's unit lies nearer an adult's 0.92 m in log (0.37 against 0.43) and
+    was taken, though only inches give a human: the walk came out in a giant's physics. The
+    nearest an adult's is now chosen among the units that give a human's."""
+    import math
+
+    child = variants.scaled(variants.in_units(WALK, 0.0254 / 0.45, 0.0254), 0.65, math.sqrt(0.65))
+    result = _ground(child)
+    assert result.body.unit_name == "in" and result.body.unit_candidates == ("in",), result.body.units.how
+    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
+                             truth_options=Options(units="in"))["methods"]["footfall"]
+    original = evaluate_motion(WALK, ["footfall"], Options(), name="walk")["methods"]["footfall"]
+    assert scores["drift_pct"] < 1.2 * original["drift_pct"] + 0.3, (scores["drift_pct"], original["drift_pct"])
+    assert scores["v_rmse_m"] < 0.03
 
 
 def test_a_childs_walk_is_read_in_inches_from_its_stride():

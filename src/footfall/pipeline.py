@@ -511,26 +511,21 @@ def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: Grounding
     comes out short. Otherwise the size nearest an adult's stays, and the report says which others
     were possible."""
     scale = float(body.units.value)
-    feet = sorted({f for f in data.point_feet if f >= 0})
-    walk = gait.stride([data.points[data.first:, [i for i, f in enumerate(data.point_feet) if f == foot]]
-                        for foot in feet], grounding.translation[data.first:], data.frame_time)
-    if walk is None or walk.steadiness < gait.STEADY:
+    gaits, source = _gaits(data, grounding, tries)
+    if not gaits:
         how = f"{body.units.how}; also a human's {body.measure[0]}: {others} (no long flight or steady gait to tell by)"
         return _unconfirmed(replace(body, units=Inferred(scale, how)), others,
                             "no flight of 0.3 s or more and no steady walk or run tells them apart"), grounding
-    lag = int(round(walk.period_s / data.frame_time))  # the feet's split sets the period; each unit its length
-    gaits = {name: replace(walk, length=gait.travel(tried.translation[data.first:], lag)) for name, tried in tries.items()}
     similar, told = {}, {}
-    for name, read in gaits.items():
-        running = float(np.mean(tries[name].airborne[data.first:])) > gait.WALK_AIRBORNE
+    for name, (read, running) in gaits.items():
         leg = body.measure[1] * UNITS_TO_M[name]
         similar[name] = gait.similar_leg_length(read, leg, GRAVITY, gait.RUN_STRIDE_LAW if running else gait.STRIDE_LAW)
         told[name] = (f"{read.length / leg:.2f} hip heights every {read.period_s:.2f} s in {name} "
                       f"({'a run' if running else 'a walk'}), a {similar[name]:.2f} m hip height's")
-    misfit = {name: abs(np.log(similar[name] / (body.measure[1] * UNITS_TO_M[name]))) for name in tries}
+    misfit = {name: abs(np.log(similar[name] / (body.measure[1] * UNITS_TO_M[name]))) for name in gaits}
     best = min(misfit, key=misfit.get)
     fits_best = misfit[best] <= WALK_FIT
-    strides = "the stride by dynamic similarity: " + "; ".join(told.values())
+    strides = f"the stride{source} by dynamic similarity: " + "; ".join(told.values())
     if best == body.unit_name or not fits_best:
         kept = replace(body, units=Inferred(scale, f"{body.units.how}; also a human's {body.measure[0]}: "
                                                    f"{others}; {strides}"))
@@ -539,6 +534,26 @@ def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: Grounding
     how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
            f"({leg:.2f} m) and {others}; {strides}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
+
+
+def _gaits(data: GroundingInput, grounding: GroundingResult,
+           tries: dict[str, GroundingResult]) -> tuple[dict[str, tuple[gait.Stride, bool]], str]:
+    """Per candidate unit, the stride its own grounding gives and whether it is a run's (over
+    gait.WALK_AIRBORNE of the frames in the air). The period is the feet's split's where it repeats
+    steadily (gait.stride), the same for every unit; else, for a run too short to repeat, each
+    unit's flights' cadence (gait.cadence_stride): read 2.2x too big, a child's 1 s run has no
+    steady one. Empty where nothing steady tells; the second part names the cadence's use for the report."""
+    feet = sorted({f for f in data.point_feet if f >= 0})
+    walk = gait.stride([data.points[data.first:, [i for i, f in enumerate(data.point_feet) if f == foot]]
+                        for foot in feet], grounding.translation[data.first:], data.frame_time)
+    running = {name: float(np.mean(tried.airborne[data.first:])) > gait.WALK_AIRBORNE for name, tried in tries.items()}
+    if walk is not None and walk.steadiness >= gait.STEADY:
+        lag = int(round(walk.period_s / data.frame_time))  # the feet's split sets the period; each unit its length
+        return {name: (replace(walk, length=gait.travel(tried.translation[data.first:], lag)), running[name])
+                for name, tried in tries.items()}, ""
+    cadences = {name: gait.cadence_stride(tried.flights, tried.translation, data.frame_time, data.first)
+                for name, tried in tries.items() if running[name]}
+    return {name: (read, True) for name, read in cadences.items() if read is not None}, " (from each unit's flights' cadence)"
 
 
 def _unconfirmed(body: BodyModel, others: str, why: str) -> BodyModel:

@@ -14,6 +14,9 @@ STRIDE_SECONDS = (0.3, 3.0)  # a stride's period: a toddler's fast run to a slow
 STEADY = 0.9  # the feet's split correlates this well with itself one stride later in a steady gait
 # (CMU's straight walks: 0.94-1.00; turns, side steps, dance: under 0.65)
 REPEAT_TIE = 0.02  # a later lag repeating the split no better than this is a multiple of the stride
+CADENCE_STEADY = 0.15  # a steady run's take-offs come this near their median interval, at most, as a share of
+# it (running step times vary by 2-4 %; CMU's 1 s runs as a child's, read in inches: 0-3 %; read 2.2x too big,
+# their flights come 33-61 % off it or too few to tell)
 WALK_AIRBORNE = 0.25  # share of the frames airborne, at most, in a walk (runs: 0.43-0.65); above it a run
 STRIDE_LAW = (2.5, 0.3)  # Alexander's relative stride length = c Fr^0.3 (c = 2.3 over mammals and
 # humans; CMU's five steady walks at 120 and 30 fps: 2.3-2.7): lambda = s / L, Fr = v^2 / (g L)
@@ -53,6 +56,24 @@ def stride(foot_points: list[np.ndarray], translation: np.ndarray, frame_time: f
     if lag < shortest:
         return None
     return Stride(lag * frame_time, travel(translation, lag), float(correlation[best]))
+
+
+def cadence_stride(flights: list[tuple[int, int]], translation: np.ndarray, frame_time: float,
+                   first: int) -> Stride | None:
+    """A run's stride from its flights' cadence, where the feet's split is too short to repeat (a
+    1 s run): two steps, from a take-off to the next but one, and the carrier's travel over them.
+    Only where three take-offs or more come at a steady interval (CADENCE_STEADY); None otherwise.
+    ``flights``: (k, n) per flight, frames of ``translation`` (the whole clip's)."""
+    takeoffs = np.array([k for k, _ in flights if k > first])
+    if len(takeoffs) < 3:
+        return None
+    steps = np.diff(takeoffs)
+    step = float(np.median(steps))
+    spread = float(np.max(np.abs(steps - step))) / step
+    lag = int(round(2 * step))
+    if spread > CADENCE_STEADY or lag >= len(translation) - first:
+        return None
+    return Stride(lag * frame_time, travel(translation[first:], lag), 1.0 - spread)
 
 
 def travel(translation: np.ndarray, lag: int) -> float:
