@@ -185,6 +185,27 @@ def test_a_child_no_adult_could_be_is_read_in_inches():
     assert scores["v_rmse_m"] < 0.03
 
 
+def test_a_toddlers_run_read_as_an_adults_is_told_it_may_be_smaller():
+    """The bundled run as a toddler's (0.45 the size in inches: hips 0.42 m, under a human's
+    0.45 m, and 0.94 m in CMU's unit, an adult's numbers): only CMU's unit gives a human, so the
+    file reads as an adult's, and only its timing objects: the supported body falls 0.9 g beyond
+    gravity. The warning named a lower frame rate alone; the same falls stay within gravity with
+    the lengths in inches, and it now says so. A jump played 4x too fast falls 16x too hard, which
+    no common unit explains (in centimetres its hips would be 0.16 m): its warning names the rate."""
+    import math
+
+    run = bvh.load(next(p for p in DATA.glob("cmu_09_06_run*.bvh")))
+    toddler = variants.scaled(variants.in_units(run, 0.0254 / 0.45, 0.0254), 0.45, math.sqrt(0.45))
+    result = _ground(toddler)
+    warned = [w for w in result.warnings if "faster than gravity allows" in w]
+    assert result.body.unit_name == "cmu" and len(warned) == 1, result.warnings
+    assert "in inches its hip height is 0.42 m" in warned[0] and "--units in" in warned[0], warned
+    jump = bvh.load(next(p for p in DATA.glob("cmu_02_04*.bvh")))
+    fast = bvh.parse_bvh(bvh.format_bvh(jump.skeleton, jump.values, jump.frame_time / 4))
+    warned = [w for w in _ground(fast).warnings if "faster than gravity allows" in w]
+    assert len(warned) == 1 and "likely about 120 fps" in warned[0] and "--units" not in warned[0], warned
+
+
 def test_a_childs_walk_is_read_in_inches_from_its_stride():
     """A walk has no flight to weigh the scale by. Read in CMU's unit (hips 1.13 m, the nearer an
     adult's) the child's walk strides every 0.82 s, a 0.47 m hip height's stride by dynamic

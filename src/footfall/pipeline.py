@@ -391,6 +391,8 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
             others = None if others is None else {part: h * rescale for part, h in others.items()}
             lowest, input_travel = lowest * rescale, input_travel * rescale
     warnings = list(body.warnings) + list(grounding.warnings) + _clip_warnings(grounding, frame_time, first)
+    if options.units is None:
+        warnings = [_or_smaller(w, body, grounding.falls_share) for w in warnings]
     if others is not None:
         warnings += _parts_below_floor(others, grounding.translation[:, 1] - options.ground, frame_time, first)
     sinking = lowest + grounding.translation[:, 1] - options.ground < -SINK_DEPTH  # before any lift: floor work's cue
@@ -554,6 +556,27 @@ def _gaits(data: GroundingInput, grounding: GroundingResult,
     cadences = {name: gait.cadence_stride(tried.flights, tried.translation, data.frame_time, data.first)
                 for name, tried in tries.items() if running[name]}
     return {name: (read, True) for name, read in cadences.items() if read is not None}, " (from each unit's flights' cadence)"
+
+
+def _or_smaller(warning: str, body: BodyModel, falls_share: float | None) -> str:
+    """A frame-rate warning (the supported body falls faster than gravity) with the other reading
+    that explains it, where one does: a body smaller than its units read (its lengths, and so its
+    accelerations, a common unit's share of them, ``falls_share`` or less). A toddler's capture in
+    inches (hips 0.41 m) has an adult's numbers in CMU's unit, and only its timing tells."""
+    from .grounding.checks import is_rate_warning
+
+    what, length = body.measure
+    if not is_rate_warning(warning) or not falls_share or not length > 0:
+        return warning
+    typical = TYPICAL_HIP_HEIGHT_M if what == "hip height" else TYPICAL_LEG_LENGTH_M
+    read = float(body.units.value)
+    smaller = [u for u, m in sorted(UNITS_TO_M.items(), key=lambda item: -item[1])
+               if m / read <= falls_share and length * m >= SIZE_LIMITS[0] * typical]
+    if not smaller:
+        return warning
+    unit = smaller[0]
+    return (f"{warning}; or the body is smaller than its units read: in {UNIT_NAMES.get(unit, unit)} its {what} is "
+            f"{length * UNITS_TO_M[unit]:.2f} m, and its falls stay within gravity (pass --units {unit})")
 
 
 def _unconfirmed(body: BodyModel, others: str, why: str) -> BodyModel:

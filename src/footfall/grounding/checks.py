@@ -43,15 +43,20 @@ def is_rate_warning(warning: str) -> bool:
     return warning.startswith(RATE_WARNING)
 
 
-def frame_rate_check(falls: np.ndarray, dt: float) -> tuple[float | None, str | None]:
-    """(likely frame rate, warning) when the supported body falls faster than gravity allows
-    (``falls``: from supported_falls): the rate is the highest common one at which it would not
-    (0 when even 24 fps is too fast). (None, None) when it does not, or on too few frames."""
+def frame_rate_check(falls: np.ndarray, dt: float) -> tuple[float | None, str | None, float | None]:
+    """(likely frame rate, warning, share) when the supported body falls faster than gravity
+    allows (``falls``: from supported_falls): the rate is the highest common one at which it would
+    not (0 when even 24 fps is too fast); the share, that of the accelerations at which it would
+    not (the motion played slower, or its body smaller than read: lengths and accelerations alike).
+    (None, None, None) when it does not, or on too few frames."""
     if len(falls) < RATE_CHECK_FRAMES:
-        return None, None
+        return None, None, None
     excess = float(np.mean(np.maximum(falls - 1.0, 0.0)))
     if excess <= RATE_CHECK_EXCESS:
-        return None, None
+        return None, None, None
+    shares = np.geomspace(1.0, 1e-3, 301)
+    within = np.mean(np.maximum(falls[None, :] * shares[:, None] - 1.0, 0.0), axis=1) <= RATE_CHECK_EXCESS
+    share = float(shares[np.argmax(within)]) if within.any() else 0.0
     rate = 1.0 / dt
     # at rate c the same frames take (rate / c) times longer: accelerations scale by (c / rate)^2
     lower = [c for c in COMMON_RATES if c < rate * 0.99
@@ -62,4 +67,4 @@ def frame_rate_check(falls: np.ndarray, dt: float) -> tuple[float | None, str | 
     return likely, (f"{RATE_WARNING} (by {excess:.1f} g on average "
                     f"over {len(falls)} supported frames, up to {np.percentile(falls, 99):.0f} g): the frame "
                     f"rate used, {rate:.4g} fps, looks too high; {named}. Check the file's Frame Time, or "
-                    f"pass --fps")
+                    f"pass --fps"), share

@@ -61,7 +61,7 @@ def _rate_as_captured(result: GroundingResult, data: GroundingInput) -> Groundin
     points, com, _, _ = clean_input(data.points, data.com, data.frame_time, data.gravity, data.first, False)
     hands = hanging.held_hands(data.hands, data.head_height, data.frame_time, data.first, None)
     captured = _ground(points, com, data, None, hands, data.ground)[0]
-    result.likely_fps = captured.likely_fps
+    result.likely_fps, result.falls_share = captured.likely_fps, captured.falls_share
     result.warnings = ([w for w in result.warnings if not is_rate_warning(w)]
                        + [w for w in captured.warnings if is_rate_warning(w)])
     return result
@@ -157,13 +157,14 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
         ranges = airborne_ranges(flights, cut_in_air, len(points), leading is not None)
     # checks: a supported body falling faster than gravity says the frame rate is wrong
     falling = flights + [(a - 1, b) for a, b in falls]  # (k, n), as the flights
-    likely_fps, warning = frame_rate_check(supported_falls(com[:, 1] + y, falling, dt, g, first), dt)
+    likely_fps, warning, falls_share = frame_rate_check(supported_falls(com[:, 1] + y, falling, dt, g, first), dt)
     gravity_ratio, gravity_flights = measured_gravity(support.com_glued, flights, dt, g)
     result = GroundingResult(np.column_stack([horizontal[:, 0], y, horizontal[:, 1]]),
                              contact, airborne,
                              ranges, "footfall",
                              radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
-                             likely_fps=likely_fps, grips=grips, seats=seated, toes_held=int(held[first:].sum()),
+                             likely_fps=likely_fps, falls_share=falls_share, grips=grips, seats=seated,
+                             toes_held=int(held[first:].sum()),
                              gravity_ratio=gravity_ratio, gravity_flights=gravity_flights,
                              starts_in_air=bool(leading is not None and ranges and ranges[0][0] <= first),
                              ends_in_air=bool(cut_in_air and ranges and ranges[-1][1] == len(points)),

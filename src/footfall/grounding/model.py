@@ -54,6 +54,8 @@ class GroundingResult:
     input_jitter: float | None = None  # m: the input's frame-to-frame noise, when it was filtered out
     smoothed_how: str | None = None  # "jitter" or "given" when the input was smoothed
     likely_fps: float | None = None  # when the motion looks played too fast: the likely frame rate (0: < 24)
+    falls_share: float | None = None  # with it: the share of the accelerations at which the supported falls
+    # stay within gravity (the motion slower, or its body smaller than read)
     grips: list[tuple[int, int]] = field(default_factory=list)  # [start, stop) frames hanging from the hands
     seats: list[tuple[int, int]] = field(default_factory=list)  # [start, stop) frames sitting: the seat holds the body
     toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)
