@@ -116,6 +116,23 @@ def _child(motion: bvh.Motion) -> bvh.Motion:
     return variants.scaled(variants.in_units(motion, 0.0254 / 0.45, 0.0254), 0.55, math.sqrt(0.55))
 
 
+def _read_in_inches_as_a_childs(run: bvh.Motion, told: str) -> None:
+    """The run as a child's is read in inches (the units line saying ``told``), unwarned, and
+    grounds as the original does; the same run as a tall adult's (1.25x) stays in CMU's unit."""
+    import math
+
+    child = _child(run)
+    result = _ground(child)
+    assert result.body.unit_name == "in" and told in result.body.units.how, result.body.units.how
+    assert not [w for w in result.warnings if w.startswith("units unconfirmed")]
+    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
+                             truth_options=Options(units="in"))["methods"]["footfall"]
+    original = evaluate_motion(run, ["footfall"], Options(), name="run")["methods"]["footfall"]
+    assert scores["drift_pct"] < 1.2 * original["drift_pct"] + 0.3, (scores["drift_pct"], original["drift_pct"])
+    tall = _ground(variants.scaled(run, 1.25, math.sqrt(1.25)))
+    assert tall.body.unit_candidates == ("cmu", "in") and tall.body.unit_name == "cmu", tall.body.units.how
+
+
 def test_a_childs_jump_is_read_in_inches_from_its_flight():
     """Hips 19.7 units: 1.11 m in CMU's unit, 0.50 m in inches. Read as CMU's (the nearer an adult),
     the child's vertical jump had 37 cm of vertical error; its flight falls under gravity only in
@@ -153,19 +170,7 @@ def test_a_childs_short_run_is_read_in_inches_from_its_flights_cadence():
     median interval): two steps are a stride, and by the run's law it is a 0.70 m hip height's. The
     same run as a tall adult's (1.25x: hips 1.18 m in CMU's unit, 0.53 m in inches, both a human's)
     stays in CMU's, where its cadence gives a 1.59 m hip height's (0.32 off in log, within 0.4)."""
-    import math
-
-    run = bvh.load(next(p for p in DATA.glob("cmu_09_06_run*.bvh")))
-    child = _child(run)
-    result = _ground(child)
-    assert result.body.unit_name == "in" and "flights' cadence" in result.body.units.how, result.body.units.how
-    assert not [w for w in result.warnings if w.startswith("units unconfirmed")]
-    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
-                             truth_options=Options(units="in"))["methods"]["footfall"]
-    original = evaluate_motion(run, ["footfall"], Options(), name="run")["methods"]["footfall"]
-    assert scores["drift_pct"] < 1.2 * original["drift_pct"] + 0.3, (scores["drift_pct"], original["drift_pct"])
-    tall = _ground(variants.scaled(run, 1.25, math.sqrt(1.25)))
-    assert tall.body.unit_candidates == ("cmu", "in") and tall.body.unit_name == "cmu", tall.body.units.how
+    _read_in_inches_as_a_childs(bvh.load(next(p for p in DATA.glob("cmu_09_06_run*.bvh"))), "flights' cadence")
 
 
 def test_a_child_no_adult_could_be_is_read_in_inches():
@@ -228,20 +233,8 @@ def test_a_childs_run_is_read_in_inches_from_its_stride():
     (the original: 2.7 %). Each unit judged on its own grounding, a run's stride by the run's law
     (Alexander's lambda = 2.3 Fr^0.3), inches fit it: 2.04 hip heights every 0.53 s, a 0.45 m hip
     height's; read in CMU's unit the giant's grounding strides 1.67, a 0.34 m one's."""
-    import math
-
-    run = bvh.load(SHARED / "cmu_02_03_run_jog.bvh")
-    child = _child(run)
-    result = _ground(child)
-    assert result.body.unit_name == "in" and "in in (a run)" in result.body.units.how, result.body.units.how
-    assert not [w for w in result.warnings if w.startswith("units unconfirmed")]
-    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
-                             truth_options=Options(units="in"))["methods"]["footfall"]
-    original = evaluate_motion(run, ["footfall"], Options(), name="run")["methods"]["footfall"]
-    assert scores["drift_pct"] < 1.2 * original["drift_pct"] + 0.3, (scores["drift_pct"], original["drift_pct"])
     # the same run as a tall adult's (1.25x: hips 1.15 m in CMU's unit, 0.52 m in inches) stays in CMU's
-    tall = _ground(variants.scaled(run, 1.25, math.sqrt(1.25)))
-    assert tall.body.unit_candidates == ("cmu", "in") and tall.body.unit_name == "cmu", tall.body.units.how
+    _read_in_inches_as_a_childs(bvh.load(SHARED / "cmu_02_03_run_jog.bvh"), "in in (a run)")
 
 
 def test_a_tall_adults_walk_stays_in_cmus_unit():
