@@ -9,6 +9,7 @@ A foothold is [first, last) frames of one foot planted; frames 0-based; metres, 
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,6 +106,7 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     reach = int(round(HANDOVER_SECONDS / dt))
     together = _long_flights(airborne, dt)
     windows = {pair: _still_windows(speed, together, dt) for pair, speed in still.items()}
+    ends = {pair: [e for _, e in found] for pair, found in windows.items()}
     holds: list[list[int]] = []
     for run in sorted(runs):
         if holds and holds[-1][2] == run[2] and run[0] - holds[-1][1] <= reach:
@@ -112,7 +114,11 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
         else:
             holds.append(list(run))
     links = []
+    next_start = _next_starts(holds, len(airborne))  # each foot's next foothold's start, from each index
+    last_stop: dict[int, int] = {}  # each foot's latest stop among the footholds settled so far
     for i in range(1, len(holds)):
+        if i >= 2:  # foothold i - 2 is settled: only i - 1 and i change below
+            last_stop[holds[i - 2][2]] = max(last_stop.get(holds[i - 2][2], 0), holds[i - 2][1])
         a_start, a_stop, a_foot = holds[i - 1]
         b_start, b_stop, b_foot = holds[i]
         if a_foot == b_foot:
@@ -120,10 +126,10 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
             continue
         # the window is this handover's only: after the later foot's previous foothold (where it stood
         # before, beside the same other foot), before the earlier foot's next one
-        after = max([h[1] for h in holds[:i - 1] if h[2] == b_foot], default=0)
-        before = min([h[0] for h in holds[i + 1:] if h[2] == a_foot], default=len(airborne))
+        after = last_stop.get(b_foot, 0)
+        before = next_start[i + 1].get(a_foot, len(airborne))
         pair = tuple(sorted((a_foot, b_foot)))
-        window = _double_support(windows[pair], still[pair], holds[i - 1], holds[i], after, before, reach)
+        window = _double_support(windows[pair], ends[pair], still[pair], holds[i - 1], holds[i], after, before, reach)
         frames = None
         if window is not None:
             s, e = window
@@ -134,14 +140,27 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     return [tuple(h) for h in holds], links
 
 
-def _double_support(windows: list, speed: np.ndarray, earlier: list, later: list, after: int, before: int,
-                    reach: int) -> tuple[int, int] | None:
+def _next_starts(holds: list, n_frames: int) -> list[dict[int, int]]:
+    """Per index j (0..len), each foot's first start among holds[j:] (holds in order of start)."""
+    out: list[dict[int, int]] = [{} for _ in range(len(holds) + 1)]
+    for j in range(len(holds) - 1, -1, -1):
+        out[j] = {**out[j + 1], holds[j][2]: holds[j][0]}
+    return out
+
+
+def _double_support(windows: list, ends: list, speed: np.ndarray, earlier: list, later: list, after: int,
+                    before: int, reach: int) -> tuple[int, int] | None:
     """The handover's window (_handovers) among ``windows`` of the two feet still against each
-    other: near the earlier run's end and the later's start (``reach`` frames), within [``after``,
-    ``before``), the stillest there (``speed``: their relative speed); None without one."""
+    other (in order and apart, as mask_runs gives them; ``ends``: their stops): near the earlier
+    run's end and the later's start (``reach`` frames), within [``after``, ``before``), the
+    stillest there (``speed``: their relative speed); None without one."""
     (a_start, a_stop, _), (b_start, b_stop, _) = earlier, later
     lo, hi = max(a_start, b_start - reach), min(b_stop, a_stop + reach)
-    near = [(s, e) for s, e in windows if s < hi and e > lo and max(s, after) < min(e, before)]
+    near, k = [], bisect.bisect_right(ends, lo)  # from the first that ends after lo
+    while k < len(windows) and windows[k][0] < hi:
+        if max(windows[k][0], after) < min(windows[k][1], before):
+            near.append(windows[k])
+        k += 1
     # one that starts after the earlier run and runs on into its next foothold is that one's (and the
     # converse): taken only when there is no other, since a link with none breaks the chain
     own = [(s, e) for s, e in near if not (e > before and s >= a_stop) and not (s < after and e <= b_start)]
