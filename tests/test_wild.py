@@ -211,6 +211,23 @@ def test_a_toddlers_run_read_as_an_adults_is_told_it_may_be_smaller():
     assert len(warned) == 1 and "likely about 120 fps" in warned[0] and "--units" not in warned[0], warned
 
 
+@needs_shared
+def test_a_childs_leap_reaching_down_twice_in_the_air_is_one_flight():
+    """CMU 05_16's grand jete (its flight 192-239) as a child's: the leg reaching down in the air
+    splits it into three coarse flights (197-220, 226-231, 236-301), the adult's into two. Past the
+    brief touch-down the landing was searched up to the next coarse flight's end only, so it landed
+    at 227 and the next flight swallowed a stance: drift 55.7 %, vertical RMSE 16 cm (the original:
+    1.4 %). A touch-down shorter than an impact (40 ms) is no support: the landing is searched past
+    it too, and the child's leap comes out 2.6 % and 1.7 cm (still over 1.2x the original's drift)."""
+    leap = bvh.load(SHARED / "cmu_05_16_dance_jete_en_tournant.bvh")
+    child = _child(leap)
+    flights = _ground(child).grounding.flights
+    assert any(k <= 196 and 236 <= n <= 245 for k, n in flights), flights
+    scores = evaluate_motion(child, ["footfall"], Options(), name="child",
+                             truth_options=Options(units="in"))["methods"]["footfall"]
+    assert scores["drift_pct"] < 4.0 and scores["v_rmse_m"] < 0.03, scores
+
+
 def test_a_childs_walk_is_read_in_inches_from_its_stride():
     """A walk has no flight to weigh the scale by. Read in CMU's unit (hips 1.13 m, the nearer an
     adult's) the child's walk strides every 0.82 s, a 0.47 m hip height's stride by dynamic

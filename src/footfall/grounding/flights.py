@@ -29,10 +29,13 @@ def floor_span(dt: float) -> int:
     return max(2, int(round(0.05 / dt)))
 
 
+IMPACT_SECONDS = 0.04  # a touch-down's impact: no support is briefer (the supported motion kinks over it)
+
+
 def impact_frames(dt: float) -> int:
     """Frames of a touch-down's impact (~40 ms, at least 3): no stance is shorter, and the
     supported motion kinks over them."""
-    return max(3, int(round(0.04 / dt)))
+    return max(3, int(round(IMPACT_SECONDS / dt)))
 
 
 def takeoff_velocity(series: np.ndarray, k: int, dt: float, first: int) -> float:
@@ -348,11 +351,19 @@ def shortest_stance(dt: float) -> int:
 def _search_bounds(pending: list, index: int, n_frames: int, dt: float) -> tuple[bool, int]:
     """Whether the touch-down after ``pending[index]`` is brief (under MIN_STANCE_SECONDS, less a
     frame: at 24 fps a landing found a frame early left 3 frames of stance, 0.125 s, and the squat
-    after it read as a second flight), and the latest landing searched for that flight."""
+    after it read as a second flight), and the latest landing searched for that flight: past the
+    next coarse flight, and past any after it that a touch-down shorter than an impact
+    (IMPACT_SECONDS) parts from it, which is no support (a leg reaching down twice in a leap:
+    CMU 05_16's at 0.55 and 0.65 its size read as three coarse flights, and landed 12 frames early)."""
     if index + 1 >= len(pending):
         return False, n_frames - 1
     brief = (pending[index + 1][0] - pending[index][1] - 1) * dt < MIN_STANCE_SECONDS
-    return brief, (pending[index + 1][1] if brief else pending[index + 1][0]) - 1
+    if not brief:
+        return False, pending[index + 1][0] - 1
+    last = index + 1
+    while last + 1 < len(pending) and (pending[last + 1][0] - pending[last][1] - 1) * dt < IMPACT_SECONDS:
+        last += 1
+    return True, pending[last][1] - 1
 
 
 def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: np.ndarray, dt: float,
