@@ -51,7 +51,7 @@ def _fail(message: str, code: int = 1) -> "typer.Exit":
 _METHOD = typer.Option("footfall", "--method", "-m", help=f"Grounding method: {', '.join(METHODS)} (the paper's two are references).")
 _JOINT = typer.Option(None, "--joint", help="Joint that carries the translation (default: the ROOT, or the child below a static ROOT).")
 _UP = typer.Option(None, "--up", help=UP_HELP)
-_UNITS = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the leg length.")
+_UNITS = typer.Option(None, "--units", help=UNITS_HELP + " Default: inferred from the body's size (hip height, or leg length) and, where two units give a human's, from its motion (flights against gravity, a gait's stride); the report's units line says how.")
 _FPS = typer.Option(None, "--fps", help="Frame rate, when the header's Frame Time is wrong (ground warns, naming a likely rate, when the motion looks played too fast: the supported body falls faster than gravity).")
 _GROUND_HEIGHT = typer.Option(0.0, "--ground", help="Floor height in metres. It meets 1.5 cm of plantar tissue under the lowest foot joint (--ground -0.015 puts the joint itself on the floor at 0).")
 _CONTACTS = typer.Option(None, "--contacts", help="Contact points. auto: the feet, and the knees, hands, elbows and seat too where the feet alone leave the body under the floor (kneeling, crawling, sitting); feet: the ankle, ball and toe tip pads only; ends: every End Site (the paper's default); all: feet, knees, hands, elbows and seat throughout. Default: auto; ends for the paper methods.")
