@@ -137,7 +137,8 @@ def wild(motion: bvh.Motion, clip: str, cls: str, flights: list, units: float) -
                         Options(units=units, up=up), expect_units=units, expect_up=up))
     inches = variants.in_units(motion, units, UNITS_TO_M["in"])
     # a child: 0.55 the size, sqrt(0.55) the time (hips 0.50 m in inches, 1.11 m in CMU's unit: both a human's);
-    # an older one, 0.65 (0.59 m in inches, 1.31 m in CMU's unit: no human's, though nearer an adult's in log)
+    # an older one, 0.65 (0.59 m in inches, 1.31 m in CMU's unit: no human's, though nearer an adult's in log,
+    # as a CMU rig scaled 1.4x reads: the motion chooses)
     for family, size in (("child", 0.55), ("older-child", 0.65)):
         child = variants.scaled(inches, size, math.sqrt(size))
         out.append(Case(family, clip, cls, _fps(child), child, flights, Options(units="in", up="y"),

@@ -175,14 +175,17 @@ def test_a_childs_short_run_is_read_in_inches_from_its_flights_cadence():
 
 def test_a_child_no_adult_could_be_is_read_in_inches():
     """The bundled walk as an older child's (0.65 the size in inches: hips 0.60 m; in CMU's unit
-    1.33 m, no human's). CMU's unit lies nearer an adult's 0.92 m in log (0.37 against 0.43) and
-    was taken, though only inches give a human: the walk came out in a giant's physics. The
-    nearest an adult's is now chosen among the units that give a human's."""
+    1.33 m, no human's). CMU's unit lies nearer an adult's 0.92 m in log (0.37 against 0.43), and
+    was taken with inches the only candidate, so the motion was never asked: the walk came out in a
+    giant's physics. The nearer an adult's now stands against the human one, and the walk's stride
+    (by dynamic similarity, a 0.55 m hip height's) reads it in inches. A CMU rig scaled 1.4x has the
+    same numbers, and stays in CMU's unit where its motion does not say otherwise."""
     import math
 
     child = variants.scaled(variants.in_units(WALK, 0.0254 / 0.45, 0.0254), 0.65, math.sqrt(0.65))
     result = _ground(child)
-    assert result.body.unit_name == "in" and result.body.unit_candidates == ("in",), result.body.units.how
+    assert result.body.unit_candidates == ("cmu", "in"), result.body.units.how
+    assert result.body.unit_name == "in" and "dynamic similarity" in result.body.units.how, result.body.units.how
     scores = evaluate_motion(child, ["footfall"], Options(), name="child",
                              truth_options=Options(units="in"))["methods"]["footfall"]
     original = evaluate_motion(WALK, ["footfall"], Options(), name="walk")["methods"]["footfall"]

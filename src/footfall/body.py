@@ -771,7 +771,8 @@ def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.nd
     """Units from the hip height of the rest pose (``carrier``: the hips), or from the leg's
     length, hips to toe tip, when that pose does not stand: the common unit that gives the
     nearest to an adult's, and every common unit that gives a human's (a child's to a tall adult's:
-    HUMAN_HEIGHTS), which the motion's physics chooses between (pipeline). Where no common unit
+    HUMAN_HEIGHTS), the nearest among them where it gives none, which the motion's physics chooses
+    between (pipeline). Where no common unit
     gives a human's (a character scaled 2x in its rig: 1.99 m hips in cm), the scale that gives an
     adult's. Returns (metres per unit, its name, the candidates' names)."""
     if not feet:
@@ -782,9 +783,11 @@ def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.nd
     low, high = HUMAN_HEIGHTS[measured]
     scores = {u: abs(np.log(length * s / typical[1])) for u, s in UNITS_TO_M.items()}
     human = tuple(u for u in sorted(scores, key=scores.get) if low <= length * UNITS_TO_M[u] <= high)
-    # the nearest an adult's among the units that give a human's: a child's 0.61 m hips in inches read
-    # 1.36 m in CMU's unit, nearer 0.92 m in log but no human's
-    best = human[0] if human else min(scores, key=scores.get)
+    best = min(scores, key=scores.get)
+    if human and best not in human:
+        # the nearest an adult's is no human's, another unit's is: the motion chooses between them (a
+        # child's 0.59 m hips in inches read 1.31 m in CMU's unit, and so does a CMU rig scaled 1.4x)
+        human = (best,) + human
     label = f"rest-pose {measured}" if measured == "hip height" else f"{measured}, hips to toe tip,"
     if not human:
         scale = typical[1] / length

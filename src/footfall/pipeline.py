@@ -494,8 +494,8 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     if best == body.unit_name or not fits_best:
         kept = replace(body, units=Inferred(scale, f"{body.units.how}; the long flights fall at {fits}"))
         return (kept if fits_best else _unconfirmed(kept, others, f"the long flights fall at {fits}")), grounding
-    how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
-           f"({body.measure[1] * scale:.2f} m) and {others}; the long flights fall at {fits}: {UNIT_NAMES.get(best, best)}")
+    how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: {body.measure[1] * scale:.2f} m in {body.unit_name} "
+           f"and {others}; the long flights fall at {fits}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
 
 
@@ -533,8 +533,8 @@ def _scale_from_walk(body: BodyModel, data: GroundingInput, grounding: Grounding
                                                    f"{others}; {strides}"))
         return (kept if fits_best else _unconfirmed(kept, others, strides)), grounding
     leg = body.measure[1] * scale
-    how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: a human's in {body.unit_name} "
-           f"({leg:.2f} m) and {others}; {strides}: {UNIT_NAMES.get(best, best)}")
+    how = (f"{body.measure[0]} {body.measure[1]:.4g} file units: {leg:.2f} m in {body.unit_name} "
+           f"and {others}; {strides}: {UNIT_NAMES.get(best, best)}")
     return replace(body, units=Inferred(UNITS_TO_M[best], how), unit_name=best), tries[best]
 
 
@@ -585,7 +585,7 @@ def _unconfirmed(body: BodyModel, others: str, why: str) -> BodyModel:
     reads as a tall adult's in CMU's unit: check)."""
     size = f"{body.measure[1] * float(body.units.value):.2f} m"
     return replace(body, warnings=tuple(body.warnings) + (
-        f"units unconfirmed: the {body.measure[0]} is a human's in {body.unit_name} ({size}, kept: the nearer an "
+        f"units unconfirmed: the {body.measure[0]} is {size} in {body.unit_name} (kept: the nearer an "
         f"adult's) and {others}; {why}. If the body is not that size, pass --units",))
 
 
