@@ -770,8 +770,8 @@ def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.nd
                 standing: bool = True) -> tuple[Inferred, str, tuple[str, ...]]:
     """Units from the hip height of the rest pose (``carrier``: the hips), or from the leg's
     length, hips to toe tip, when that pose does not stand: the common unit that gives the
-    nearest to an adult's, and every common unit that gives a human's (a child's to a tall adult's:
-    HUMAN_HEIGHTS), the nearest among them where it gives none, which the motion's physics chooses
+    nearest to an adult's, and as candidates every common unit that gives a human's (a child's to a
+    tall adult's: HUMAN_HEIGHTS) with that nearest one first, which the motion's physics chooses
     between (pipeline). Where no common unit
     gives a human's (a character scaled 2x in its rig: 1.99 m hips in cm), the scale that gives an
     adult's. Returns (metres per unit, its name, the candidates' names)."""

@@ -16,6 +16,7 @@ from .body import (TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYP
                    knee_of, leg_root, positions_needed, rolling_joint, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
+from .grounding.checks import is_rate_warning
 from .kinematics import forward_kinematics
 
 
@@ -423,13 +424,18 @@ ADULT_SIZES = (0.8, 1.25)  # an adult's size, against 0.92 m hips: grounded as i
 def body_size(body: BodyModel, metres_per_unit: float | None = None) -> float:
     """The body's size against an adult's: its hip height over 0.92 m (or leg length over 1.1 m);
     1 for an adult's (ADULT_SIZES)."""
-    what, length = body.measure
-    if not length > 0:
+    if not body.measure[1] > 0:
         return 1.0
-    typical = TYPICAL_HIP_HEIGHT_M if what == "hip height" else TYPICAL_LEG_LENGTH_M
-    scale = float(body.units.value) if metres_per_unit is None else metres_per_unit
-    size = float(np.clip(length * scale / typical, *SIZE_LIMITS))
+    size = float(np.clip(_against_adult(body, metres_per_unit), *SIZE_LIMITS))
     return 1.0 if ADULT_SIZES[0] <= size <= ADULT_SIZES[1] else size
+
+
+def _against_adult(body: BodyModel, metres_per_unit: float | None = None) -> float:
+    """The body's measure (hip height or leg length) over an adult's, unclipped, in ``metres_per_unit``
+    (default: its units)."""
+    what, length = body.measure
+    typical = TYPICAL_HIP_HEIGHT_M if what == "hip height" else TYPICAL_LEG_LENGTH_M
+    return length * (float(body.units.value) if metres_per_unit is None else metres_per_unit) / typical
 
 
 def _solve_at_size(data: GroundingInput, method: str, size: float) -> GroundingResult:
@@ -563,15 +569,12 @@ def _or_smaller(warning: str, body: BodyModel, falls_share: float | None) -> str
     that explains it, where one does: a body smaller than its units read (its lengths, and so its
     accelerations, a common unit's share of them, ``falls_share`` or less). A toddler's capture in
     inches (hips 0.41 m) has an adult's numbers in CMU's unit, and only its timing tells."""
-    from .grounding.checks import is_rate_warning
-
     what, length = body.measure
     if not is_rate_warning(warning) or not falls_share or not length > 0:
         return warning
-    typical = TYPICAL_HIP_HEIGHT_M if what == "hip height" else TYPICAL_LEG_LENGTH_M
     read = float(body.units.value)
     smaller = [u for u, m in sorted(UNITS_TO_M.items(), key=lambda item: -item[1])
-               if m / read <= falls_share and length * m >= SIZE_LIMITS[0] * typical]
+               if m / read <= falls_share and _against_adult(body, m) >= SIZE_LIMITS[0]]
     if not smaller:
         return warning
     unit = smaller[0]

@@ -114,7 +114,7 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
         else:
             holds.append(list(run))
     links = []
-    next_start = _next_starts(holds, len(airborne))  # each foot's next foothold's start, from each index
+    next_start = _next_starts(holds)  # each foot's next foothold's start, from each index
     last_stop: dict[int, int] = {}  # each foot's latest stop among the footholds settled so far
     for i in range(1, len(holds)):
         if i >= 2:  # foothold i - 2 is settled: only i - 1 and i change below
@@ -140,7 +140,7 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     return [tuple(h) for h in holds], links
 
 
-def _next_starts(holds: list, n_frames: int) -> list[dict[int, int]]:
+def _next_starts(holds: list) -> list[dict[int, int]]:
     """Per index j (0..len), each foot's first start among holds[j:] (holds in order of start)."""
     out: list[dict[int, int]] = [{} for _ in range(len(holds) + 1)]
     for j in range(len(holds) - 1, -1, -1):
