@@ -32,16 +32,27 @@ def replace_region(readme: Path, name: str, body: str) -> None:
 
 
 def evaluate_variant(files: list[Path], info: dict, step: int, methods: list[str],
-                     jitter_degrees: float = 0.0) -> tuple[list, dict]:
+                     jitter_degrees: float = 0.0, fps: float | None = None) -> tuple[list, dict]:
     """The clips with every ``step``-th frame kept (120 -> 30 fps for step 4), evaluated: the
     manifest's flight frames scaled alike. ``jitter_degrees``: white noise of that standard
     deviation added to every joint angle of every frame (pose estimation's frame-to-frame
-    jitter; seeded, so the tables repeat)."""
+    jitter; seeded, so the tables repeat). ``fps``: instead, each clip resampled to that rate
+    (variants.resampled: 100, 50, 25 fps, which no step of 120 gives)."""
     rows = []
     with tempfile.TemporaryDirectory() as folder:
         for path in files:
             motion = bvh.load(path)
             target = Path(folder) / path.name
+            if fps is not None:
+                import variants
+
+                target.write_bytes(_bvh_of(variants.resampled(motion, fps)))
+                clip = dict(info.get(path.name) or {})
+                ratio = fps * motion.frame_time  # frame f >= 1 lies at 1 + (f - 1) * ratio
+                clip["flights"] = [(int(np.ceil(1 + (a - 1) * ratio - 1e-9)), int(np.floor(1 + (b - 1) * ratio + 1e-9)))
+                                   for a, b in clip.get("flights") or []]
+                rows.append(evaluate.evaluate_file(target, methods, Options(), clip))
+                continue
             values = motion.values[::step].copy()
             if jitter_degrees:
                 columns = [j.first_channel + k for j in motion.skeleton.joints for k, c in enumerate(j.channels)
@@ -53,6 +64,10 @@ def evaluate_variant(files: list[Path], info: dict, step: int, methods: list[str
             clip["flights"] = [((a + step - 1) // step, b // step) for a, b in clip.get("flights") or []]
             rows.append(evaluate.evaluate_file(target, methods, Options(), clip))
     return rows, evaluate.summarise(rows, methods)
+
+
+def _bvh_of(motion: bvh.Motion) -> bytes:
+    return bvh.format_bvh(motion.skeleton, motion.values, motion.frame_time)
 
 
 def generalisation(folder: Path) -> str:
@@ -101,11 +116,15 @@ def main() -> int:
     text += ("\n## The same clips at 30 fps\n\nEvery 4th frame of each clip (frame times x4, the "
              "manifest's flight frames scaled alike): the frame rate many other captures have.\n\n"
              + evaluate.markdown_tables(low_rows, low_summary, low_methods) + "\n")
-    text += ("\n## The same clips at 60, 24 and 20 fps\n\nEvery 2nd, 5th and 6th frame, as above (20 fps: the rate "
-             "of many text-to-motion outputs); median drift % / vertical RMSE m per class, footfall vs paper-pin.\n\n")
+    text += ("\n## The same clips at other rates\n\nEvery 2nd, 5th and 6th frame, as above (60, 24 and 20 fps; 20: the "
+             "rate of many text-to-motion outputs), and resampled to 100, 50 and 25 fps (a Vicon's, a PAL camera's: "
+             "each joint's rotation interpolated by Slerp, `benchmarks/variants.py`); median drift % / vertical RMSE "
+             "m per class, footfall vs paper-pin.\n\n")
     other_rates = {}
     for step, rate in ((2, "60 fps"), (5, "24 fps"), (6, "20 fps")):
         _, other_rates[rate] = evaluate_variant(files, info, step, low_methods)
+    for fps in (100, 50, 25):
+        _, other_rates[f"{fps} fps (resampled)"] = evaluate_variant(files, info, 1, low_methods, fps=fps)
     labels = list(low_summary)
     text += "| rate | " + " | ".join(f"{label} ({low_summary[label]['clips']})" for label in labels) + " |\n"
     text += "|---|" + "---|" * len(labels) + "\n"
@@ -137,6 +156,8 @@ def main() -> int:
     cells = [f"{low[m]['drift_pct']:.1f} / {low[m]['v_rmse_m']:.3f}" if m in low else "-" for m in METHODS]
     compact.append(f"| all at 30 fps ({low['clips']}) | " + " | ".join(cells) + " |")
     for rate, block in other_rates.items():
+        if "resampled" in rate:  # docs/accuracy.md has them; the README keeps the rates a step of 120 gives
+            continue
         cells = [f"{block['all'][m]['drift_pct']:.1f} / {block['all'][m]['v_rmse_m']:.3f}" if m in block["all"] else "-"
                  for m in METHODS]
         compact.append(f"| all at {rate} ({block['all']['clips']}) | " + " | ".join(cells) + " |")

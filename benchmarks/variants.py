@@ -107,6 +107,33 @@ def cut(motion: bvh.Motion, start: int, stop: int, step: int = 1) -> bvh.Motion:
     return bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time * step))
 
 
+def resampled(motion: bvh.Motion, fps: float) -> bvh.Motion:
+    """The motion at ``fps``, however it relates to the source's rate (120 -> 100, 50 or 25 fps:
+    a Vicon's, a PAL camera's): frame 0 kept as it is (it may be the reference pose), the motion
+    from frame 1 on sampled every 1 / ``fps`` s, each joint's rotation by spherical
+    interpolation between the source's frames (scipy's Slerp; its Euler angles re-derived in the
+    joint's own channel order, on the branch nearest the source's), position channels linearly."""
+    from scipy.spatial.transform import Rotation, Slerp
+
+    source = np.arange(1, motion.n_frames) * motion.frame_time
+    times = source[0] + np.arange(int(np.floor((source[-1] - source[0]) * fps + 1e-3)) + 1) / fps
+    times = np.minimum(times, source[-1])  # the last one may overshoot by rounding
+    nodes = nodes_of(motion)
+    for node in nodes:
+        rotations = [k for k, name in enumerate(node.channels) if name.endswith("rotation")]
+        columns = [np.concatenate([[c[0]], np.interp(times, source, c[1:])]) for c in node.columns]
+        if rotations:
+            order = "".join(node.channels[k][0] for k in rotations)
+            angles = np.column_stack([node.columns[k][1:] for k in rotations])
+            turned = Slerp(source, Rotation.from_euler(order, angles, degrees=True))(times).as_euler(order, degrees=True)
+            near = np.column_stack([columns[k][1:] for k in rotations])  # the source's branch, interpolated
+            turned += 360.0 * np.round((near - turned) / 360.0)
+            for j, k in enumerate(rotations):
+                columns[k] = np.concatenate([[node.columns[k][0]], turned[:, j]])
+        node.columns = columns
+    return build(nodes, 1.0 / fps, len(times) + 1)
+
+
 def jittered(motion: bvh.Motion, degrees: float, seed: int = 0, every: int = 1) -> bvh.Motion:
     """White noise of ``degrees`` standard deviation on every joint angle of every frame but the
     first (a pose-estimation solve's frame-to-frame jitter); with ``every`` > 1, drawn on every

@@ -96,6 +96,46 @@ def test_a_60_fps_run_keeps_its_stances():
         assert start < b and end > a  # each found flight overlaps its true one
 
 
+def _stance_kept_on_floor(fps: float) -> list[float]:
+    """The bundled run resampled to ``fps`` (variants.resampled), grounded: per stance between
+    its true flights, the share of its frames footfall keeps on the floor."""
+    import variants
+
+    motion = bvh.load(RUN)
+    ratio = fps * motion.frame_time  # source frame f >= 1 lies at 1 + (f - 1) * ratio
+    true_flights = [(int(np.ceil(1 + (a - 1) * ratio)), int(np.floor(1 + (b - 1) * ratio)))
+                    for a, b in flights_of(manifest()[RUN.name])]
+    airborne = ground_motion(bvh.parse_bvh(strip_bytes(variants.resampled(motion, fps)))).grounding.airborne
+    stances = [(b, a) for (_, b), (a, _) in zip(true_flights, true_flights[1:])]
+    return [float(np.mean(~airborne[b:a])) for b, a in stances]
+
+
+def test_resampling_keeps_every_value_at_the_source_rate():
+    """The suite's other-rate variant (benchmarks/variants.py) interpolates each joint's rotation by
+    Slerp; at the source's own rate it must give back the source's values, Euler branch included."""
+    import variants
+
+    motion = bvh.load(RUN)
+    same = variants.resampled(motion, 1.0 / motion.frame_time)
+    assert same.n_frames == motion.n_frames
+    assert np.abs(same.values - motion.values).max() < 1e-9
+
+
+def test_a_run_resampled_to_100_fps_keeps_its_stances():
+    """At 100 fps (a Vicon's rate, no step of 120) each stance of the bundled run keeps a third of
+    its frames or more on the floor, as at 120 fps (39 and 61 %: the solved flights run long, the
+    landing foot's joint standing higher than the push-off's; docs/decisions.md)."""
+    assert min(_stance_kept_on_floor(100)) > 1 / 3
+
+
+@pytest.mark.xfail(strict=True, reason="known: the first flight's take-off reads too fast and its parabola "
+                   "swallows the stance after it (drift 12.8 % at 50 fps against 2.8 at 120; docs/decisions.md)")
+@pytest.mark.parametrize("fps", [90, 60, 50])
+def test_a_run_resampled_to_90_60_or_50_fps_keeps_its_stances(fps):
+    """As at 100 fps; at 90, 60 and 50 fps the first stance keeps 0, 20 and 8 % of its frames."""
+    assert min(_stance_kept_on_floor(fps)) > 1 / 3
+
+
 def test_the_foot_rolls_on_its_tissue(monkeypatch):
     """At push-off the toes turn under the forefoot's plantar tissue: rolling on it, the bundled
     run ends nearer its true end than rolling on the bare pad radii does."""
