@@ -121,19 +121,28 @@ def test_resampling_keeps_every_value_at_the_source_rate():
     assert np.abs(same.values - motion.values).max() < 1e-9
 
 
-def test_a_run_resampled_to_100_fps_keeps_its_stances():
-    """At 100 fps (a Vicon's rate, no step of 120) each stance of the bundled run keeps a third of
-    its frames or more on the floor, as at 120 fps (39 and 61 %: the solved flights run long, the
-    landing foot's joint standing higher than the push-off's; docs/decisions.md)."""
-    assert min(_stance_kept_on_floor(100)) > 1 / 3
+@pytest.mark.parametrize("fps", [1 / 0.0083333, 100, 90, 60, 50], ids=["120", "100", "90", "60", "50"])
+def test_a_run_at_any_rate_keeps_half_of_each_stance_on_the_floor(fps):
+    """The bundled run (true flights ~0.11 s, stances ~0.23 s), resampled (a Vicon's 100 fps, a PAL
+    camera's 50): its take-offs read fast (the toe's joint centre sinks as the foot turns over), and
+    the first flight's parabola flew over the stance after it, which kept 39 % of its frames on the
+    floor at 120 fps, 0 at 90 (drift 22.9 %) and 8 at 50. The landing foot stands still in the
+    world while the body moves on, which no foot in the air does (flights.stance_inside): each
+    stance now keeps half its frames or more on the floor at every rate."""
+    assert min(_stance_kept_on_floor(fps)) >= 0.5
 
 
-@pytest.mark.xfail(strict=True, reason="known: the first flight's take-off reads too fast and its parabola "
-                   "swallows the stance after it (drift 12.8 % at 50 fps against 2.8 at 120; docs/decisions.md)")
-@pytest.mark.parametrize("fps", [90, 60, 50])
-def test_a_run_resampled_to_90_60_or_50_fps_keeps_its_stances(fps):
-    """As at 100 fps; at 90, 60 and 50 fps the first stance keeps 0, 20 and 8 % of its frames."""
-    assert min(_stance_kept_on_floor(fps)) > 1 / 3
+@needs_shared
+def test_an_ankle_only_leap_lands_where_its_foot_stands():
+    """CMU 05_16's leaps with the foot ending at the ankle: a coarse flight ran over the stance
+    after a leap, the landing foot planted in it for 0.3 s (drift 28.4 %, vertical RMSE 14.2 cm;
+    its own skeleton: 1.4 %, 3.1 cm). That foot's stillness in the world ends the flight."""
+    import variants
+    from footfall.evaluate import evaluate_motion
+
+    leap = bvh.load(next(p for p in SHARED_CLIPS if "05_16" in p.name))
+    scores = evaluate_motion(variants.ankle_only(leap), ["footfall"], Options(), name="ankle")["methods"]["footfall"]
+    assert scores["drift_pct"] < 5.0 and scores["v_rmse_m"] < 0.05
 
 
 def test_the_foot_rolls_on_its_tissue(monkeypatch):
@@ -173,8 +182,9 @@ def test_landing_braking_is_carried_back_to_the_flight(monkeypatch):
 def test_a_run_takes_off_at_the_speed_its_push_gives(monkeypatch):
     """A running stance's COM velocity dips between the landing's braking and the push-off, so its
     median is slower than the flight (0.22 m/s on CMU's runs); carried to the last stance frame
-    with the pendulum's push, the bundled run ends at 0.12 m of its true end against 0.20 when
-    each take-off keeps its stance median (docs/decisions.md)."""
+    with the pendulum's push, the bundled run ends at 0.16 m of its true end against 0.23 when
+    each take-off keeps its stance median (docs/decisions.md; 0.12 against 0.20 while its first
+    flight flew over the stance after it at the stance's speed, before flights.stance_inside)."""
     truth = truth_from(bvh.load(RUN), Options())[0]
     clip = stripped(RUN)
 
@@ -184,7 +194,7 @@ def test_a_run_takes_off_at_the_speed_its_push_gives(monkeypatch):
     pushed = final_error()
     monkeypatch.setattr(footfall_stage, "_feet_alone", lambda flights, *args: np.zeros(len(flights), bool))
     median_kept = final_error()
-    assert pushed < 0.7 * median_kept, (pushed, median_kept)
+    assert pushed < 0.75 * median_kept, (pushed, median_kept)
 
 
 def test_the_ground_only_pushes():

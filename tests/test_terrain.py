@@ -85,8 +85,9 @@ def test_feet_lowered_off_a_platform_from_a_bar_leave_it(monkeypatch):
     itself off its edge: the hands stay at 2.0-2.2 m while the feet sink 0.8 m, then it lets go
     and lands on the floor near frame 2580. The feet, still against each other, kept the
     platform's level to frame 2561: held up on it, the body rose 0.45 m under the held hands and
-    flew up to 2.25 m, landing at 2640 (0.91 m RMSE over 2540-2640). Feet that the held hands take
-    more than LEVEL_TOLERANCE under their level have left it: the body hangs, falls and lands."""
+    flew up to 2.25 m, landing at 2640 (0.91 m RMSE over 2540-2640; 0.58 since a foot planted
+    inside a flight ends it, flights.stance_inside). Feet that the held hands take more than
+    LEVEL_TOLERANCE under their level have left it: the body hangs, falls and lands."""
     from footfall.grounding import hanging
 
     path = SHARED_TERRAIN / "cmu_01_13_playground.bvh"
@@ -99,7 +100,7 @@ def test_feet_lowered_off_a_platform_from_a_bar_leave_it(monkeypatch):
     left = ground_motion(stripped(path))
     monkeypatch.setattr(hanging, "LEVEL_TOLERANCE", np.inf)  # the feet held on their level, as before
     kept = ground_motion(stripped(path))
-    assert error(left) < 0.2 < 0.8 < error(kept), (error(left), error(kept))
+    assert error(left) < 0.2 < 0.5 < error(kept), (error(left), error(kept))
     landing = next(b for a, b in left.grounding.flights if a <= 2560 < b)
     assert 2575 <= landing <= 2600  # the truth's feet meet the floor at 2578-2584, not at 2640 as before
     assert score(truth, left.grounding.translation, 0.0)["v_rmse_m"] < 0.13  # was 0.19

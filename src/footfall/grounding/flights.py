@@ -274,21 +274,51 @@ def _fall_after_landing(com_glued: np.ndarray, k: int, n: int, stop: int, dt: fl
     return float(max(0.0, np.max(2.0 * below / t))) if len(t) else 0.0
 
 
-def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, dt: float, first: int) -> bool:
-    """Whether the touch-down [n, k_next] after the flight (k, n) shows a planted foot: its lowest
-    pad stands still in the world while the body moves. The body's velocity is the one it took
-    off with (the lowest pad's motion against the centre of mass over ~0.1 s before take-off,
-    reversed); the pad is planted when its world speed through the touch-down is under half of
-    that. A body moving too slowly to tell (a jump in place) gives no evidence: False.
-    ``pad_velocity``: (F-1, 2) the lowest pad's velocity relative to the COM, per transition."""
+def _takeoff_body_velocity(pad_velocity: np.ndarray, k: int, dt: float, first: int) -> np.ndarray | None:
+    """(2,) the horizontal velocity the body took off with at frame k: the lowest pad's motion
+    against the centre of mass over ~0.1 s of stance before it, reversed (a planted pad is still
+    in the world); None with no stance frame before k. ``pad_velocity``: (F-1, 2) the lowest
+    pad's velocity relative to the COM, per transition."""
     start = max(first, k - max(2, int(round(0.1 / dt))))
-    if k - start < 1 or k_next - n < 1:
-        return False
+    if k - start < 1:
+        return None
     window = np.sort(pad_velocity[start:k], axis=0)  # the median, as np.median, without its overhead
     middle = len(window) // 2
-    body = -(window[middle] if len(window) % 2 else 0.5 * (window[middle - 1] + window[middle]))
+    return -(window[middle] if len(window) % 2 else 0.5 * (window[middle - 1] + window[middle]))
+
+
+def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, dt: float, first: int) -> bool:
+    """Whether the touch-down [n, k_next] after the flight (k, n) shows a planted foot: its lowest
+    pad stands still in the world while the body moves (at its take-off velocity,
+    _takeoff_body_velocity): the pad's world speed through the touch-down under half the body's.
+    A body moving too slowly to tell (a jump in place) gives no evidence: False."""
+    body = _takeoff_body_velocity(pad_velocity, k, dt, first)
+    if body is None or k_next - n < 1:
+        return False
     world = body + pad_velocity[n:k_next].mean(axis=0)
     return math.hypot(world[0], world[1]) < 0.5 * math.hypot(body[0], body[1])
+
+
+def stance_inside(pad_velocity: np.ndarray, lowest_foot: np.ndarray | None, k: int, n: int, stance: int,
+                  dt: float, first: int) -> int | None:
+    """The first frame, an impact or more after the take-off k, from which another foot than the
+    take-off's stands planted through ``stance`` frames inside the coarse flight (k, n): at every
+    transition its lowest pad moves in the world (at the take-off's body velocity,
+    _takeoff_body_velocity) under half as fast as the body. No foot in the air stays put while the
+    body flies on: the flight landed there. None without one (or without the feet: ``lowest_foot``,
+    (F,) the foot of each frame's lowest pad). The supported height alone misses such a stance
+    where the take-off reads fast (the toe's joint centre sinking as the foot turns over): the
+    parabola then flies over it (CMU 09_06 resampled to 90 fps: a 0.4 s flight over a true 0.1 s
+    one and the stance after it, drift 22.9 %)."""
+    body = _takeoff_body_velocity(pad_velocity, k, dt, first)
+    start = k + impact_frames(dt)
+    if body is None or lowest_foot is None or n - start < stance:
+        return None
+    world = np.hypot(*(body[:, None] + pad_velocity[start:n].T))
+    planted = (world < 0.5 * math.hypot(body[0], body[1])) & (lowest_foot[start:n] != lowest_foot[k])
+    planted &= lowest_foot[start + 1:n + 1] != lowest_foot[k]  # the transition's both frames
+    held = np.flatnonzero(np.lib.stride_tricks.sliding_window_view(planted, stance).all(axis=1))
+    return int(start + held[0]) if held.size else None
 
 
 class FlightFitter:
@@ -367,23 +397,33 @@ def _search_bounds(pending: list, index: int, n_frames: int, dt: float) -> tuple
 
 
 def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: np.ndarray, dt: float,
-                  gravity: float, first: int) -> list[tuple[int, int]]:
+                  gravity: float, first: int, lowest_foot: np.ndarray | None = None) -> list[tuple[int, int]]:
     """Each coarse flight (ballistic_flights) solved offline: the parabola through both contact
     ends that joins the supported motion best (refine_flight), in order. A touch-down too brief to
     be a support phase may be a false one, the feet reaching down mid-flight, unless a foot stood
     planted in it (``lever``: the COM's horizontal offset from the lowest pad, _planted_touch_down).
-    A later coarse flight that the solved one swallows is dropped; one that took off inside it but
-    lands well after it was searched on a "stance" that was in the air, and is searched again from
-    the solved landing, after the shortest stance (the impact's first frames would read as falls)."""
+    A coarse flight in which another foot stands planted through the shortest stance
+    (stance_inside; ``lowest_foot``: (F,) the foot of each frame's lowest pad) lands by half a
+    stance after that stance starts. A later coarse flight that the solved one swallows is
+    dropped; one that took off inside it but lands well after it was searched on a "stance" that
+    was in the air, and is searched again from the solved landing, after the shortest stance (the
+    impact's first frames would read as falls)."""
     n_frames = len(com_glued)
     fitter = FlightFitter(com_glued, dt, gravity, first)
     pad_velocity = -np.diff(lever, axis=0) / dt  # the support's velocity relative to the COM
     stance_frames = shortest_stance(dt)
-    pending, solved = list(coarse), []
+    landed_by = {}  # take-off -> the latest landing, where a stance inside its coarse flight says
+    pending, solved = [], []
+    for k, n in coarse:
+        planted = stance_inside(pad_velocity, lowest_foot, k, n, stance_frames, dt, first)
+        if planted is not None:
+            n = landed_by[k] = min(n, planted + stance_frames // 2)
+        pending.append((k, n))
     while pending:
         k, n = pending[0]
         earliest = solved[-1][1] + 1 if solved else first
         brief, latest = _search_bounds(pending, 0, n_frames, dt)
+        latest = min(latest, landed_by.get(k, latest))
         if brief:  # land near this touch-down, or near the next take-off (the touch-down was false)
             planted = _planted_touch_down(pad_velocity, k, n, pending[1][0], dt, first)
             k2, n2, mismatch = _refine_across(fitter, pending, earliest, latest,

@@ -86,14 +86,15 @@ def _vertical(points: np.ndarray, com: np.ndarray, data: GroundingInput, floor) 
     support = _calibrated_support(points, com, data, floor)
     lever = support_lever(points, support.heights, com)  # the COM's offset from the lowest pad
     # flights solved offline: the parabola that joins the supported motion at both ends
-    flights = solve_flights(support.com_glued, support.coarse, lever, dt, g, first)
+    feet = None if data.point_feet is None else np.asarray(data.point_feet)[np.argmin(support.heights, axis=1)]
+    flights = solve_flights(support.com_glued, support.coarse, lever, dt, g, first, feet)
     # heights: the lowest pad on the floor, or the flight's parabola; a take cut in the air flies on,
     # and one that starts in the air falls to its first landing (its flights solved again from there)
     leading = started_in_air(support.com_glued, dt, g, first, flights,
                              friction_demand(lever, support.com_glued - support.floor))
     if leading is not None:
         after = after_first_landing(support.com_glued, support.coarse, leading[0], dt, g)
-        flights = solve_flights(support.com_glued, after, lever, dt, g, leading[0])
+        flights = solve_flights(support.com_glued, after, lever, dt, g, leading[0], feet)
     y, airborne, flights, cut_in_air = vertical_path(support.com_glued, com[:, 1], support.glued_y, flights,
                                                      support.unlanded, dt, g, first, leading)
     return Vertical(support, lever, flights, leading, y, airborne, cut_in_air)
