@@ -307,6 +307,29 @@ def test_window_medians_count_each_window_and_a_window_needs_frames():
     assert empty.shape == (0, 2) and none.shape == (0,) and none.dtype.kind == "i"
 
 
+def test_a_foot_planted_inside_a_flight_is_found_and_the_take_off_foot_is_not():
+    """flights.stance_inside, by hand: a body leaving at 3 m/s along x (its pad sliding back at -3
+    under the COM for the 10 frames before take-off, frame 10, at 100 fps). In the coarse flight
+    (10, 40) the take-off foot (0) keeps moving back at the body's speed for frames 13-19, the
+    first frames past an impact (3), and does not count; foot 1 is the lowest from frame 20, still
+    in the world from 25 (its pad at -3 against the COM): the stance starts at 25, and none is
+    found when it holds for fewer frames than the shortest stance asked, or is foot 0's."""
+    from footfall.grounding.flights import stance_inside
+
+    frames, dt = 60, 0.01
+    pad = np.zeros((frames - 1, 2))
+    pad[:10, 0] = -3.0  # the stance before take-off: the body at 3 m/s
+    pad[10:20, 0] = -3.0  # the take-off foot still sweeping back
+    pad[20:25, 0] = 1.0  # foot 1 reaching forward
+    pad[25:40, 0] = -3.0  # ... then planted
+    lowest = np.zeros(frames, int)
+    lowest[20:] = 1
+    assert stance_inside(pad, lowest, 10, 40, 12, dt, 0) == 25
+    assert stance_inside(pad, lowest, 10, 40, 16, dt, 0) is None  # 15 planted frames (25-39), 16 asked
+    assert stance_inside(pad, np.zeros(frames, int), 10, 40, 12, dt, 0) is None  # the take-off's own foot
+    assert stance_inside(pad, None, 10, 40, 12, dt, 0) is None  # no feet known
+
+
 def test_a_flight_carries_its_velocity_and_shifts_what_follows_by_hand():
     """carry_through_flights on a standing path with one flight (frames 10-20) at 1 m/s in x: the
     COM moves on a straight line from its take-off, the frames after keep their steps, shifted by
