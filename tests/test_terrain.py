@@ -34,6 +34,37 @@ def test_a_walk_over_steps_climbs_onto_them():
     assert [f["frames"] for f in summary["footholds"]] == [[h.start, h.stop] for h in stepped.grounding.footholds]
 
 
+@pytest.mark.parametrize("fps", [72, 40])
+def test_a_walk_over_steps_at_other_rates_starts_on_its_block(fps):
+    """CMU 03_01 resampled to 72 and 40 fps: its right foot's last frames of stance at the start
+    (4 frames, inside the left foot's first foothold) made a foothold of their own, and the same
+    foot's next one, after its swing, was linked to it: no double support, so the chain broke
+    there and the first 0.6 s stood on the floor, not on its 20 cm block (drift 31.7 and 36.5 %, the
+    terrain then rejected for its false flights). Linked through the left foot's foothold instead,
+    the take starts on its block, as at 120 and 60 fps, and drifts under the 8 % issue 26 asks."""
+    import variants
+    from footfall.evaluate import evaluate_motion
+
+    motion = variants.resampled(bvh.load(TERRAIN), fps)
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    first = min(result.grounding.footholds, key=lambda h: h.start)
+    assert first.height > 0.15  # the truth's first support: ~0.2 m over the take's lowest floor
+    scores = evaluate_motion(motion, ["footfall"], Options(), name="terrain")["methods"]["footfall"]
+    assert scores["drift_pct"] < 8.0
+
+
+def test_a_toe_less_walk_over_steps_at_30_fps_keeps_its_chain():
+    """CMU 03_01 at 30 fps in a toe-less skeleton: the left foot stands 2 frames (67 ms) inside the
+    right foot's foothold, between two of its own, and that brief foothold broke the steps' chain (drift 16.2 %, vertical RMSE 24.6 cm; the CMU skeleton: 2.5 %). A foothold too brief
+    for a step hands over through the foot still standing: under the 8 % issue 26 asks."""
+    import variants
+    from footfall.evaluate import evaluate_motion
+
+    motion = variants.toeless(variants.decimated(bvh.load(TERRAIN), 4))
+    scores = evaluate_motion(motion, ["footfall"], Options(), name="toe-less")["methods"]["footfall"]
+    assert scores["drift_pct"] < 8.0 and scores["v_rmse_m"] < 0.2
+
+
 def test_a_take_on_one_floor_finds_no_terrain():
     """The bundled flat takes (a walk, a run, a jump, the DAZ run): no footholds, and the same
     bytes as with --floor flat."""

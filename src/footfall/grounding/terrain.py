@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .flights import MIN_STANCE_SECONDS
 from .signal import mask_runs
 
 BIAS_SAMPLES = 3  # links of one pairing of pad kinds, at least, to measure its disagreement on
@@ -101,8 +102,10 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     the other is planted before it is the lowest, where the first grounding's contact starts; one
     left on the step above stays planted after it stops being the lowest), and the link's frames
     are those of the window outside the first grounding's flights (which a step down may fake).
-    Consecutive runs of one foot within HANDOVER_SECONDS are one foothold. Links (earlier, later,
-    frames or None for a gap with no double support)."""
+    Consecutive runs of one foot within HANDOVER_SECONDS are one foothold; a foot's foothold after
+    one of its own too brief to be a step's (a stance's last frames at a clip's start), another
+    foot standing between them, hands over from that other foot's (_standing_other). Links (earlier, later, frames or None for
+    a gap with no double support)."""
     reach = int(round(HANDOVER_SECONDS / dt))
     together = _long_flights(airborne, dt)
     windows = {pair: _still_windows(speed, together, dt) for pair, speed in still.items()}
@@ -119,25 +122,45 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     for i in range(1, len(holds)):
         if i >= 2:  # foothold i - 2 is settled: only i - 1 and i change below
             last_stop[holds[i - 2][2]] = max(last_stop.get(holds[i - 2][2], 0), holds[i - 2][1])
-        a_start, a_stop, a_foot = holds[i - 1]
+        earlier = i - 1
         b_start, b_stop, b_foot = holds[i]
-        if a_foot == b_foot:
-            links.append((i - 1, i, None))
-            continue
+        after = last_stop.get(b_foot, 0)
+        if holds[earlier][2] == b_foot:
+            # the same foot twice, the first too brief to be a step's (under the shortest human ground
+            # contact): a stance's last frames at a clip's start, a touch, while another foot stood.
+            # The handover is from that other foot's foothold if it still stands (CMU 03_01 resampled
+            # to 72 fps: the right foot's last 4 frames at the start broke the chain there, and the
+            # first block stood on the floor: drift 31.7 %)
+            after = max(after, holds[earlier][1])
+            brief = (holds[earlier][1] - holds[earlier][0]) * dt < MIN_STANCE_SECONDS
+            earlier = _standing_other(holds, i, reach) if brief else None
+            if earlier is None:
+                links.append((i - 1, i, None))
+                continue
+        a_start, a_stop, a_foot = holds[earlier]
         # the window is this handover's only: after the later foot's previous foothold (where it stood
         # before, beside the same other foot), before the earlier foot's next one
-        after = last_stop.get(b_foot, 0)
         before = next_start[i + 1].get(a_foot, len(airborne))
         pair = tuple(sorted((a_foot, b_foot)))
-        window = _double_support(windows[pair], ends[pair], still[pair], holds[i - 1], holds[i], after, before, reach)
+        window = _double_support(windows[pair], ends[pair], still[pair], holds[earlier], holds[i], after, before, reach)
         frames = None
         if window is not None:
             s, e = window
-            holds[i][0], holds[i - 1][1] = min(b_start, s), max(a_stop, e)
+            holds[i][0], holds[earlier][1] = min(b_start, s), max(a_stop, e)
             grounded = np.arange(s, e)[~airborne[s:e]]
             frames = grounded if len(grounded) else np.arange(s, e)
-        links.append((i - 1, i, frames))
+        links.append((earlier, i, frames))
     return [tuple(h) for h in holds], links
+
+
+def _standing_other(holds: list, i: int, reach: int) -> int | None:
+    """The latest foothold before ``holds[i]`` of another foot, when it still stands within
+    ``reach`` frames of that one's start (its stop at or after the start less ``reach``); else None."""
+    start, _, foot = holds[i]
+    for j in range(i - 2, -1, -1):
+        if holds[j][2] != foot:
+            return j if holds[j][1] >= start - reach else None
+    return None
 
 
 def _next_starts(holds: list) -> list[dict[int, int]]:
