@@ -3,7 +3,9 @@
 Usage: python benchmarks/speed.py [--runs N] [--out docs/performance.md] [--skip-bvhio]
 
 Every measurement is a fresh process (imports included), timed with a monotonic clock;
-its peak memory comes from the kernel (wait4's ru_maxrss). Medians over --runs runs; runs of
+its peak memory comes from the kernel (wait4's ru_maxrss). A child's ru_maxrss starts from its
+parent's resident set at the fork, so this process stays small: the inputs are made in a
+process of their own (in-process they took it to 850 MB, and every row read 852). Medians over --runs runs; runs of
 the tools interleave, so a noisy neighbour hits all of them alike. Peers are measured doing
 only a bare load and save of the same file (no kinematics, no grounding).
 """
@@ -22,9 +24,6 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "benchmarks"))
-
-import make_inputs  # noqa: E402
 
 PYTHON = sys.executable
 FOOTFALL = str(Path(sys.executable).with_name("footfall"))
@@ -68,8 +67,7 @@ def main() -> int:
     parser.add_argument("--skip-bvhio", action="store_true", help="bvhio takes about a minute per 72k run")
     args = parser.parse_args()
     folder = Path(args.inputs)
-    sys.argv = [sys.argv[0], str(folder)]
-    make_inputs.main()
+    subprocess.run([PYTHON, str(ROOT / "benchmarks" / "make_inputs.py"), str(folder)], check=True)
     files = {name: folder / f"{name}.bvh" for name in ("smooth_72000", "smooth_6000", "tiled_72000")}
     peers = [p for p in PEERS if available(p) and not (p == "bvhio" and args.skip_bvhio)]
     results: dict[tuple[str, str], list[tuple[float, float]]] = {}
