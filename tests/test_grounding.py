@@ -145,6 +145,32 @@ def test_an_ankle_only_leap_lands_where_its_foot_stands():
     assert scores["drift_pct"] < 5.0 and scores["v_rmse_m"] < 0.05
 
 
+@needs_shared
+def test_a_leap_cut_mid_flight_at_60_fps_finds_its_next_leap():
+    """CMU 05_16 resampled to 60 fps and cut to start in the middle of a leap (the suite's
+    cut-start): after the leading fall, the coarse flights were searched again only up to the next
+    coarse take-off, so the leap at 51-72 had no landing there, was read as stance (pinned at
+    3.3 m/s against the truth's 1.3) and the next "flight" ran over the stance after it: drift
+    68.5 %. Searched up to that flight's landing, the leap lands by frame 80."""
+    import suite
+    import variants
+
+    path = next(p for p in SHARED_CLIPS if "05_16" in p.name)
+    source = bvh.load(path)
+    motion = variants.resampled(source, 60)
+    ratio = 60 * source.frame_time  # source frame f >= 1 lies at 1 + (f - 1) * ratio
+    true_flights = [(int(np.ceil(1 + (a - 1) * ratio)), int(np.floor(1 + (b - 1) * ratio)))
+                    for a, b in flights_of(manifest(SHARED)[path.name])]
+    cut = next(c for c in suite.cuts(motion, "05_16", "dance", true_flights) if c.family == "cut-start")
+    assert cut.flights[0][0] == 0 and (51, 72) in cut.flights  # starts in the air; the leap after
+    found = ground_motion(bvh.parse_bvh(strip_bytes(cut.motion))).grounding.flights
+    leap = [f for f in found if f[0] < 72 and f[1] > 51]
+    assert leap and all(end <= 80 for _, end in leap), found
+    truth = truth_from(cut.motion, Options())[0]
+    result = ground_motion(bvh.parse_bvh(strip_bytes(cut.motion)))
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 20.0
+
+
 def test_the_foot_rolls_on_its_tissue(monkeypatch):
     """At push-off the toes turn under the forefoot's plantar tissue: rolling on it, the bundled
     run ends nearer its true end than rolling on the bare pad radii does."""

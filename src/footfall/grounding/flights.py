@@ -449,11 +449,14 @@ def _after_landing(com_glued: np.ndarray, pending: list, landing: int, shortest_
                    gravity: float, impact: int = 0) -> list:
     """The coarse flights still to solve once a flight lands at ``landing``: those taking off
     before it, or ``impact`` frames after it, are swallowed, or, landing well after it, searched
-    again from it (solve_flights)."""
+    again from it (solve_flights), up to the next coarse flight's landing: a flight found again
+    may take off before that one does and land inside it (CMU 05_16 resampled to 60 fps and cut
+    in a leap: searched only up to the next take-off, its next leap had no landing and was read
+    as stance, 68.5 % drift)."""
     pending = list(pending)
     while pending and pending[0][0] <= landing + impact:
         if pending[0][1] > landing + shortest_stance:
-            stop = pending[1][0] if len(pending) > 1 else len(com_glued)
+            stop = pending[1][1] if len(pending) > 1 else len(com_glued)
             again = ballistic_flights(com_glued[landing:stop], dt, gravity, first=0, start=shortest_stance)
             pending[:1] = [(landing + a, landing + b) for a, b in again]
             continue
