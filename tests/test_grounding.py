@@ -171,6 +171,27 @@ def test_a_leap_cut_mid_flight_at_60_fps_finds_its_next_leap():
     assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 20.0
 
 
+@pytest.mark.parametrize("offset", [-1, 0, 1])
+def test_a_jump_cut_at_its_apex_starts_in_the_air_whatever_its_first_frame(offset):
+    """The bundled vertical jump cut at the middle of its flight (the suite's cut-start), a frame
+    either way: the landing velocity read backwards (1.2 m/s, slowed by the impact) brings the
+    parabola back under the landing 0.24 s before it, and the clip starts 0.27 s before. The take
+    was read as starting in the air only when that parabola ended above the landing: a frame more
+    at the start pinned the feet through the fall (63.1 % drift against 7.5). Each cut now falls
+    from its first frame to the landing, and drifts under 15 %."""
+    import suite
+    import variants
+
+    motion = bvh.load(JUMP)
+    cut = next(c for c in suite.cuts(motion, "02_04", "jump", flights_of(manifest()[JUMP.name])) if c.family == "cut-start")
+    start = next(f for f in range(motion.n_frames) if np.array_equal(motion.values[f], cut.motion.values[0]))
+    clip = variants.cut(motion, start + offset, start + cut.motion.n_frames)
+    result = ground_motion(bvh.parse_bvh(strip_bytes(clip)))
+    assert result.grounding.starts_in_air
+    truth = truth_from(clip, Options())[0]
+    assert score(truth, result.grounding.translation, 0.0)["drift_pct"] < 15.0
+
+
 def test_the_foot_rolls_on_its_tissue(monkeypatch):
     """At push-off the toes turn under the forefoot's plantar tissue: rolling on it, the bundled
     run ends nearer its true end than rolling on the bare pad radii does."""

@@ -473,8 +473,11 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
                    friction: float = FRICTION) -> tuple[int, float] | None:
     """(landing frame, landing velocity) of a take cut in the air at its start: read backwards,
     its first landing is a take-off whose parabola stays above the supported height to the clip's
-    first frame, and above the landing there, on a fall at least CUT_JUMP_HEIGHT high (the test
-    a take cut in the air at its end passes: vertical_path). A take-off read backwards looks the
+    first frame, on a fall at least CUT_JUMP_HEIGHT high. The parabola may pass its apex and
+    come down below the landing there (a take cut in the rising half of its flight, or the landing
+    velocity read slow: CMU 02_04 cut at its jump's apex read 1.2 m/s, its parabola back under
+    the landing 0.24 s before it, the clip starting 0.27 s before: one frame more at the start
+    grounded the jump as stance, 63.1 % drift against 7.5). A take-off read backwards looks the
     same (the supported body drops as the feet leave, as it does in a landing's squat): where one
     of ``flights`` takes off within MIN_STANCE_SECONDS of that landing at TAKEOFF_SPEED or more
     upward, the take starts supported (CMU's runs, after their first stance), as it does where a
@@ -493,9 +496,7 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
     if not unlanded:
         return None
     k, v_up = unlanded[0]
-    t = np.arange(len(backwards) - k) * dt
-    heights = backwards[k] + v_up * t - 0.5 * gravity * t * t
-    if not (heights[-1] > backwards[k] and v_up * v_up / (2.0 * gravity) >= CUT_JUMP_HEIGHT):
+    if v_up * v_up / (2.0 * gravity) < CUT_JUMP_HEIGHT:
         return None
     landing, v_landing = _touchdown(com_glued, first + len(backwards) - 1 - k, dt)
     if v_landing * v_landing / (2.0 * gravity) > HIGHEST_FALL:
