@@ -104,8 +104,8 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     are those of the window outside the first grounding's flights (which a step down may fake).
     Consecutive runs of one foot within HANDOVER_SECONDS are one foothold; a foot's foothold after
     one of its own too brief to be a step's (a stance's last frames at a clip's start), another
-    foot standing between them, hands over from that other foot's (_standing_other). Links (earlier, later, frames or None for
-    a gap with no double support)."""
+    foot standing between them, hands over from that other foot's (_standing_other). Links
+    (earlier, later, frames or None for a gap with no double support)."""
     reach = int(round(HANDOVER_SECONDS / dt))
     together = _long_flights(airborne, dt)
     windows = {pair: _still_windows(speed, together, dt) for pair, speed in still.items()}
