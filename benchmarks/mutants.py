@@ -45,7 +45,7 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
      "    if result.sinking.sum() * result.frame_time >= BELOW_FLOOR_SECONDS:",
      "    if result.sinking.sum() * result.frame_time >= 1e9:"),
     ("footholds under the floor kept", "grounding/terrain.py",
-     "        out[members] = np.where((relative < 0) & (relative >= -LEVEL_TOLERANCE), 0.0, relative)",
+     "        out[members] = np.maximum(relative, 0.0)",
      "        out[members] = relative"),
     ("loops never read", "pipeline.py", "LOOP_MATCH = 0.05", "LOOP_MATCH = 0.0"),
     ("a grip reported inclusive", "grounding/hanging.py", "            taken.append((a, b + 1))  # frames a..b held",
