@@ -19,6 +19,8 @@ from footfall.pipeline import Options
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+import variants  # noqa: E402
+
 METHODS = ["footfall", "paper-pin", "paper-inertia", "oracle"]
 
 
@@ -44,13 +46,9 @@ def evaluate_variant(files: list[Path], info: dict, step: int, methods: list[str
             motion = bvh.load(path)
             target = Path(folder) / path.name
             if fps is not None:
-                import variants
-
                 target.write_bytes(_bvh_of(variants.resampled(motion, fps)))
                 clip = dict(info.get(path.name) or {})
-                ratio = fps * motion.frame_time  # frame f >= 1 lies at 1 + (f - 1) * ratio
-                clip["flights"] = [(int(np.ceil(1 + (a - 1) * ratio - 1e-9)), int(np.floor(1 + (b - 1) * ratio + 1e-9)))
-                                   for a, b in clip.get("flights") or []]
+                clip["flights"] = variants.resampled_flights(clip.get("flights") or [], motion.frame_time, fps)
                 rows.append(evaluate.evaluate_file(target, methods, Options(), clip))
                 continue
             values = motion.values[::step].copy()

@@ -134,6 +134,14 @@ def resampled(motion: bvh.Motion, fps: float) -> bvh.Motion:
     return build(nodes, 1.0 / fps, len(times) + 1)
 
 
+def resampled_flights(flights, frame_time: float, fps: float) -> list[tuple[int, int]]:
+    """Flight frames [a, b) of a source at ``frame_time``, in its resampled copy at ``fps``
+    (resampled): source frame f >= 1 lies at 1 + (f - 1) * fps * frame_time; a flight keeps the
+    frames inside it."""
+    ratio = fps * frame_time
+    return [(int(np.ceil(1 + (a - 1) * ratio - 1e-9)), int(np.floor(1 + (b - 1) * ratio + 1e-9))) for a, b in flights]
+
+
 def jittered(motion: bvh.Motion, degrees: float, seed: int = 0, every: int = 1) -> bvh.Motion:
     """White noise of ``degrees`` standard deviation on every joint angle of every frame but the
     first (a pose-estimation solve's frame-to-frame jitter); with ``every`` > 1, drawn on every

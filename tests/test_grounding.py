@@ -102,9 +102,7 @@ def _stance_kept_on_floor(fps: float) -> list[float]:
     import variants
 
     motion = bvh.load(RUN)
-    ratio = fps * motion.frame_time  # source frame f >= 1 lies at 1 + (f - 1) * ratio
-    true_flights = [(int(np.ceil(1 + (a - 1) * ratio)), int(np.floor(1 + (b - 1) * ratio)))
-                    for a, b in flights_of(manifest()[RUN.name])]
+    true_flights = variants.resampled_flights(flights_of(manifest()[RUN.name]), motion.frame_time, fps)
     airborne = ground_motion(bvh.parse_bvh(strip_bytes(variants.resampled(motion, fps)))).grounding.airborne
     stances = [(b, a) for (_, b), (a, _) in zip(true_flights, true_flights[1:])]
     return [float(np.mean(~airborne[b:a])) for b, a in stances]
@@ -158,9 +156,7 @@ def test_a_leap_cut_mid_flight_at_60_fps_finds_its_next_leap():
     path = next(p for p in SHARED_CLIPS if "05_16" in p.name)
     source = bvh.load(path)
     motion = variants.resampled(source, 60)
-    ratio = 60 * source.frame_time  # source frame f >= 1 lies at 1 + (f - 1) * ratio
-    true_flights = [(int(np.ceil(1 + (a - 1) * ratio)), int(np.floor(1 + (b - 1) * ratio)))
-                    for a, b in flights_of(manifest(SHARED)[path.name])]
+    true_flights = variants.resampled_flights(flights_of(manifest(SHARED)[path.name]), source.frame_time, 60)
     cut = next(c for c in suite.cuts(motion, "05_16", "dance", true_flights) if c.family == "cut-start")
     assert cut.flights[0][0] == 0 and (51, 72) in cut.flights  # starts in the air; the leap after
     found = ground_motion(bvh.parse_bvh(strip_bytes(cut.motion))).grounding.flights
