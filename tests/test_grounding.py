@@ -240,6 +240,53 @@ def test_a_run_takes_off_at_the_speed_its_push_gives(monkeypatch):
     assert pushed < 0.75 * median_kept, (pushed, median_kept)
 
 
+def test_two_planted_feet_brake_from_between_them():
+    """Two feet planted alike share the ground's force: its line runs from between them, so a
+    body centred over both has no lever sideways (read from the lowest pad alone it had half the
+    stance width, 15 cm: a sideways braking of ~1.6 m/s^2). With one foot lifted (weight 0) the
+    support is that foot's lowest pad, as support_lever has it."""
+    frames, dt = 30, 1 / 120
+    points = np.zeros((frames, 4, 3))
+    points[:, 0:2, 0], points[:, 2:4, 0] = -0.15, 0.15  # left foot's two pads, right foot's, 30 cm apart
+    points[:, [1, 3], 2] = 0.15  # the balls ahead of the heels
+    heights = np.tile([0.0, 0.01, 0.002, 0.01], (frames, 1))  # the left heel lowest
+    com = np.zeros((frames, 3))
+    feet = (0, 0, 1, 1)
+    lowest = momentum.support_lever(points, heights, com)
+    both = momentum.feet_support_lever(np.ones((frames - 1, 4)), points, heights, com, feet, dt, lowest)
+    assert np.allclose(lowest[:, 0], 0.15) and np.allclose(both, 0.0, atol=1e-12)
+    left_only = np.tile([1.0, 1.0, 0.0, 0.0], (frames - 1, 1))
+    assert np.allclose(momentum.feet_support_lever(left_only, points, heights, com, feet, dt, lowest), lowest)
+
+
+@needs_shared
+def test_standing_long_jumps_land_on_two_feet(monkeypatch):
+    """CMU 01_01's ten standing long jumps land on both feet. The landing's braking, carried back
+    to each flight, was read about the lowest pad alone, one foot, 15 cm beside the centre of
+    mass: the flights flew 0.17 m/s off the truth's velocity on average; about the planted feet
+    together (momentum.feet_support_lever), 0.13."""
+    path = SHARED / "cmu_01_01_forward_jumps_turn_around.bvh"
+    motion = bvh.load(path)
+    truth, _ = truth_from(motion, Options())
+    clip = stripped(path)
+
+    def flight_velocity_error() -> float:
+        grounding = ground_motion(clip).grounding
+        errors = []
+        for k, n in grounding.flights:
+            a, b = k + 1, n - 1
+            true = truth.translation[b, [0, 2]] - truth.translation[a, [0, 2]]
+            read = grounding.translation[b, [0, 2]] - grounding.translation[a, [0, 2]]
+            errors.append(np.linalg.norm(read - true) / ((b - a) * motion.frame_time))
+        assert len(errors) == 11
+        return float(np.mean(errors))
+
+    between = flight_velocity_error()
+    monkeypatch.setattr(footfall_stage, "feet_support_lever", lambda *args: args[-1])  # the lowest pad's lever
+    lowest_pad = flight_velocity_error()
+    assert between < 0.145 and lowest_pad > 0.16, (between, lowest_pad)
+
+
 def test_the_ground_only_pushes():
     """The pendulum's horizontal acceleration is the ground's force along the lever: where the
     supported COM falls faster than gravity (a take-off frame read on the floor) the ground would
@@ -768,9 +815,11 @@ def test_jitter_at_30_fps_does_not_shorten_the_path(path, most):
 @pytest.mark.parametrize("path, most", [(WALK, 1.0), (JUMP, 1.0), (RUN, 2.0)], ids=lambda p: getattr(p, "name", p))
 def test_the_jitter_filter_keeps_a_clean_captures_path(path, most):
     """Smoothed though clean (``--smooth``), a capture keeps its path: the filter, Winter's 6 Hz
-    Butterworth run both ways, passes what moves under ~5 Hz nearly whole. The bundled walk and
-    jump drift within 0.2 points of their unsmoothed readings, the fast run 1.5. The Gaussian of
-    the same 3 dB point took the stance's edges with the noise: 1.8, 2.9 and 3.1 points more."""
+    Butterworth run both ways, passes what moves under ~5 Hz nearly whole. The bundled walk
+    drifts within 0.1 points of its unsmoothed reading, the jump 0.8 (6.7 % against 5.9: its
+    landing's two feet share the braking by weights the filter steadies; 0.2 about the lowest
+    pad alone), the fast run 0.5. The Gaussian of the same 3 dB point took the stance's edges
+    with the noise: 1.8, 2.9 and 3.1 points more."""
     motion = bvh.load(path)
     truth, _ = truth_from(motion, Options())
     clip = bvh.parse_bvh(strip_bytes(motion))

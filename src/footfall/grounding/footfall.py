@@ -18,8 +18,8 @@ from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_ra
 from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
                       near_flights, solve_flights, started_in_air, vertical_path)
 from .model import COM_PRIOR_SECONDS, GroundingInput, GroundingResult
-from .momentum import (carry_through_flights, flight_allowance, flight_velocities, friction_demand,
-                       pendulum_velocity_change, support_lever, weighted_support_lever)
+from .momentum import (carry_through_flights, feet_support_lever, flight_allowance, flight_velocities,
+                       friction_demand, pendulum_velocity_change, support_lever, weighted_support_lever)
 from .pinning import hold_planted_toes, pin_contacts
 from .signal import clean_input, physics_window
 
@@ -122,7 +122,9 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     horizontal[1:] = np.cumsum(step, axis=0)
     # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
     com_h = com[:, [0, 2]]
-    braking = pendulum_velocity_change(lever, support.com_glued - support.floor, dt, g, first)
+    braking_lever = (lever if data.point_feet is None else
+                     feet_support_lever(weights, points, support.heights, com, data.point_feet, dt, lever))
+    braking = pendulum_velocity_change(braking_lever, support.com_glued - support.floor, dt, g, first)
     feet_alone = _feet_alone(flights, data, hands, dt)
     pushing = (pendulum_velocity_change(weighted_support_lever(weights, points, com, lever),
                                         support.com_glued - support.floor, dt, g, first, pushes_only=True)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .flights import impact_frames
 from .model import COM_PRIOR_SECONDS, FRICTION
-from .signal import frame_noise, smoothed_acceleration
+from .signal import frame_noise, smoothed, smoothed_acceleration
 
 PENDULUM_MIN_HEIGHT = 0.3  # m: the COM height the pendulum's lever is divided by, at least (a squat's is ~0.5 m)
 
@@ -43,6 +43,34 @@ def weighted_support_lever(weights: np.ndarray, points: np.ndarray, com: np.ndar
     per_frame = np.vstack([weights, weights[-1:]])
     total = per_frame.sum(axis=1)
     centre = np.einsum("fk,fkj->fj", per_frame, points[:, :, [0, 2]]) / np.maximum(total, 1e-12)[:, None]
+    return np.where((total > 0)[:, None], com[:, [0, 2]] - centre, fallback)
+
+
+def feet_support_lever(weights: np.ndarray, points: np.ndarray, heights: np.ndarray, com: np.ndarray,
+                       feet, dt: float, fallback: np.ndarray) -> np.ndarray:
+    """(F, 2) horizontal offset of the centre of mass from the support of the feet that stand: each
+    foot's lowest pad, the feet by how firmly each is planted (its largest pinning weight, (F-1, K)
+    ``weights``), that share smoothed over the physics window (the load passes from foot to foot
+    over a double support, not frame by frame). On one foot, the lowest pad (support_lever); on
+    two, the ground's force is shared between them and its line runs from between the feet (a
+    two-footed landing read on its lowest pad alone brakes sideways: CMU 01_01's forward jumps
+    flew 0.17 m/s off the truth, 0.13 so). ``fallback`` where no foot is planted."""
+    feet = np.asarray(feet)
+    ids = sorted(set(feet[feet >= 0].tolist()))
+    if not len(weights) or len(ids) < 2:
+        return fallback
+    per_frame = np.vstack([weights, weights[-1:]])
+    rows = np.arange(len(points))
+    share = np.column_stack([per_frame[:, feet == foot].max(axis=1) for foot in ids])
+    total = share.sum(axis=1)
+    share = share / np.maximum(total, 1e-12)[:, None]
+    share = np.clip(np.column_stack([smoothed(column, dt, 0) for column in share.T]), 0.0, None)
+    share /= np.maximum(share.sum(axis=1), 1e-12)[:, None]
+    centre = np.zeros((len(points), 2))
+    for column, foot in enumerate(ids):
+        mine = np.flatnonzero(feet == foot)
+        lowest = mine[np.argmin(heights[:, mine], axis=1)]
+        centre += share[:, column:column + 1] * points[rows, lowest][:, [0, 2]]
     return np.where((total > 0)[:, None], com[:, [0, 2]] - centre, fallback)
 
 
@@ -113,10 +141,11 @@ def flight_velocities(com_velocity: np.ndarray, airborne: np.ndarray, flights: l
     median's variance goes as 1/n: the few frames of a brief touch-down, or at the clip's edge,
     count little). The stance's median lies in its dip, between the braking after a landing and
     the push before a take-off, so each side is carried to the flight with the inverted
-    pendulum's acceleration: after a landing by ``braking`` (pendulum_velocity_change on the lowest pad),
-    before a take-off by ``pushing`` (on the pads pinning holds, the ground only pushing), to the
-    last stance frame. ``feet_alone`` (flights,): where the take-off is the feet's alone (no hand
-    on a bar, two feet); elsewhere, and without ``pushing``, the take-off side keeps its median."""
+    pendulum's acceleration: after a landing by ``braking`` (pendulum_velocity_change about the
+    planted feet, feet_support_lever), before a take-off by ``pushing`` (on the pads pinning holds,
+    the ground only pushing), to the last stance frame. ``feet_alone`` (flights,): where the
+    take-off is the feet's alone (no hand on a bar, two feet); elsewhere, and without ``pushing``,
+    the take-off side keeps its median."""
     prior = max(2, int(round(COM_PRIOR_SECONDS / dt)))
     takeoffs = np.array([k for k, _ in flights], dtype=np.intp)
     landings = np.array([n for _, n in flights], dtype=np.intp)
