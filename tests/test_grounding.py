@@ -287,6 +287,28 @@ def test_standing_long_jumps_land_on_two_feet(monkeypatch):
     assert between < 0.145 and lowest_pad > 0.16, (between, lowest_pad)
 
 
+@needs_shared
+@pytest.mark.parametrize("name, most", [("cmu_06_15_dribble_jump_shot", 2.5),
+                                        ("cmu_05_06_dance_cartwheel_start_pirouettes_jete", 12.0)])
+def test_where_the_pinnings_sweeps_disagree_the_body_keeps_the_velocity_around_them(monkeypatch, name, most):
+    """Where the forward and the backward sweep of the pinning part ways, the step there is a
+    guess, and the running median of the body's velocity, the prior every step is last pulled
+    towards, was taken over those guesses too. Taken over the frames around them where the sweeps
+    agree: 06_15's jump shot (its take-off and landing stances) 3.8 -> 2.0 % drift, 05_06 after
+    its cartwheel 15.8 -> 10.5."""
+    path = SHARED / f"{name}.bvh"
+    truth, _ = truth_from(bvh.load(path), Options())
+    clip = stripped(path)
+
+    def drift() -> float:
+        return score(truth, ground_motion(clip).grounding.translation, 0.0)["drift_pct"]
+
+    agreed = drift()
+    monkeypatch.setattr(pinning, "_agreed_median", lambda prior, *args: prior)
+    over_all = drift()
+    assert agreed < most < over_all, (agreed, over_all)
+
+
 def test_the_ground_only_pushes():
     """The pendulum's horizontal acceleration is the ground's force along the lever: where the
     supported COM falls faster than gravity (a take-off frame read on the floor) the ground would

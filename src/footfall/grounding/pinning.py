@@ -157,10 +157,24 @@ def _within_friction(pinning: RobustPinning, step: np.ndarray, robust: np.ndarra
     return step, robust
 
 
+def _agreed_median(prior: np.ndarray, world: np.ndarray, supported: np.ndarray, agree: np.ndarray,
+                   window: int, com_steps: np.ndarray) -> np.ndarray:
+    """``prior`` (F-1, 2) with each transition where the pinning's two sweeps disagree (``agree``
+    False) given the running median of the world COM step (``world``) over the ``supported``
+    transitions where they agree, when at least half of its ``window`` agrees: a local reading
+    of the body's velocity, not one carried across a long disagreement from far away."""
+    replace = ~agree & (np.convolve(agree.astype(float), np.ones(window) / window, "same") >= 0.5)
+    if not replace.any():
+        return prior
+    out = prior.copy()
+    out[replace] = (_supported_median(world, supported & agree, window) - com_steps)[replace]
+    return out
+
+
 def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_steps: np.ndarray | None = None,
                   height_scale: float = HEIGHT_SCALE, speed_scale: float = SPEED_SCALE,
                   iterations: int = ROBUST_ITERATIONS, gravity: float = GRAVITY,
-                  shares: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                  shares: np.ndarray | None = None, agreed_prior: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Per frame transition (i-1 -> i), the horizontal body step that keeps planted points still,
     and the points' robust weights.
 
@@ -175,8 +189,11 @@ def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_st
     cannot change speed within a few frames, so a foot that touches down while still moving fast
     (a skimming heel strike) does not take the support from the foot that is planted, and a step
     that would leave that median by more than friction allows keeps it (_within_friction).
-    ``shares`` (K,): each point's share of its kind on its foot (a five-toed foot's toe tips
-    a fifth each), so that no foot outvotes another by the number of its points."""
+    Where the two sweeps disagree, that median is taken over the frames around them where they
+    agree (``agreed_prior``; _agreed_median): the solution there is a guess, and read under a
+    planted foot a swinging heel carried the median with it (CMU 09_12). ``shares`` (K,): each
+    point's share of its kind on its foot (a five-toed foot's toe tips a fifth each), so that no
+    foot outvotes another by the number of its points."""
     delta = delta3[..., [0, 2]]  # (F-1, K, 2) body-relative motion of the contact points
     low = np.maximum(above_floor[1:], above_floor[:-1])
     weight = np.exp(-0.5 * (np.maximum(low, 0.0) / height_scale) ** 2) + 1e-12
@@ -185,6 +202,7 @@ def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_st
     step = -(weight[..., None] * delta).sum(axis=1) / weight.sum(axis=1, keepdims=True)
     pinning = RobustPinning(delta, weight, dt, speed_scale, iterations)
     step, robust = pinning.refine(step)
+    agree = np.ones(len(step), bool)
     if len(step) > 1:
         forward = pinning.sweep(step[0], reverse=False)
         backward = pinning.sweep(step[-1], reverse=True)
@@ -193,7 +211,11 @@ def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_st
         del forward, backward
     window = max(int(round(COM_PRIOR_SECONDS / dt)), PRIOR_MIN_STEPS) | 1
     if com_steps is not None and window >= 3 and len(step) > window:
-        prior = _supported_median(step + com_steps, low.min(axis=1) < height_scale, window) - com_steps
+        supported = low.min(axis=1) < height_scale
+        world = step + com_steps
+        prior = _supported_median(world, supported, window) - com_steps
+        if agreed_prior:
+            prior = _agreed_median(prior, world, supported, agree, window, com_steps)
         step, robust = pinning.refine(prior)
         step, robust = _within_friction(pinning, step, robust, prior, com_steps, dt, gravity)
     return step, robust
@@ -212,16 +234,18 @@ def pin_contacts(points: np.ndarray, com: np.ndarray, rotations: list | None, ro
     2 % clean). The contact state changes no faster than ~40 ms: there the weights come from the
     motion smoothed over WEIGHT_SMOOTH_FRAMES, the step from those weights and each frame's own
     motion; where that steadier solution departs from its weighted mean (it kept its median
-    velocity: a point slid), the step departs alike."""
+    velocity: a point slid), the step departs alike. Smoothed input keeps its running median
+    whole (no agreed_prior): the filter's residual moves both sweeps alike, so they agree where
+    both are wrong (jittered CMU 03_01 resampled to 50 fps lost 14 points of drift with it)."""
     displacements = contact_displacements(points, rotations, rolling)
     extra = math.sqrt(max(0.0, WEIGHT_SMOOTH_FRAMES ** 2 - (JITTER_SIGMA_SECONDS / dt) ** 2))  # frames
     if not (smoothed and extra > 0.1):
         return pinning_steps(displacements, above_floor, dt, com_steps=np.diff(com[:, [0, 2]], axis=0), gravity=gravity,
-                             shares=shares)
+                             shares=shares, agreed_prior=not smoothed)
     steadier = contact_displacements(low_pass(points, dt, first, extra), rotations, rolling)
     steadier_com = low_pass(com, dt, first, extra)
     steady_step, weights = pinning_steps(steadier, above_floor, dt, gravity=gravity, shares=shares,
-                                         com_steps=np.diff(steadier_com[:, [0, 2]], axis=0))
+                                         com_steps=np.diff(steadier_com[:, [0, 2]], axis=0), agreed_prior=False)
     own_motion = displacements[..., [0, 2]] - steadier[..., [0, 2]]
     return steady_step - np.einsum("fk,fkc->fc", weights, own_motion) / weights.sum(axis=1)[:, None], weights
 
