@@ -190,8 +190,9 @@ def pinning_steps(delta3: np.ndarray, above_floor: np.ndarray, dt: float, com_st
     (a skimming heel strike) does not take the support from the foot that is planted, and a step
     that would leave that median by more than friction allows keeps it (_within_friction).
     Where the two sweeps disagree, that median is taken over the frames around them where they
-    agree (``agreed_prior``; _agreed_median): the solution there is a guess, and read under a
-    planted foot a swinging heel carried the median with it (CMU 09_12). ``shares`` (K,): each
+    agree (``agreed_prior``; _agreed_median): the solution there is a guess, and a swinging heel
+    read under a planted foot carries the median with it (CMU 06_15's jump shot drifted 3.8 %
+    so, 2.0 now; 05_06 15.8, 10.5). ``shares`` (K,): each
     point's share of its kind on its foot (a five-toed foot's toe tips a fifth each), so that no
     foot outvotes another by the number of its points."""
     delta = delta3[..., [0, 2]]  # (F-1, K, 2) body-relative motion of the contact points
