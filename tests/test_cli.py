@@ -37,6 +37,19 @@ def test_ground_writes_a_travelling_clip_and_reports(tmp_path):
     assert np.linalg.norm(grounded.values[-1, [0, 2]] - grounded.values[1, [0, 2]]) * 0.0564 > 2.5  # metres
 
 
+def test_the_report_counts_in_words(tmp_path):
+    """The bundled vertical jump has one flight: the report says "1 flight", not "1 flights"
+    (as the Python result's repr does)."""
+    jump = next(p for p in BUNDLED if "02_04_jump" in p.name)
+    clip = tmp_path / "jump.bvh"
+    clip.write_bytes(strip_bytes(bvh.load(jump)))
+    done = run("ground", clip, "-o", tmp_path / "out.bvh")
+    assert done.returncode == 0, done.stderr
+    line = next(x for x in done.stderr.decode().splitlines() if x.lstrip().startswith("contacts"))
+    assert "; 1 flight (frames" in line and "phases;" in line, line
+    assert ", 1 flight," in repr(ground_motion(bvh.parse_bvh(clip.read_bytes())))
+
+
 def test_ground_says_when_it_replaces_a_translation(tmp_path):
     """A capture that already travels (the unstripped walk: 3.37 m in the manifest) is grounded
     from its pose alone; the report says what was replaced, and the JSON has its length. A file

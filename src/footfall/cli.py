@@ -248,6 +248,12 @@ def _options(*, method: str = "footfall", joint: str | None = None, up: str | No
                    hold_toes=hold_toes, floor=floor, loop=loop)
 
 
+
+def _counted(n: int, noun: str) -> str:
+    """"1 flight", "3 flights": a count and its noun, plural unless one."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def _describe(summary: dict, output: str) -> str:
     phases = sum(len(v) for v in summary["contact_phases"].values())
     lines = [
@@ -278,7 +284,7 @@ def _describe(summary: dict, output: str) -> str:
     if summary.get("contacts_how", "").startswith("feet, and"):
         lines.append(f"  floor work  {summary['contacts_how'][len('feet, and '):]}")
     lines += [
-        f"  contacts    {phases} foot contact phases; {len(summary['flights'])} flights"
+        f"  contacts    {_counted(phases, 'foot contact phase')}; {_counted(len(summary['flights']), 'flight')}"
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
            f"{', ...' if len(summary['flights']) > 6 else ''})" if summary["flights"] else ""),
     ]

@@ -106,7 +106,8 @@ class Result:
         g = self.grounding
         return (f"Result({self.source.path or '<bytes>'!s}: {self.source.n_frames} frames at {self.fps:g} fps, "
                 f"{g.method}, units {self.body.unit_name}, up {self.body.up.value}, "
-                f"{len(g.flights)} flights, {len(self.body.contact_points)} contact points)")
+                f"{len(g.flights)} flight{'' if len(g.flights) == 1 else 's'}, "
+                f"{len(self.body.contact_points)} contact points)")
 
     def to_bytes(self) -> bytes:
         return bvh.render(self.source, self.carrier, self.translation)
