@@ -316,10 +316,10 @@ def _describe(summary: dict, output: str) -> str:
                      "falling as it would: a seat carries it (an edge, legs dangling) and holds its height")
     if summary.get("footholds"):
         heights = [h["height_m"] for h in summary["footholds"]]
-        lines.append(f"  terrain     {len(heights)} footholds, {min(heights):.2f} to {max(heights):.2f} m above the floor: "
+        lines.append(f"  terrain     {_counted(len(heights), 'foothold')}, {min(heights):.2f} to {max(heights):.2f} m above the floor: "
                      "the feet stand at distinct heights (steps, boxes); --floor flat keeps one floor")
     if summary.get("toes_held_frames"):
-        lines.append(f"  toes held   still in {summary['toes_held_frames']} frames (--hold-toes): where they stand "
+        lines.append(f"  toes held   still in {_counted(summary['toes_held_frames'], 'frame')} (--hold-toes): where they stand "
                      "planted at the floor, the body moves so they do not slide")
     lines += [
         f"  travelled   {summary['distance_m']:.2f} m along the path, {summary['net_displacement_m']:.2f} m net",
@@ -521,7 +521,7 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
              "(none half-written)" + (f"; {report} has the finished ones" if report else ""))
     order = {source: k for k, (source, _) in enumerate(files)}
     results.sort(key=lambda r: order[r[0]])
-    done = f"{len(results)} of {len(tasks)} files (interrupted)" if interrupted else f"{len(tasks)} files"
+    done = f"{len(results)} of {_counted(len(tasks), 'file')} (interrupted)" if interrupted else _counted(len(tasks), 'file')
     table = Table(title=f"footfall: {done}, {failed} failed, {time.perf_counter() - started:.1f} s")
     for column in ("file", "frames", "units", "flights", "distance m", "status"):
         table.add_column(column)
