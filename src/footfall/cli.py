@@ -20,7 +20,7 @@ from . import __version__, bvh
 from .body import UNIT_NAMES, UNITS_TO_M, _signed, choose_carrier, up_axis_name
 from .bvh import BvhError
 from .grounding import METHODS
-from .pipeline import Options, ground_motion, strip_parts
+from .pipeline import Options, counted, ground_motion, strip_parts
 
 app = typer.Typer(
     add_completion=False,
@@ -248,12 +248,6 @@ def _options(*, method: str = "footfall", joint: str | None = None, up: str | No
                    hold_toes=hold_toes, floor=floor, loop=loop)
 
 
-
-def _counted(n: int, noun: str) -> str:
-    """"1 flight", "3 flights": a count and its noun, plural unless one."""
-    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
-
-
 def _describe(summary: dict, output: str) -> str:
     phases = sum(len(v) for v in summary["contact_phases"].values())
     lines = [
@@ -284,7 +278,7 @@ def _describe(summary: dict, output: str) -> str:
     if summary.get("contacts_how", "").startswith("feet, and"):
         lines.append(f"  floor work  {summary['contacts_how'][len('feet, and '):]}")
     lines += [
-        f"  contacts    {_counted(phases, 'foot contact phase')}; {_counted(len(summary['flights']), 'flight')}"
+        f"  contacts    {counted(phases, 'foot contact phase')}; {counted(len(summary['flights']), 'flight')}"
         + (f" (frames {', '.join(f'{a}-{b}' for a, b in summary['flights'][:6])}"
            f"{', ...' if len(summary['flights']) > 6 else ''})" if summary["flights"] else ""),
     ]
@@ -300,7 +294,7 @@ def _describe(summary: dict, output: str) -> str:
         lines.append(f"  in the air  the take {' and '.join(e for e in ends if e)} (cut mid-flight?)")
     if summary.get("grips"):
         grips = summary["grips"]
-        lines.append(f"  hanging     from the hands in {len(grips)} phase{'s' if len(grips) > 1 else ''} (frames "
+        lines.append(f"  hanging     from the hands in {counted(len(grips), 'phase')} (frames "
                      f"{', '.join(f'{a}-{b}' for a, b in grips[:6])}{', ...' if len(grips) > 6 else ''}): "
                      "both hands at the chin or above holding their distance, where the feet would swing the body "
                      "harder than friction allows or it would fall; they hold its height too, and let go above the "
@@ -310,16 +304,16 @@ def _describe(summary: dict, output: str) -> str:
                                          if summary.get("starts_hanging_m") is not None else ""))
     if summary.get("seats"):
         seats = summary["seats"]
-        lines.append(f"  seated      in {len(seats)} phase{'s' if len(seats) > 1 else ''} (frames "
+        lines.append(f"  seated      in {counted(len(seats), 'phase')} (frames "
                      f"{', '.join(f'{a}-{b}' for a, b in seats[:6])}{', ...' if len(seats) > 6 else ''}): "
                      "the centre of mass far outside what the feet stand on for 0.5 s or more, the body not "
                      "falling as it would: a seat carries it (an edge, legs dangling) and holds its height")
     if summary.get("footholds"):
         heights = [h["height_m"] for h in summary["footholds"]]
-        lines.append(f"  terrain     {_counted(len(heights), 'foothold')}, {min(heights):.2f} to {max(heights):.2f} m above the floor: "
+        lines.append(f"  terrain     {counted(len(heights), 'foothold')}, {min(heights):.2f} to {max(heights):.2f} m above the floor: "
                      "the feet stand at distinct heights (steps, boxes); --floor flat keeps one floor")
     if summary.get("toes_held_frames"):
-        lines.append(f"  toes held   still in {_counted(summary['toes_held_frames'], 'frame')} (--hold-toes): where they stand "
+        lines.append(f"  toes held   still in {counted(summary['toes_held_frames'], 'frame')} (--hold-toes): where they stand "
                      "planted at the floor, the body moves so they do not slide")
     lines += [
         f"  travelled   {summary['distance_m']:.2f} m along the path, {summary['net_displacement_m']:.2f} m net",
@@ -521,7 +515,7 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
              "(none half-written)" + (f"; {report} has the finished ones" if report else ""))
     order = {source: k for k, (source, _) in enumerate(files)}
     results.sort(key=lambda r: order[r[0]])
-    done = f"{len(results)} of {_counted(len(tasks), 'file')} (interrupted)" if interrupted else _counted(len(tasks), 'file')
+    done = f"{len(results)} of {counted(len(tasks), 'file')} (interrupted)" if interrupted else counted(len(tasks), 'file')
     table = Table(title=f"footfall: {done}, {failed} failed, {time.perf_counter() - started:.1f} s")
     for column in ("file", "frames", "units", "flights", "distance m", "status"):
         table.add_column(column)

@@ -38,6 +38,11 @@ class Options:
     loop: bool | None = None  # ground as one cycle of a loop; default: when the last pose meets the first
 
 
+def counted(n: int, noun: str) -> str:
+    """"1 flight", "3 flights": a count and its noun, plural unless one (the report's, the repr's)."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 @dataclass
 class Result:
     """One grounded motion. Units: ``translation`` and ``joint_positions()`` in the file's units
@@ -106,8 +111,7 @@ class Result:
         g = self.grounding
         return (f"Result({self.source.path or '<bytes>'!s}: {self.source.n_frames} frames at {self.fps:g} fps, "
                 f"{g.method}, units {self.body.unit_name}, up {self.body.up.value}, "
-                f"{len(g.flights)} flight{'' if len(g.flights) == 1 else 's'}, "
-                f"{len(self.body.contact_points)} contact points)")
+                f"{counted(len(g.flights), 'flight')}, {counted(len(self.body.contact_points), 'contact point')})")
 
     def to_bytes(self) -> bytes:
         return bvh.render(self.source, self.carrier, self.translation)
@@ -404,7 +408,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     if lift.any():  # nothing goes through the floor: a glitch's frame, what floor work left under it
         grounding.translation[:, 1] += lift
         lifted = int(np.count_nonzero(lift))
-        warnings.append(f"lifted the body by up to {100 * lift.max():.1f} cm in {lifted} frame{'s' if lifted > 1 else ''} "
+        warnings.append(f"lifted the body by up to {100 * lift.max():.1f} cm in {counted(lifted, 'frame')} "
                         f"({_ranges(_runs(lift > 0))}) where a joint would go more than "
                         f"{100 * SINK_DEPTH:.0f} cm under the floor")
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units

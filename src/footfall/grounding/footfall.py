@@ -122,9 +122,8 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     horizontal[1:] = np.cumsum(step, axis=0)
     # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
     com_h = com[:, [0, 2]]
-    braking_lever = (lever if data.point_feet is None else
-                     feet_support_lever(weights, points, support.heights, com, data.point_feet, dt, lever))
-    braking = pendulum_velocity_change(braking_lever, support.com_glued - support.floor, dt, g, first)
+    braking = pendulum_velocity_change(feet_support_lever(weights, points, support.heights, com, data.point_feet, dt,
+                                                          lever), support.com_glued - support.floor, dt, g, first)
     feet_alone = _feet_alone(flights, data, hands, dt)
     pushing = (pendulum_velocity_change(weighted_support_lever(weights, points, com, lever),
                                         support.com_glued - support.floor, dt, g, first, pushes_only=True)

@@ -54,7 +54,10 @@ def feet_support_lever(weights: np.ndarray, points: np.ndarray, heights: np.ndar
     over a double support, not frame by frame). On one foot, the lowest pad (support_lever); on
     two, the ground's force is shared between them and its line runs from between the feet (a
     two-footed landing read on its lowest pad alone brakes sideways: CMU 01_01's forward jumps
-    flew 0.17 m/s off the truth, 0.13 so). ``fallback`` where no foot is planted."""
+    flew 0.17 m/s off the truth, 0.13 so). ``fallback`` where no foot is planted, and for a body
+    without two feet (``feet`` None: no foot told)."""
+    if feet is None:
+        return fallback
     feet = np.asarray(feet)
     ids = sorted(set(feet[feet >= 0].tolist()))
     if not len(weights) or len(ids) < 2:
