@@ -236,7 +236,56 @@ def test_a_walk_back_and_forth_over_blocks_keeps_its_height():
     motion = variants.decimated(bvh.load(SHARED_TERRAIN / "cmu_03_03_terrain_walk.bvh"), 4)
     truth, _ = truth_from(motion, Options(), flights=[])
     result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
-    assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.14  # was 0.182
+    # 0.182 with each step read after the last; 0.136 with a level stood on again within 5 cm that
+    # level; 0.072 with a foothold within a foot's length of one stood on too (_networked)
+    assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.10
+
+
+def test_a_place_stood_on_again_is_read_at_its_height():
+    """A chain goes from the floor up 0.30 onto a block, 8 cm down onto the next (read as no step:
+    under LEVEL_TOLERANCE), 0.22 down to the floor where it started. Read one step after another,
+    it comes back 8 cm over the floor it left, a level of its own; where the last foothold stands
+    within a foot's length of the first, least squares over the four relations spreads the 8 cm
+    over them (2 cm each) and it comes back to the floor. Two footholds a foot's length apart that
+    read 0.3 m apart (a ladder's rung over the floor's spot) stay apart."""
+    from footfall.grounding.terrain import _anchored, _levels_of, _networked
+
+    holds = [(0, 10, 0), (5, 20, 1), (15, 30, 0), (25, 40, 1)]
+    links = [(k, k + 1, np.arange(holds[k + 1][0], holds[k][1])) for k in range(3)]
+    steps = [0.30, -0.08, -0.22]
+    read, chains = _levels_of(holds, links, steps)
+    assert read == pytest.approx([0.0, 0.30, 0.30, 0.08])
+    durations = [0.2] * 4
+    anchored = _anchored(read, chains, durations)
+    places = np.array([[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [0.05, 0.0]])
+    levels = _networked(holds, links, steps, read, chains, anchored, places, reach=0.15)
+    assert levels[3] - levels[0] == pytest.approx(0.02)
+    assert levels[1] - levels[0] == pytest.approx(0.28)
+    far = _networked(holds, links, steps, read, chains, anchored, places, reach=0.01)
+    assert far == pytest.approx(read)  # no revisit: the chain's reading
+    rung = places.copy()
+    rung[2] = [0.02, 0.0]  # the lower block's foothold over the first one's spot, 0.30 above it
+    assert _networked(holds, links, [0.30, 0.0, -0.30], [0.0, 0.30, 0.30, 0.0], chains,
+                      np.array([0.0, 0.30, 0.30, 0.0]), rung, reach=0.15) == pytest.approx([0.0, 0.30, 0.30, 0.0])
+
+
+def test_least_squares_levels_are_numpys():
+    """_least_squares, conjugate gradients over the relations' graph, gives numpy's least-squares
+    solution (up to the constant each connected part is free by)."""
+    from footfall.grounding.terrain import _least_squares
+
+    rng = np.random.default_rng(7)
+    n = 30
+    first = np.concatenate([np.arange(1, n), rng.integers(0, n, 25)])
+    second = np.concatenate([np.arange(n - 1), rng.integers(0, n, 25)])
+    keep = first != second
+    first, second = first[keep], second[keep]
+    values = rng.normal(0.0, 0.2, len(first))
+    solved = _least_squares(n, first, second, values, np.zeros(n))
+    matrix = np.zeros((len(first), n))
+    matrix[np.arange(len(first)), first], matrix[np.arange(len(first)), second] = 1.0, -1.0
+    expected = np.linalg.lstsq(matrix, values, rcond=None)[0]
+    assert solved - solved[0] == pytest.approx(expected - expected[0], abs=1e-9)
 
 
 def test_a_staircase_climbed_one_way_keeps_its_rise():
