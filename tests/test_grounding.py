@@ -1257,3 +1257,28 @@ def test_a_falling_body_is_caught_where_its_hands_hold_again():
     caught = 0.6 - 0.5 * GRAVITY * (11 * dt) ** 2
     assert falls[0] == (100, 110) and np.allclose(height[110:150], caught)
     assert falls[1][0] == 150 and np.all(height[falls[1][1]:] == 0.4)
+
+
+@pytest.mark.parametrize("held_from", [150, 300])
+def test_a_captures_dropout_is_bridged(held_from):
+    """A solver that loses its markers holds the last pose and writes the next frame where the body
+    has gone meanwhile (CMU 03_02 holds 13 frames). The bundled walk with 12 frames held so: read as
+    they are, the body stands still through them and the planted foot's jump after them is read as
+    a slide, and the walk ends 5.6 and 11.3 cm short of the walk grounded whole; bridged from the
+    frame before them to the frame after, within 1 cm of it. The report names the frames, and the
+    file's angles are written back as they were."""
+    motion = bvh.load(WALK)
+    whole = ground_motion(stripped(WALK))
+    values = motion.values.copy()
+    values[held_from + 1:held_from + 13] = values[held_from]
+    dropped = bvh.parse_bvh(strip_bytes(bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time))))
+    held = ground_motion(dropped)
+    gap = held.grounding.translation[-1, [0, 2]] - whole.grounding.translation[-1, [0, 2]]
+    assert np.linalg.norm(gap) < 0.01
+    assert any(f"12 frames ({held_from + 1}-{held_from + 13})" in w and "dropout" in w for w in held.warnings)
+    written = bvh.parse_bvh(held.to_bytes())
+    carrier = held.body.carrier.value
+    kept = [c for j, spec in enumerate(written.skeleton.joints) if j != carrier
+            for c in range(spec.first_channel, spec.first_channel + len(spec.channels))]
+    assert np.array_equal(written.values[:, kept], dropped.values[:, kept])  # the held angles as the file has them
+    assert not any("dropout" in w for w in whole.warnings)

@@ -17,6 +17,7 @@ from .body import (TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYP
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
 from .grounding.checks import is_rate_warning
+from .grounding.signal import bridged, dropouts
 from .kinematics import forward_kinematics
 
 
@@ -338,10 +339,34 @@ def _ranges(runs: list[tuple[int, int]], most: int = 4) -> str:
     return text + (f" and {len(runs) - most} more" if len(runs) > most else "")
 
 
+def _bridged(motion: Motion) -> tuple[Motion, list[tuple[int, int]]]:
+    """The motion with its dropouts (signal.dropouts: frames that repeat the one before them
+    exactly, the frame after jumping by what they held) bridged straight from the frame before
+    each to the frame after it, and the runs bridged; the motion itself when there are none."""
+    runs = dropouts(motion.values)
+    if not runs:
+        return motion, []
+    rotations = np.zeros(motion.values.shape[1], bool)
+    for joint in motion.skeleton.joints:
+        for k, name in enumerate(joint.channels):
+            rotations[joint.first_channel + k] = name.endswith("rotation")
+    return motion.with_values(bridged(motion.values, runs, rotations)), runs
+
+
+def _dropout_warning(runs: list[tuple[int, int]]) -> str:
+    held = sum(b - a for a, b in runs)
+    return (f"{counted(held, 'frame')} ({_ranges(runs)}) repeat the frame before them exactly and the frame after "
+            f"jumps by what they held (a capture's dropout): the body carries on through them, grounded on the "
+            f"pose between the frames around them; the file's angles there are written back as they are")
+
+
 def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = False,
             joins: tuple[int, ...] = ()) -> Result:
     """ground_motion with the contact points of ``contacts`` (feet, ends or all)."""
     started = time.perf_counter()
+    source, held = motion, []  # the file's values are written back; footfall grounds its dropouts bridged
+    if options.method == "footfall":
+        motion, held = _bridged(motion)
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
     named_feet = feet_by_name(motion.skeleton, carrier.value)  # their rotations come with the one FK pass
     masses = segment_masses(motion.skeleton, carrier.value)
@@ -378,7 +403,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     input_travel = _input_travel_m(motion, body, pose)
     carrier_values = None
     if release:
-        carrier_values, motion = _released(motion, carrier.value)
+        carrier_values, source = _released(source, carrier.value)
     first = body.motion_start
     data = GroundingInput(points=points, com=com, frame_time=frame_time, first=first, ground=options.ground,
                           gravity=GRAVITY,
@@ -396,7 +421,8 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
         if rescale != 1.0:
             others = None if others is None else {part: h * rescale for part, h in others.items()}
             lowest, input_travel = lowest * rescale, input_travel * rescale
-    warnings = list(body.warnings) + list(grounding.warnings) + _clip_warnings(grounding, frame_time, first)
+    warnings = (list(body.warnings) + [_dropout_warning(held)] * bool(held) + list(grounding.warnings)
+                + _clip_warnings(grounding, frame_time, first))
     if options.units is None:
         warnings = [_or_smaller(w, body, grounding.falls_share) for w in warnings]
     if others is not None:
@@ -413,7 +439,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                         f"{100 * SINK_DEPTH:.0f} cm under the floor")
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
-    result = Result(source=motion, body=body, grounding=grounding, translation=local, frame_time=frame_time,
+    result = Result(source=source, body=body, grounding=grounding, translation=local, frame_time=frame_time,
                     fps_how=fps_how, warnings=warnings, carrier_values=carrier_values,
                     input_travel_m=input_travel, floor_how=_floor_how(options), contacts_how=contacts,
                     sinking=sinking)

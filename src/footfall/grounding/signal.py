@@ -1,6 +1,6 @@
-"""Filters over frames, for every stage of the grounding: the noise measure, the despiking,
-the zero-phase Gaussian low-pass, the Savitzky-Golay smoothing that physics is judged on, the
-least-squares slopes, and the runs of a mask.
+"""Filters over frames, for every stage of the grounding: the noise measure, the despiking, a
+capture's dropouts bridged, the zero-phase Gaussian low-pass, the Savitzky-Golay smoothing that
+physics is judged on, the least-squares slopes, and the runs of a mask.
 
 Arrays are (frames, ...), frame 0 first; ``first`` is the first frame of motion (frames before
 it, a reference pose, are left as they are); seconds and metres.
@@ -180,6 +180,37 @@ def despike(series: np.ndarray, threshold: float) -> np.ndarray:
     spike = np.abs(series - smooth) > threshold
     np.copyto(smooth, series, where=~spike)
     return smooth
+
+
+def dropouts(values: np.ndarray) -> list[tuple[int, int]]:
+    """[start, stop) of each run of two or more frames that repeat the frame before them exactly,
+    every channel, where the frame after them jumps by more than twice the step into them and by
+    more than the take's median frame-to-frame change: a capture's dropout (the solver held the
+    last pose while the body went on, and the next frame carries what was held: CMU 03_02 holds
+    frames 12-24, and its frame 25 moves 35 degrees against a median of 2.3). A pose held and
+    left as it was entered (a keyframed hold) is none, and neither is a reference pose's frame
+    before the motion, whose step into the run is the largest. ``values``: (F, channels)."""
+    change = np.abs(np.diff(values, axis=0)).max(axis=1) if len(values) > 1 else np.zeros(0)
+    typical = float(np.median(change)) if len(change) else 0.0
+    out = []
+    for a, b in mask_runs(change == 0.0):  # transitions a..b-1: frames a..b the same, frame b + 1 the next
+        if b - a >= 2 and a > 0 and b < len(change) and change[b] > max(2.0 * change[a - 1], typical):
+            out.append((a + 1, b + 1))
+    return out
+
+
+def bridged(values: np.ndarray, runs: list[tuple[int, int]], rotations: np.ndarray) -> np.ndarray:
+    """``values`` with each run [start, stop) (dropouts) replaced by the straight line from the
+    frame before it to the frame after it, rotation channels (``rotations``, a (channels,) mask)
+    the short way round."""
+    out = values.copy()
+    for start, stop in runs:
+        before, after = values[start - 1], values[stop]
+        gap = after - before
+        gap[rotations] = (gap[rotations] + 180.0) % 360.0 - 180.0
+        share = (np.arange(start, stop) - (start - 1))[:, None] / (stop - (start - 1))
+        out[start:stop] = before + share * gap
+    return out
 
 
 def clean_input(points: np.ndarray, com: np.ndarray, dt: float, gravity: float, first: int,
