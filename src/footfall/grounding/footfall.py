@@ -36,7 +36,7 @@ def ground_footfall(data: GroundingInput) -> GroundingResult:
                                                      rolling_radii(support.radii, data.point_kinds)),
                                pad_bottoms(points, support.radii), data.point_feet, com[:, 1],
                                feet_reading.contact, feet_reading.airborne, data.frame_time, data.gravity,
-                               data.first, points[..., [0, 2]] + result.translation[:, None, [0, 2]]))
+                               data.first, (points, result.translation)))
     if holds:
         levels = terrain.level_field(holds, data.point_feet, len(points))
         # the footholds' heights are taken where they leave no more frames in the air than one floor

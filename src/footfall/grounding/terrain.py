@@ -295,22 +295,29 @@ def _anchored(levels: list[float], chains: list[int], durations: list[float]) ->
     return out
 
 
-def _places(holds: list, world_xz: np.ndarray, bottoms: np.ndarray, feet: np.ndarray) -> np.ndarray:
-    """(holds, 2) where each foothold stands: its foot's lowest pad's median world x, z."""
+def _places(holds: list, placed: tuple[np.ndarray, np.ndarray], bottoms: np.ndarray, feet: np.ndarray) -> np.ndarray:
+    """(holds, 2) where each foothold stands: its foot's lowest pad's median world x, z, from
+    ``placed``: the pads body-relative (F, K, 3) and the flat reading's translation (F, 3)."""
+    points, translation = placed
     out = np.zeros((len(holds), 2))
     for k, (a, b, foot) in enumerate(holds):
         mine = np.flatnonzero(feet == foot)
         lowest = mine[np.argmin(bottoms[a:b][:, mine], axis=1)]
-        out[k] = np.median(world_xz[np.arange(a, b), lowest], axis=0)
+        out[k] = np.median(points[np.arange(a, b), lowest][:, [0, 2]] + translation[a:b, [0, 2]], axis=0)
     return out
 
 
-def _foot_length(world_xz: np.ndarray, feet: np.ndarray) -> float:
-    """m: a foot's length, heel to toe tip: the median over the feet of each one's widest spread
-    of pads, its median over the frames (CMU's: 0.15 m between the ankle and the toe tip)."""
+FOOT_SAMPLES = 2000  # frames a foot's length is measured on, at most (evenly spread)
+
+
+def _foot_length(points: np.ndarray, feet: np.ndarray) -> float:
+    """m: a foot's length, heel to toe tip: the median over the feet of each one's widest
+    horizontal spread of pads (``points``, (F, K, 3)), its median over the frames (CMU's: 0.15 m
+    between the ankle and the toe tip)."""
+    frames = np.linspace(0, len(points) - 1, min(len(points), FOOT_SAMPLES)).astype(int)
     lengths = []
     for foot in sorted(set(feet[feet >= 0].tolist())):
-        pads = world_xz[:, feet == foot]
+        pads = points[frames][:, feet == foot][..., [0, 2]]
         if pads.shape[1] >= 2:
             spread = np.linalg.norm(pads[:, :, None, :] - pads[:, None, :, :], axis=3).max(axis=(1, 2))
             lengths.append(float(np.median(spread)))
@@ -393,13 +400,13 @@ def _networked(holds: list, links: list, steps: list, read: list[float], chains:
 
 def footholds(motion: np.ndarray, bottoms: np.ndarray, feet, com_y: np.ndarray, contact: np.ndarray,
               airborne: np.ndarray, dt: float, gravity: float, first: int,
-              world_xz: np.ndarray | None = None) -> list[tuple[int, int, int, float]] | None:
+              placed: tuple[np.ndarray, np.ndarray] | None = None) -> list[tuple[int, int, int, float]] | None:
     """(start, stop, foot, level) of every foothold, or None when all stand on one level.
     ``motion``: (F-1, K, 3) the pads' contact points' body-relative motion (feet.contact_displacements);
     ``bottoms``: (F, K) their bottoms' heights; ``contact``, ``airborne``: a flat grounding's;
-    ``com_y``: (F,) the body-relative centre of mass height; ``world_xz``: (F, K, 2) the pads'
-    horizontal world positions in that grounding, where the footholds stand (_networked: a surface
-    stood on again is one height)."""
+    ``com_y``: (F,) the body-relative centre of mass height; ``placed``: the pads body-relative
+    (F, K, 3) and that grounding's translation (F, 3), where the footholds stand (_networked: a
+    surface stood on again is one height)."""
     feet = np.asarray(feet if feet is not None else [-1] * bottoms.shape[1])
     if len(set(feet[feet >= 0].tolist())) < 2:
         return None
@@ -415,9 +422,9 @@ def footholds(motion: np.ndarray, bottoms: np.ndarray, feet, com_y: np.ndarray, 
     levels = _anchored(read, chains, durations)
     if np.all(np.abs(levels) <= LEVEL_TOLERANCE):
         return None
-    if world_xz is not None:
-        read = _networked(holds, links, steps, read, chains, levels, _places(holds, world_xz, bottoms, feet),
-                          _foot_length(world_xz, feet))
+    if placed is not None:
+        read = _networked(holds, links, steps, read, chains, levels, _places(holds, placed, bottoms, feet),
+                          _foot_length(placed[0], feet))
         levels = _anchored(read, chains, durations)
     return [(a, b, f, float(level)) for (a, b, f), level in zip(holds, levels)]
 
