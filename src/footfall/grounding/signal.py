@@ -190,10 +190,13 @@ def dropouts(values: np.ndarray) -> list[tuple[int, int]]:
     frames 12-24, and its frame 25 moves 35 degrees against a median of 2.3). A pose held and
     left as it was entered (a keyframed hold) is none, and neither is a reference pose's frame
     before the motion, whose step into the run is the largest. ``values``: (F, channels)."""
-    change = np.abs(np.diff(values, axis=0)).max(axis=1) if len(values) > 1 else np.zeros(0)
-    typical = float(np.median(change)) if len(change) else 0.0
+    same = np.all(values[1:] == values[:-1], axis=1) if len(values) > 1 else np.zeros(0, bool)
+    if np.count_nonzero(same[1:] & same[:-1]) == 0:  # no frame repeated twice running: the usual take, quickly
+        return []
+    change = np.abs(np.diff(values, axis=0)).max(axis=1)
+    typical = float(np.median(change))
     out = []
-    for a, b in mask_runs(change == 0.0):  # transitions a..b-1: frames a..b the same, frame b + 1 the next
+    for a, b in mask_runs(same):  # transitions a..b-1: frames a..b the same, frame b + 1 the next
         if b - a >= 2 and a > 0 and b < len(change) and change[b] > max(2.0 * change[a - 1], typical):
             out.append((a + 1, b + 1))
     return out
