@@ -421,7 +421,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
         if rescale != 1.0:
             others = None if others is None else {part: h * rescale for part, h in others.items()}
             lowest, input_travel = lowest * rescale, input_travel * rescale
-    warnings = (list(body.warnings) + [_dropout_warning(held)] * bool(held) + list(grounding.warnings)
+    warnings = (list(body.warnings) + ([_dropout_warning(held)] if held else []) + list(grounding.warnings)
                 + _clip_warnings(grounding, frame_time, first))
     if options.units is None:
         warnings = [_or_smaller(w, body, grounding.falls_share) for w in warnings]

@@ -2,8 +2,9 @@
 (its level); a flat take's footholds all stand at one level, the floor.
 
 Input: each pad's bottom, body-relative (F, K), the pads' feet, and a first grounding on one flat
-floor (its contact weights and flights, and where the pads stand in it); output: the footholds and, per frame and pad, the level
-under it (F, K), metres above the floor, or None when every foothold stands on one level.
+floor (its contact weights and flights, and where the pads stand in it); output: the footholds
+and, per frame and pad, the level under it (F, K), metres above the floor, or None when every
+foothold stands on one level.
 A foothold is [first, last) frames of one foot planted; frames 0-based; metres, seconds, +Y up.
 """
 
@@ -377,10 +378,9 @@ def _networked(holds: list, links: list, steps: list, read: list[float], chains:
     chain's floor, which the revisits are read from."""
     chains_arr = np.asarray(chains)
     linked = {(j, i) for (j, i, _), step in zip(links, steps) if step is not None}
-    first, second, values = [], [], []
-    for (j, i, _), step in zip(links, steps):
-        if step is not None:
-            first.append(i), second.append(j), values.append(step if _is_step(holds, j, i, step) else 0.0)
+    measured = [(i, j, step if _is_step(holds, j, i, step) else 0.0)
+                for (j, i, _), step in zip(links, steps) if step is not None]
+    first, second, values = [i for i, _, _ in measured], [j for _, j, _ in measured], [v for _, _, v in measured]
     out = np.array(read, float)
     revisiting = []
     for chain in np.unique(chains_arr):
