@@ -237,7 +237,7 @@ def test_a_walk_back_and_forth_over_blocks_keeps_its_height():
     truth, _ = truth_from(motion, Options(), flights=[])
     result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
     # 0.182 with each step read after the last; 0.136 with a level stood on again within 5 cm that
-    # level; 0.072 with a foothold within a foot's length of one stood on too (_networked)
+    # level; 0.065 with a foothold within a foot's length of one stood on too (_networked)
     assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.10
 
 

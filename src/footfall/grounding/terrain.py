@@ -309,6 +309,8 @@ def _places(holds: list, placed: tuple[np.ndarray, np.ndarray], bottoms: np.ndar
 
 
 FOOT_SAMPLES = 2000  # frames a foot's length is measured on, at most (evenly spread)
+NETWORK_ROUNDS = 5  # the revisits read from the network's levels again (CMU 03_03 at 30 fps settles in two: a
+# revisit the chain's reading put 10 cm apart comes within it; vertical 7.2 -> 6.5 cm)
 
 
 def _foot_length(points: np.ndarray, feet: np.ndarray) -> float:
@@ -373,7 +375,7 @@ def _networked(holds: list, links: list, steps: list, read: list[float], chains:
     each revisit's same height count alike. Read one after another, the steps' errors add up, and
     a real step under LEVEL_TOLERANCE reads as none: over CMU 03_03's 38 s back and forth over
     blocks 5-42 cm high the footholds' levels strayed 8.5 cm RMS from the truth at 120 fps and 11.4
-    at 30 (revisits within SURFACE_MATCH of a level stood on did not catch it); 6.8 and 7.5 so. A
+    at 30 (revisits within SURFACE_MATCH of a level stood on did not catch it); 6.8 and 6.7 so. A
     chain that comes back to no surface keeps its reading. ``anchored``: the levels over each
     chain's floor, which the revisits are read from."""
     chains_arr = np.asarray(chains)
@@ -423,9 +425,13 @@ def footholds(motion: np.ndarray, bottoms: np.ndarray, feet, com_y: np.ndarray, 
     if np.all(np.abs(levels) <= LEVEL_TOLERANCE):
         return None
     if placed is not None:
-        read = _networked(holds, links, steps, read, chains, levels, _places(holds, placed, bottoms, feet),
-                          _foot_length(placed[0], feet))
-        levels = _anchored(read, chains, durations)
+        places, reach = _places(holds, placed, bottoms, feet), _foot_length(placed[0], feet)
+        for _ in range(NETWORK_ROUNDS):  # the revisits read again from the network's own levels, until they settle
+            networked = _anchored(_networked(holds, links, steps, read, chains, levels, places, reach), chains,
+                                  durations)
+            if np.array_equal(networked, levels):
+                break
+            levels = networked
     return [(a, b, f, float(level)) for (a, b, f), level in zip(holds, levels)]
 
 
