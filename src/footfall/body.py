@@ -167,8 +167,7 @@ STEP_SAMPLE_FRAMES = 600  # frames the typical step is the median over: 5 s at 1
 def _rotation_steps(skeleton: Skeleton, values: np.ndarray):
     """(rotation columns of the first STEP_SAMPLE_FRAMES frames, mean absolute step per frame in
     degrees), or (None, None) without rotation channels."""
-    columns = [j.first_channel + k for j in skeleton.joints for k, c in enumerate(j.channels)
-               if c.endswith("rotation")]
+    columns = skeleton.rotation_columns
     if not columns:
         return None, None
     rotations = values[:STEP_SAMPLE_FRAMES][:, columns]

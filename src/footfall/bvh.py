@@ -95,6 +95,11 @@ class Skeleton:
     def is_descendant(self, index: int, ancestor: int) -> bool:
         return ancestor in self.ancestors(index)
 
+    @property
+    def rotation_columns(self) -> list[int]:
+        """The columns of Motion.values that hold rotation channels (degrees), in file order."""
+        return [j.first_channel + k for j in self.joints for k, c in enumerate(j.channels) if c.endswith("rotation")]
+
 
 @dataclass(frozen=True)
 class BvhText:

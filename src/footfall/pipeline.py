@@ -347,9 +347,7 @@ def _bridged(motion: Motion) -> tuple[Motion, list[tuple[int, int]]]:
     if not runs:
         return motion, []
     rotations = np.zeros(motion.values.shape[1], bool)
-    for joint in motion.skeleton.joints:
-        for k, name in enumerate(joint.channels):
-            rotations[joint.first_channel + k] = name.endswith("rotation")
+    rotations[motion.skeleton.rotation_columns] = True
     return motion.with_values(bridged(motion.values, runs, rotations)), runs
 
 

@@ -296,14 +296,14 @@ def _anchored(levels: list[float], chains: list[int], durations: list[float]) ->
     return out
 
 
-def _places(holds: list, placed: tuple[np.ndarray, np.ndarray], bottoms: np.ndarray, feet: np.ndarray) -> np.ndarray:
-    """(holds, 2) where each foothold stands: its foot's lowest pad's median world x, z, from
-    ``placed``: the pads body-relative (F, K, 3) and the flat reading's translation (F, 3)."""
-    points, translation = placed
+def _places(holds: list, points: np.ndarray, translation: np.ndarray, heights: np.ndarray, feet: np.ndarray) -> np.ndarray:
+    """(holds, 2) where each foothold (start, stop, foot, ...) stands: its foot's lowest pad by
+    ``heights`` (F, K), its median world x, z over the foothold (``points`` (F, K, 3) body-relative,
+    ``translation`` (F, 3) the carrier's)."""
     out = np.zeros((len(holds), 2))
-    for k, (a, b, foot) in enumerate(holds):
+    for k, (a, b, foot) in enumerate(hold[:3] for hold in holds):
         mine = np.flatnonzero(feet == foot)
-        lowest = mine[np.argmin(bottoms[a:b][:, mine], axis=1)]
+        lowest = mine[np.argmin(heights[a:b][:, mine], axis=1)]
         out[k] = np.median(points[np.arange(a, b), lowest][:, [0, 2]] + translation[a:b, [0, 2]], axis=0)
     return out
 
@@ -425,7 +425,7 @@ def footholds(motion: np.ndarray, bottoms: np.ndarray, feet, com_y: np.ndarray, 
     if np.all(np.abs(levels) <= LEVEL_TOLERANCE):
         return None
     if placed is not None:
-        places, reach = _places(holds, placed, bottoms, feet), _foot_length(placed[0], feet)
+        places, reach = _places(holds, *placed, bottoms, feet), _foot_length(placed[0], feet)
         for _ in range(NETWORK_ROUNDS):  # the revisits read again from the network's own levels, until they settle
             networked = _anchored(_networked(holds, links, steps, read, chains, levels, places, reach), chains,
                                   durations)
@@ -438,13 +438,9 @@ def footholds(motion: np.ndarray, bottoms: np.ndarray, feet, com_y: np.ndarray, 
 def placed(holds: list, points: np.ndarray, translation: np.ndarray, feet) -> list[Foothold]:
     """The footholds with where each stands: its foot's lowest pad's median world position over it."""
     feet = np.asarray(feet)
-    out = []
-    for start, stop, foot, level in holds:
-        pads = points[start:stop][:, feet == foot]
-        lowest = pads[np.arange(len(pads)), pads[..., 1].argmin(axis=1)] + translation[start:stop]
-        x, z = np.median(lowest[:, [0, 2]], axis=0)
-        out.append(Foothold(int(foot), int(start), int(stop), round(float(level), 4), (round(float(x), 4), round(float(z), 4))))
-    return out
+    places = _places(holds, points, translation, points[..., 1], feet)
+    return [Foothold(int(foot), int(start), int(stop), round(float(level), 4), (round(float(x), 4), round(float(z), 4)))
+            for (start, stop, foot, level), (x, z) in zip(holds, places)]
 
 
 def level_field(holds: list, feet, n_frames: int, left: bool = False) -> np.ndarray:
