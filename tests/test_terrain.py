@@ -349,8 +349,7 @@ def test_a_body_let_down_from_a_bar_is_held_by_its_hands(step):
     1541-1602); held by its hands, no flight lasts in that grip and the vertical error falls by a
     quarter. At 30 fps the flight the feet read there is 0.13 s and takes off at 0.07 m/s, a
     tenth of what a jump that long needs: let down too (it was read as a jump: 38.6 cm RMSE, as
-    --no-hang's; now 31.7). Less is gained there: the grip starts from a height already wrong, the
-    body read standing on the platform where it sits on its edge, its feet dangling (11-12.9 s)."""
+    --no-hang's; now 31.7; 9.8 since the seat before it holds its height: the next test)."""
     whole = bvh.load(SHARED_TERRAIN / "cmu_01_10_playground.bvh")
     motion = bvh.parse_bvh(bvh.format_bvh(whole.skeleton, whole.values[::step], whole.frame_time * step))
     truth, _ = truth_from(motion, Options(), flights=[])
@@ -361,6 +360,28 @@ def test_a_body_let_down_from_a_bar_is_held_by_its_hands(step):
     assert any(a <= 1560 // step < b for a, b in feet.grounding.flights)
     held_error = score(truth, held.grounding.translation, 0.0)["v_rmse_m"]
     assert held_error < (0.8 if step == 1 else 0.9) * score(truth, feet.grounding.translation, 0.0)["v_rmse_m"]
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_10_playground.bvh").exists(), reason="../shared/terrain is not here")
+@pytest.mark.parametrize("step", [1, 4], ids=["120fps", "30fps"])
+def test_legs_hanging_off_a_seat_do_not_lift_it(step):
+    """CMU 01_10 sits on a platform's edge at 10-12 s and lets its legs down over it (its lowest
+    foot from 1.5 to 0.9 m over the floor, the truth's carrier 1.8 -> 1.6 m), then hangs from a bar
+    until it drops at 16.3 s. The seat kept the feet on the platform's level, so the legs going
+    down lifted the body 0.4 m, and the grips after it started from there: 45-47 cm RMSE over
+    10-16.3 s. A seat holds its height, and feet more than LEVEL_TOLERANCE under their level have
+    left it over the edge (their floor the lowest level, through the catches that follow until
+    they stand again); the seat and the grips are held in time order, each starting at the height
+    the one before left (12-15 cm there; the whole take 23 -> 9 cm at 120 fps, 24 -> 10 at 30)."""
+    whole = bvh.load(SHARED_TERRAIN / "cmu_01_10_playground.bvh")
+    motion = bvh.parse_bvh(bvh.format_bvh(whole.skeleton, whole.values[::step], whole.frame_time * step))
+    truth, _ = truth_from(motion, Options(), flights=[])
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    assert any(a <= 1300 // step and b >= 1390 // step for a, b in result.grounding.seats)
+    window = slice(1200 // step, 1950 // step)
+    error = result.grounding.translation[window, 1] - truth.translation[window, 1]
+    assert float(np.sqrt(np.mean(error ** 2))) < 0.2  # was 0.45 and 0.47
+    assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.12  # was 0.23 and 0.24
 
 
 SIT = DATA.parent.parent / "shared" / "data" / "cmu_01_08_playground_climb_sit_lower_to_ground.bvh"

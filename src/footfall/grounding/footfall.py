@@ -138,14 +138,20 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     # and its height: the hands hold it, and a body let go above the floor falls to it
     bottoms = pad_bottoms(points, support.radii)  # body-relative
     stepped_off = None if left_floor is None else -(bottoms - left_floor).min(axis=1)
+    unheld = y.copy()
     grips, falls, stood = hanging.hang(horizontal, com_h, hands, dt, first, g,
                                        y, support.glued_y, flights, support.com_glued, stepped_off)
     # sitting: where two feet cannot carry the body (the COM far outside their support), the seat holds its height
     seated = seating.seats(points, bottoms, com, horizontal, airborne, dt, g, first,
                            grips) if data.seats and _two_feet(data) else []
-    if seated:
-        seated, seat_falls, _ = hanging.held_heights(y, support.glued_y, np.zeros(len(y)), seated, dt, first, g)
-        falls = falls + seat_falls
+    if seated:  # the heights held again in time order: a grip after a seat starts at the seat's height
+        y[:] = unheld
+        held_at = np.zeros(len(y)) if hands is None else hands.hands[..., 1].mean(axis=1)
+        catches = [] if hands is None else [(a, b + 1) for a, b in hands.candidates]
+        taken, falls, stood = hanging.held_heights(y, support.glued_y, held_at, sorted(set(grips) | set(seated)), dt,
+                                                   first, g, catches, stepped_off, flights,
+                                                   (seated, _off_the_seat(bottoms, floor, stepped_off)))
+        grips = [h for h in taken if h not in set(seated)]
     hung_from_start = _starts_hanging(bottoms, y, floor, grips, dt, first)
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
@@ -174,6 +180,15 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     if warning:
         result.warnings.append(warning)
     return result, support, feet_reading
+
+
+def _off_the_seat(bottoms: np.ndarray, floor, stepped_off: np.ndarray | None) -> np.ndarray | None:
+    """(F,) the carrier's height that puts the lowest pad on the lowest level of the take: where a
+    seat holds the body, the feet are not what carries it, and feet that go more than
+    LEVEL_TOLERANCE under their foothold's level hang off the seat's edge (hanging.held_heights)."""
+    if stepped_off is None:
+        return None
+    return -(bottoms - np.min(floor)).min(axis=1)
 
 
 def _feet_alone(flights: list[tuple[int, int]], data: GroundingInput, hands: "hanging.Hands | None",

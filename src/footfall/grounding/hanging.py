@@ -89,7 +89,8 @@ def _mean_square_acceleration(path: np.ndarray, dt: float) -> float:
 
 def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndarray, grips: list[tuple[int, int]],
                  dt: float, first: int, gravity: float, catches: list[tuple[int, int]] = (),
-                 stepped_off: np.ndarray | None = None, flights: list[tuple[int, int]] = ()) -> tuple[list, list, list]:
+                 stepped_off: np.ndarray | None = None, flights: list[tuple[int, int]] = (),
+                 seats: tuple[list, np.ndarray | None] = ((), None)) -> tuple[list, list, list]:
     """The carrier's height where the body hangs from its hands: in each grip [a, b) the hands hold
     their height, and the feet only keep the body from going under their floor (``standing``, (F,):
     the height that puts the lowest pad on it; hands re-gripping higher, a climb, follow it). A
@@ -109,10 +110,14 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
     pending = sorted(grips)
     spare = sorted(c for c in catches if not any(a < c[1] and c[0] < b for a, b in grips))
     holds, falls, stood = [], [], []
+    inherited: dict = {}  # a catch's floor: the feet left their level in the hold it caught the body from
     while pending:
         a, b = pending.pop(0)
         holds.append((a, b))
-        held, floor = _hold(height, standing, stepped_off, -hands_height[a:b], a, first, dt, gravity, flights)
+        seat = (a, b) in seats[0]  # a seat holds its height, and feet hanging off its edge leave their level for good
+        held, floor = _hold(height, standing, seats[1] if seat else stepped_off,
+                            np.zeros(b - a) if seat else -hands_height[a:b], a, first, dt, gravity, flights,
+                            inherited.pop((a, b), None))
         if not (b < len(height) and b - a > 2 and held[-1] > floor[b - 1]):
             continue
         fall = _released(held, len(height) - b, dt, gravity)
@@ -126,8 +131,10 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
                 if k < stop < n:
                     height[stop:n] = floor[stop:n]
                     stood.append((stop, n))
+        if catch is not None and stop == catch[0] and floor is not standing:
+            inherited[catch] = floor
         if catch is not None:  # the hands hold again before the feet meet their floor
-            height[stop] = max(height[stop], fall[stop - b])  # where the catch starts from
+            height[stop] = max((height if floor is standing else floor)[stop], fall[stop - b])  # where the catch starts
             if catch not in pending:
                 pending.insert(0, catch)
         if stop > b:
@@ -136,7 +143,8 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
 
 
 def _hold(height: np.ndarray, standing: np.ndarray, stepped_off: np.ndarray | None, relative: np.ndarray, a: int,
-          first: int, dt: float, gravity: float, flights: list[tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
+          first: int, dt: float, gravity: float, flights: list[tuple[int, int]],
+          floor: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """One grip's heights from frame ``a``, written into ``height``, and the floor under its feet
     (held_heights). ``relative``: the carrier's height under the held hands, up to a constant."""
     starts = starts_the_take(a, first, dt)
@@ -145,7 +153,8 @@ def _hold(height: np.ndarray, standing: np.ndarray, stepped_off: np.ndarray | No
                      _offset_from_fall(relative, standing, flights, a + len(relative), dt, gravity))
     else:
         offset = float(height[a] - relative[0])
-    floor = _floor_under_hands(standing, stepped_off, relative + offset, a) if a > first else standing
+    if floor is None:
+        floor = _floor_under_hands(standing, stepped_off, relative + offset, a) if a > first else standing
     held = np.maximum(relative + offset, floor[a:a + len(relative)])
     if starts and first < a:  # the frames before it hang with it
         height[first:a] += held[0] - height[a]
