@@ -146,10 +146,9 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                            grips) if data.seats and _two_feet(data) else []
     if seated:  # the heights held again in time order: a grip after a seat starts at the seat's height
         y[:] = unheld
-        held_at = np.zeros(len(y)) if hands is None else hands.hands[..., 1].mean(axis=1)
-        catches = [] if hands is None else [(a, b + 1) for a, b in hands.candidates]
-        taken, falls, stood = hanging.held_heights(y, support.glued_y, held_at, sorted(set(grips) | set(seated)), dt,
-                                                   first, g, catches, stepped_off, flights,
+        hands_height, catches = hanging.holding(hands, len(y))
+        taken, falls, stood = hanging.held_heights(y, support.glued_y, hands_height, sorted(set(grips) | set(seated)),
+                                                   dt, first, g, catches, stepped_off, flights,
                                                    (seated, _off_the_seat(bottoms, floor, stepped_off)))
         grips = [h for h in taken if h not in set(seated)]
     hung_from_start = _starts_hanging(bottoms, y, floor, grips, dt, first)

@@ -104,9 +104,14 @@ def held_heights(height: np.ndarray, standing: np.ndarray, hands_height: np.ndar
     LEVEL_TOLERANCE under their level have stepped off it (a body lowering itself from a bar off a
     platform's edge): their floor is the next level from there, and of ``flights`` (k, n) the one
     that the level they left launched is void from where their fall ends (the feet stand on their
-    floor there, unless the hands catch the body again). ``height`` (F,) is changed in
-    place; returns (the holds: the grips and the catches that caught a fall, the falls, the frames
-    stood of a flight so ended), [start, stop) frames."""
+    floor there, unless the hands catch the body again). ``seats``: (those of ``grips`` that are
+    seats, their ``stepped_off``): a seat holds its height (no hand moves it), and its feet more
+    than LEVEL_TOLERANCE under their level have let themselves down over its edge, to the level
+    given. A catch that takes the body straight from a hold whose feet left their level keeps
+    that floor: they have not stood since. The holds are taken in time order, each from the
+    height the one before left. ``height`` (F,) is changed in place; returns (the holds: the
+    grips, seats and the catches that caught a fall, the falls, the frames stood of a flight so
+    ended), [start, stop) frames."""
     pending = sorted(grips)
     spare = sorted(c for c in catches if not any(a < c[1] and c[0] < b for a, b in grips))
     holds, falls, stood = [], [], []
@@ -255,6 +260,14 @@ def held_hands(hands: np.ndarray | None, head_height: np.ndarray | None, dt: flo
     return Hands(hands, head_height, grip_candidates(hands, head_height, dt, first))
 
 
+def holding(held: Hands | None, n_frames: int = 0) -> tuple[np.ndarray, list[tuple[int, int]]]:
+    """What held_heights takes of the hands (held_hands): their mean height over the carrier's, (F,),
+    and the grip candidates as catches, [start, stop) frames; without hands, zeros and none."""
+    if held is None:
+        return np.zeros(n_frames), []
+    return held.hands[..., 1].mean(axis=1), [(a, b + 1) for a, b in held.candidates]  # frames a..b
+
+
 def hang(horizontal: np.ndarray, com_h: np.ndarray, held: Hands | None,
          dt: float, first: int, gravity: float,
          height: np.ndarray | None = None, standing: np.ndarray | None = None,
@@ -273,10 +286,10 @@ def hang(horizontal: np.ndarray, com_h: np.ndarray, held: Hands | None,
     grips = hang_from_grips(horizontal, com_h, hands, head_height, dt, first, gravity, candidates)
     falls, stood = [], []
     if height is not None and standing is not None:
-        catches = [(a, b + 1) for a, b in candidates]  # frames a..b
+        hands_height, catches = holding(held)
         let_down = [c for c in catches if supported is not None and not any(a < c[1] and c[0] < b for a, b in grips)
                     and _let_down(c, flights, supported, dt, first, gravity)]
         if grips or let_down:
-            grips, falls, stood = held_heights(height, standing, hands[..., 1].mean(axis=1), sorted(grips + let_down),
+            grips, falls, stood = held_heights(height, standing, hands_height, sorted(grips + let_down),
                                                dt, first, gravity, catches, stepped_off, flights)
     return grips, falls, stood
