@@ -147,10 +147,11 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     if seated:  # the heights held again in time order: a grip after a seat starts at the seat's height
         y[:] = unheld
         hands_height, catches = hanging.holding(hands, len(y))
-        taken, falls, stood = hanging.held_heights(y, support.glued_y, hands_height, sorted(set(grips) | set(seated)),
+        seat_set = set(seated)
+        taken, falls, stood = hanging.held_heights(y, support.glued_y, hands_height, sorted(set(grips) | seat_set),
                                                    dt, first, g, catches, stepped_off, flights,
                                                    (seated, _off_the_seat(bottoms, floor, stepped_off)))
-        grips = [h for h in taken if h not in set(seated)]
+        grips = [h for h in taken if h not in seat_set]
     hung_from_start = _starts_hanging(bottoms, y, floor, grips, dt, first)
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
