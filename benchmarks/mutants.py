@@ -56,6 +56,8 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
     ("legs let down over a seat's edge lift it", "grounding/footfall.py",
      "                                                   (seated, _off_the_seat(bottoms, floor, stepped_off)))",
      "                                                   (seated, stepped_off))"),
+    ("a stance pushing harder than friction kept", "grounding/momentum.py", "    beyond &= free",
+     "    beyond &= False"),
     ("loops never read", "pipeline.py", "LOOP_MATCH = 0.05", "LOOP_MATCH = 0.0"),
     ("a grip reported inclusive", "grounding/hanging.py", "            taken.append((a, b + 1))  # frames a..b held",
      "            taken.append((a, b))  # frames a..b held"),

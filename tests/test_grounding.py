@@ -295,10 +295,13 @@ def test_where_the_pinnings_sweeps_disagree_the_body_keeps_the_velocity_around_t
     guess, and the running median of the body's velocity, the prior every step is last pulled
     towards, was taken over those guesses too. Taken over the frames around them where the sweeps
     agree: 06_15's jump shot (its take-off and landing stances) 3.8 -> 2.0 % drift, 05_06 after
-    its cartwheel 15.8 -> 10.5."""
+    its cartwheel 15.8 -> 10.5. Measured without the friction bound on the path
+    (momentum.within_friction), which mends part of 05_06's wrong guesses after them (4.7 % with
+    both, 10.1 with it alone)."""
     path = SHARED / f"{name}.bvh"
     truth, _ = truth_from(bvh.load(path), Options())
     clip = stripped(path)
+    monkeypatch.setattr(footfall_stage, "within_friction", lambda horizontal, *args: horizontal)
 
     def drift() -> float:
         return score(truth, ground_motion(clip).grounding.translation, 0.0)["drift_pct"]
@@ -1282,3 +1285,40 @@ def test_a_captures_dropout_is_bridged(held_from):
             for c in range(spec.first_channel, spec.first_channel + len(spec.channels))]
     assert np.array_equal(written.values[:, kept], dropped.values[:, kept])  # the held angles as the file has them
     assert not any("dropout" in w for w in whole.warnings)
+
+
+def test_a_step_down_left_unfinished_at_the_clip_end_walks_on():
+    """CMU 03_01's last 1.4 s (frames 261-433 at 120 fps) end with the right foot coming down off
+    a block, still in the air at the clip's last frame, while the left stands on the block. The
+    lowest, the coming-down foot was pinned, and the body turned back at 1.5-1.8 g sideways, more
+    than any shoe's friction gives (FRICTION_MOST, 1 g): 37 % drift, the last 0.25 s 13 cm
+    backwards while the truth walked 22 cm on. Where the path needs more than friction, the body
+    keeps the velocity either side of it (momentum.within_friction): it walks on. (At 30 fps the
+    same cut's turn-back spans too few frames to read: 30 % drift, unchanged.)"""
+    import variants
+    from footfall.evaluate import evaluate_motion
+
+    cut = variants.cut(bvh.load(DATA / "cmu_03_01_walk_uneven_terrain.bvh"), 261, 433)
+    truth, _ = truth_from(cut, Options(), flights=[])
+    path = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding.translation[:, [0, 2]]
+    quarter = int(round(0.25 / cut.frame_time))
+    walked = truth.translation[-1, [0, 2]] - truth.translation[-1 - quarter, [0, 2]]
+    along = float(np.dot(path[-1] - path[-1 - quarter], walked / np.linalg.norm(walked)))
+    assert along > 0.5 * np.linalg.norm(walked), (along, walked)
+    scores = evaluate_motion(cut, ["footfall"], Options(), name="03_01 cut")["methods"]["footfall"]
+    assert scores["drift_pct"] < 10.0
+
+
+@needs_shared
+def test_a_sideways_walk_is_not_pulled_harder_than_friction(monkeypatch):
+    """CMU 06_08 walks sideways, dribbling; at 120 fps the pinning followed crossing feet into
+    stretches the body could only follow at over 1 g sideways (no truth frame of the 23 clips'
+    stances needs that but where the hands carry: a cartwheel, the playground's bars): 10.0 %
+    drift. Keeping the body's velocity through them: under 5 %."""
+    path = SHARED / "cmu_06_08_walk_sideways_dribble.bvh"
+    truth, _ = truth_from(bvh.load(path), Options())
+    clip = stripped(path)
+    bounded = score(truth, ground_motion(clip).grounding.translation, 0.0)["drift_pct"]
+    monkeypatch.setattr(footfall_stage, "within_friction", lambda horizontal, *args: horizontal)
+    unbounded = score(truth, ground_motion(clip).grounding.translation, 0.0)["drift_pct"]
+    assert bounded < 5.0 and unbounded > 8.0, (bounded, unbounded)

@@ -78,3 +78,19 @@ def test_a_clean_clip_is_grounded_without_importing_scipy():
     walk = next(p for p in BUNDLED if "sample" in p.name or "02_01" in p.name)
     out = subprocess.run([sys.executable, "-c", code, str(walk)], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_savgol_derivatives_are_scipys():
+    """The quadratic fits' velocity and acceleration, ends included, are scipy.signal.savgol_filter's
+    (mode "interp"), which the grounding does not import on every run."""
+    from scipy.signal import savgol_filter
+
+    from footfall.grounding.signal import savgol_derivatives
+
+    series = np.cumsum(np.random.default_rng(3).normal(size=(240, 2)), axis=0)
+    for window in (5, 13, 25):
+        velocity, acceleration = savgol_derivatives(series, window, 1 / 120)
+        expected_v = savgol_filter(series, window, 2, deriv=1, axis=0) * 120
+        expected_a = savgol_filter(series, window, 2, deriv=2, axis=0) * 120 ** 2
+        np.testing.assert_allclose(velocity, expected_v, rtol=0, atol=1e-12 * np.abs(expected_v).max())
+        np.testing.assert_allclose(acceleration, expected_a, rtol=0, atol=1e-12 * np.abs(expected_a).max())

@@ -19,7 +19,8 @@ from .flights import (after_first_landing, airborne_ranges, ballistic_flights, i
                       near_flights, solve_flights, started_in_air, vertical_path)
 from .model import COM_PRIOR_SECONDS, GroundingInput, GroundingResult
 from .momentum import (carry_through_flights, feet_support_lever, flight_allowance, flight_velocities,
-                       friction_demand, pendulum_velocity_change, support_lever, weighted_support_lever)
+                       friction_demand, pendulum_velocity_change, support_lever, weighted_support_lever,
+                       within_friction)
 from .pinning import hold_planted_toes, pin_contacts
 from .signal import clean_input, physics_window
 
@@ -152,6 +153,9 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                                                    dt, first, g, catches, stepped_off, flights,
                                                    (seated, _off_the_seat(bottoms, floor, stepped_off)))
         grips = [h for h in taken if h not in seat_set]
+    if smoothed != "jitter":  # no support moves the body sideways harder than friction (not read on jitter)
+        free = _unheld_stance(airborne, flights + [(a - 1, b) for a, b in falls], grips + seated, dt)
+        horizontal = within_friction(horizontal, com_h, com[:, 1] + y, free, dt, g, first)
     hung_from_start = _starts_hanging(bottoms, y, floor, grips, dt, first)
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
@@ -180,6 +184,17 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     if warning:
         result.warnings.append(warning)
     return result, support, feet_reading
+
+
+def _unheld_stance(airborne: np.ndarray, flights: list[tuple[int, int]], held: list[tuple[int, int]],
+                   dt: float) -> np.ndarray:
+    """(F,) the frames momentum.within_friction may judge: on the feet, half its window (COM_PRIOR_SECONDS)
+    from every flight and fall after a release ((k, n), as flights; the fit would span the impact), and
+    held by neither the hands nor a seat."""
+    free = ~airborne & ~near_flights(len(airborne), flights, int(round(COM_PRIOR_SECONDS / dt)) // 2)
+    for a, b in held:
+        free[a:b] = False
+    return free
 
 
 def _off_the_seat(bottoms: np.ndarray, floor, stepped_off: np.ndarray | None) -> np.ndarray | None:

@@ -15,6 +15,7 @@ import numpy as np
 
 GRAVITY = 9.81  # m/s^2
 FRICTION = 0.5  # shoe on floor: the lower end of the available friction (0.5-1.0)
+FRICTION_MOST = 1.0  # the upper end: no stance pushes the body sideways harder than its vertical push
 COM_PRIOR_SECONDS = 0.2  # the centre of mass keeps its horizontal velocity over ~0.2 s (a quarter stride)
 
 

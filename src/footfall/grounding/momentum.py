@@ -14,8 +14,8 @@ import math
 import numpy as np
 
 from .flights import impact_frames
-from .model import COM_PRIOR_SECONDS, FRICTION
-from .signal import frame_noise, smoothed, smoothed_acceleration
+from .model import COM_PRIOR_SECONDS, FRICTION, FRICTION_MOST
+from .signal import frame_noise, mask_runs, savgol_derivatives, smoothed, smoothed_acceleration
 
 PENDULUM_MIN_HEIGHT = 0.3  # m: the COM height the pendulum's lever is divided by, at least (a squat's is ~0.5 m)
 
@@ -212,3 +212,50 @@ def flight_allowance(step: np.ndarray, com_h: np.ndarray, dt: float) -> float:
     """m/s: three sigmas of the pinned solution's frame-to-frame noise in velocity, which any
     bound on its changes must allow (jittery input deviates by noise alone)."""
     return 3.0 * np.sqrt(2.0) * frame_noise(np.cumsum(step + np.diff(com_h, axis=0), axis=0)) / dt
+
+
+def within_friction(horizontal: np.ndarray, com_h: np.ndarray, com_y: np.ndarray, free: np.ndarray,
+                    dt: float, gravity: float, first: int) -> np.ndarray:
+    """``horizontal`` (F, 2), the carrier's path, with the centre of mass (``com_h`` (F, 2)
+    body-relative, ``com_y`` (F,) its world height) kept within friction: where it would
+    accelerate sideways harder than FRICTION_MOST times the vertical push, g + a_v, plus three
+    sigmas of the estimate's noise, the pinning followed a pad that is not the support (a foot
+    still coming down onto a step below, crossing feet), and no stance can do that. There the
+    COM's velocity is interpolated between the frames either side. Accelerations are read over
+    COM_PRIOR_SECONDS (quadratic fits), the stretches grow by half that window, only ``free``
+    (F,) frames are judged (on the feet, away from flights, held by neither hands nor a seat),
+    and a stretch that reaches the clip's end, or starts at ``first``, keeps its one side's
+    velocity. Returns a new path."""
+    n_frames = len(horizontal)
+    window = max(5, int(round(COM_PRIOR_SECONDS / dt)) | 1)
+    if n_frames - first < 3 * window:
+        return horizontal
+    com = horizontal + com_h
+    velocity, acceleration = savgol_derivatives(com, window, dt)
+    vertical = savgol_derivatives(com_y, window, dt)[1]
+    half = window // 2
+    noise = 3.0 * frame_noise(com) * math.sqrt(720.0 / (window * (window ** 2 - 1) * (window ** 2 - 4))) / dt ** 2
+    beyond = np.linalg.norm(acceleration, axis=1) > FRICTION_MOST * np.maximum(gravity + vertical, 0.0) + noise
+    beyond &= free
+    beyond[:first] = False
+    if not beyond.any():
+        return horizontal
+    grown = np.zeros(n_frames, bool)
+    for a, b in mask_runs(beyond):
+        grown[max(first, a - half):min(n_frames, b + half)] = True
+    step = np.diff(com, axis=0) / dt  # transition i -> i + 1
+    for a, b in mask_runs(grown):
+        before, after = a - 1, b  # the frames either side, which keep their velocity
+        if before < first and after >= n_frames:
+            continue
+        share = (np.arange(a, b) - before) / (after - before)
+        if before < first:
+            share[:] = 1.0
+        elif after >= n_frames:
+            share[:] = 0.0
+        ends = velocity[[max(before, first), min(after, n_frames - 1)]]
+        kept = (1.0 - share)[:, None] * ends[0] + share[:, None] * ends[1]
+        lo = max(a - 1, 0)
+        step[lo:b - 1] = kept[:b - 1 - lo]
+    out = np.vstack([com[:1], com[0] + np.cumsum(step, axis=0) * dt]) - com_h
+    return out

@@ -277,6 +277,30 @@ def smoothed_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarr
     return np.gradient(np.gradient(smoothed(series, dt, first), dt), dt)
 
 
+def savgol_derivatives(series: np.ndarray, window: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """(velocity, acceleration) of ``series`` (F, ...) from the quadratic least-squares fit over
+    ``window`` frames (odd) about each frame, the ends from the fit to the first and last window:
+    scipy.signal.savgol_filter(..., deriv=1 and 2, mode="interp"), to 1e-12 (tested), without
+    importing scipy.signal on every run (smoothed)."""
+    half = window // 2
+    x = np.arange(window, dtype=float) - half
+    rows = np.linalg.pinv(np.vander(x, 3, increasing=True))  # coefficients c0, c1, c2 of the fit
+    flat = series.reshape(len(series), -1)
+    out = []
+    for order, scale in ((1, 1.0 / dt), (2, 2.0 / dt ** 2)):
+        derivative = np.column_stack([np.convolve(column, rows[order][::-1], "same") for column in flat.T]) * scale
+        for edge, target in ((slice(0, window), slice(0, half)), (slice(len(series) - window, None),
+                                                                    slice(len(series) - half, None))):
+            fit = np.polynomial.polynomial.polyfit(x, flat[edge], 2)  # (3, columns)
+            at = x[:half] if target.start == 0 else x[-half:]
+            if order == 1:
+                derivative[target] = (fit[1][None] + 2.0 * fit[2][None] * at[:, None]) * scale
+            else:
+                derivative[target] = np.repeat(fit[2][None], half, axis=0) * scale
+        out.append(derivative.reshape(series.shape))
+    return out[0], out[1]
+
+
 def slope_weights(t: np.ndarray) -> np.ndarray:
     """The weights w with w @ y the least-squares slope of y against t (n,): for a convolution."""
     centred = t - t.mean()
