@@ -301,7 +301,7 @@ def test_where_the_pinnings_sweeps_disagree_the_body_keeps_the_velocity_around_t
     path = SHARED / f"{name}.bvh"
     truth, _ = truth_from(bvh.load(path), Options())
     clip = stripped(path)
-    monkeypatch.setattr(footfall_stage, "within_friction", lambda horizontal, *args: horizontal)
+    monkeypatch.setattr(footfall_stage, "within_friction", lambda horizontal, *args: (horizontal, []))
 
     def drift() -> float:
         return score(truth, ground_motion(clip).grounding.translation, 0.0)["drift_pct"]
@@ -1298,9 +1298,15 @@ def test_a_step_down_left_unfinished_at_the_clip_end_walks_on():
     import variants
     from footfall.evaluate import evaluate_motion
 
+    from footfall.cli import _describe
+
     cut = variants.cut(bvh.load(DATA / "cmu_03_01_walk_uneven_terrain.bvh"), 261, 433)
     truth, _ = truth_from(cut, Options(), flights=[])
-    path = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding.translation[:, [0, 2]]
+    result = ground_motion(bvh.parse_bvh(strip_bytes(cut)))
+    path = result.grounding.translation[:, [0, 2]]
+    kept = result.summary()["within_friction"]  # the report says where: the last stretch, over the turn-back
+    assert kept and kept[-1][0] < 140 < 165 < kept[-1][1] and kept == [list(r) for r in result.grounding.within_friction]
+    assert f"friction    the path kept within friction in {len(kept)} stretch" in _describe(result.summary(), "o.bvh")
     quarter = int(round(0.25 / cut.frame_time))
     walked = truth.translation[-1, [0, 2]] - truth.translation[-1 - quarter, [0, 2]]
     along = float(np.dot(path[-1] - path[-1 - quarter], walked / np.linalg.norm(walked)))
@@ -1319,6 +1325,6 @@ def test_a_sideways_walk_is_not_pulled_harder_than_friction(monkeypatch):
     truth, _ = truth_from(bvh.load(path), Options())
     clip = stripped(path)
     bounded = score(truth, ground_motion(clip).grounding.translation, 0.0)["drift_pct"]
-    monkeypatch.setattr(footfall_stage, "within_friction", lambda horizontal, *args: horizontal)
+    monkeypatch.setattr(footfall_stage, "within_friction", lambda horizontal, *args: (horizontal, []))
     unbounded = score(truth, ground_motion(clip).grounding.translation, 0.0)["drift_pct"]
     assert bounded < 5.0 and unbounded > 8.0, (bounded, unbounded)

@@ -308,6 +308,12 @@ def _describe(summary: dict, output: str) -> str:
                      f"{', '.join(f'{a}-{b}' for a, b in seats[:6])}{', ...' if len(seats) > 6 else ''}): "
                      "the centre of mass far outside what the feet stand on for 0.5 s or more, the body not "
                      "falling as it would: a seat carries it (an edge, legs dangling) and holds its height")
+    if summary.get("within_friction"):
+        kept = summary["within_friction"]
+        lines.append(f"  friction    the path kept within friction in {len(kept)} {'stretch' if len(kept) == 1 else 'stretches'} (frames "
+                     f"{', '.join(f'{a}-{b}' for a, b in kept[:6])}{', ...' if len(kept) > 6 else ''}): pinned, the body "
+                     "would have been pushed sideways harder than any floor's friction (1 g of its weight) by a foot that "
+                     "was not carrying it, so it keeps the velocity it had either side")
     if summary.get("footholds"):
         heights = [h["height_m"] for h in summary["footholds"]]
         lines.append(f"  terrain     {counted(len(heights), 'foothold')}, {min(heights):.2f} to {max(heights):.2f} m above the floor: "

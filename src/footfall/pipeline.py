@@ -175,6 +175,7 @@ class Result:
             "starts_hanging_m": (None if self.grounding.starts_hanging_m is None
                                  else round(float(self.grounding.starts_hanging_m), 3)),
             "seats": [[int(a), int(b)] for a, b in self.grounding.seats],
+            "within_friction": [[int(a), int(b)] for a, b in self.grounding.within_friction],
             "toes_held_frames": self.grounding.toes_held,
             "footholds": [{"frames": [h.start, h.stop], "foot": self.body.contact_points[
                                next(k for k, p in enumerate(self.body.contact_points) if p.foot == h.foot)].name,
@@ -719,6 +720,7 @@ def _sliced(grounding: GroundingResult, frames: slice) -> GroundingResult:
     out = replace(grounding, translation=translation, contact=grounding.contact[frames],
                   airborne=grounding.airborne[frames], flights=ranges(grounding.flights),
                   grips=ranges(grounding.grips), seats=ranges(grounding.seats),
+                  within_friction=ranges(grounding.within_friction),
                   clearance=None if grounding.clearance is None else grounding.clearance[frames],
                   warnings=list(grounding.warnings),
                   footholds=[replace(h, start=max(h.start, start) - start, stop=min(h.stop, stop) - start)

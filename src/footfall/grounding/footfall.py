@@ -153,9 +153,10 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                                                    dt, first, g, catches, stepped_off, flights,
                                                    (seated, _off_the_seat(bottoms, floor, stepped_off)))
         grips = [h for h in taken if h not in seat_set]
+    kept_within: list[tuple[int, int]] = []
     if smoothed != "jitter":  # no support moves the body sideways harder than friction (not read on jitter)
         free = _unheld_stance(airborne, flights + [(a - 1, b) for a, b in falls], grips + seated, dt)
-        horizontal = within_friction(horizontal, com_h, com[:, 1] + y, free, dt, g, first)
+        horizontal, kept_within = within_friction(horizontal, com_h, com[:, 1] + y, free, dt, g, first)
     hung_from_start = _starts_hanging(bottoms, y, floor, grips, dt, first)
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
@@ -176,6 +177,7 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                              ranges, "footfall",
                              radii=support.radii, heel_how=support.heel_how, clearance=above_floor.min(axis=1),
                              likely_fps=likely_fps, falls_share=falls_share, grips=grips, seats=seated,
+                             within_friction=kept_within,
                              toes_held=int(held[first:].sum()),
                              gravity_ratio=gravity_ratio, gravity_flights=gravity_flights,
                              starts_in_air=bool(leading is not None and ranges and ranges[0][0] <= first),

@@ -59,6 +59,8 @@ class GroundingResult:
     # stay within gravity (the motion slower, or its body smaller than read)
     grips: list[tuple[int, int]] = field(default_factory=list)  # [start, stop) frames hanging from the hands
     seats: list[tuple[int, int]] = field(default_factory=list)  # [start, stop) frames sitting: the seat holds the body
+    within_friction: list[tuple[int, int]] = field(default_factory=list)  # [start, stop) frames whose pinned path
+    # needed more than friction: the COM keeps the velocity either side there (momentum.within_friction)
     toes_held: int = 0  # frame transitions whose planted toes were held still (hold_toes)
     gravity_ratio: float | None = None  # the gravity the long flights fall under, over the one assumed (flights.measured_gravity)
     gravity_flights: int = 0  # how many flights told it

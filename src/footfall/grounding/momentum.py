@@ -215,7 +215,7 @@ def flight_allowance(step: np.ndarray, com_h: np.ndarray, dt: float) -> float:
 
 
 def within_friction(horizontal: np.ndarray, com_h: np.ndarray, com_y: np.ndarray, free: np.ndarray,
-                    dt: float, gravity: float, first: int) -> np.ndarray:
+                    dt: float, gravity: float, first: int) -> tuple[np.ndarray, list[tuple[int, int]]]:
     """``horizontal`` (F, 2), the carrier's path, with the centre of mass (``com_h`` (F, 2)
     body-relative, ``com_y`` (F,) its world height) kept within friction: where it would
     accelerate sideways harder than FRICTION_MOST times the vertical push, g + a_v, plus three
@@ -225,11 +225,11 @@ def within_friction(horizontal: np.ndarray, com_h: np.ndarray, com_y: np.ndarray
     COM_PRIOR_SECONDS (quadratic fits), the stretches grow by half that window, only ``free``
     (F,) frames are judged (on the feet, away from flights, held by neither hands nor a seat),
     and a stretch that reaches the clip's end, or starts at ``first``, keeps its one side's
-    velocity. Returns a new path."""
+    velocity. Returns a new path and the [start, stop) frames of the stretches changed."""
     n_frames = len(horizontal)
     window = max(5, int(round(COM_PRIOR_SECONDS / dt)) | 1)
     if n_frames - first < 3 * window:
-        return horizontal
+        return horizontal, []
     com = horizontal + com_h
     velocity, acceleration = savgol_derivatives(com, window, dt)
     vertical = savgol_derivatives(com_y, window, dt)[1]
@@ -239,15 +239,17 @@ def within_friction(horizontal: np.ndarray, com_h: np.ndarray, com_y: np.ndarray
     beyond &= free
     beyond[:first] = False
     if not beyond.any():
-        return horizontal
+        return horizontal, []
     grown = np.zeros(n_frames, bool)
     for a, b in mask_runs(beyond):
         grown[max(first, a - half):min(n_frames, b + half)] = True
     step = np.diff(com, axis=0) / dt  # transition i -> i + 1
+    kept_within = []
     for a, b in mask_runs(grown):
         before, after = a - 1, b  # the frames either side, which keep their velocity
         if before < first and after >= n_frames:
             continue
+        kept_within.append((int(a), int(b)))
         share = (np.arange(a, b) - before) / (after - before)
         if before < first:
             share[:] = 1.0
@@ -257,5 +259,4 @@ def within_friction(horizontal: np.ndarray, com_h: np.ndarray, com_y: np.ndarray
         kept = (1.0 - share)[:, None] * ends[0] + share[:, None] * ends[1]
         lo = max(a - 1, 0)
         step[lo:b - 1] = kept[:b - 1 - lo]
-    out = np.vstack([com[:1], com[0] + np.cumsum(step, axis=0) * dt]) - com_h
-    return out
+    return np.vstack([com[:1], com[0] + np.cumsum(step, axis=0) * dt]) - com_h, kept_within
