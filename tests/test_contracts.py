@@ -409,3 +409,103 @@ def test_friction_demand_is_the_sideways_share_of_the_grounds_push():
     height = np.array([0.9, 0.9, 1.0, 0.01])
     demand = friction_demand(lever, height)
     assert demand == pytest.approx([0.5, 0.0, 0.5, 0.15 / PENDULUM_MIN_HEIGHT])
+
+
+def _reversal(n: int = 240, dt: float = 1 / 120, turn: int = 150, speed: float = 0.8, ramp: int = 12):
+    """(path, COM body-relative, COM height): a body walking at ``speed`` along x, turning back to
+    -``speed`` over ``ramp`` frames from ``turn`` (13 m/s^2: past friction), at constant height."""
+    velocity = np.full(n, speed)
+    velocity[turn:turn + ramp] = np.linspace(speed, -speed, ramp)
+    velocity[turn + ramp:] = -speed
+    x = np.concatenate([[0.0], np.cumsum(velocity[:-1]) * dt])
+    path = np.column_stack([x, np.zeros(n)])
+    return path, np.zeros((n, 2)), np.full(n, 1.0)
+
+
+def test_a_path_pushed_past_friction_keeps_the_velocity_either_side_by_hand():
+    """A turn-back at 13 m/s^2 (1.4 g) with no vertical push beyond gravity needs more than
+    friction: over it, grown by half the 0.2 s window (12 frames) each side, the COM's velocity
+    runs linearly from the frame before the stretch to the frame after it. Frames before the
+    stretch are untouched, those after it keep their steps, shifted."""
+    from footfall.grounding.momentum import within_friction
+
+    dt = 1 / 120
+    com, _, com_y = _reversal(dt=dt)
+    com_h = 0.05 * np.column_stack([np.sin(np.arange(240) * dt * 7.0), np.cos(np.arange(240) * dt * 5.0)])
+    path = com - com_h  # the carrier's path: the COM less its body-relative offset (a swaying body)
+    free = np.ones(len(path), bool)
+    out, kept = within_friction(path.copy(), com_h, com_y, free, dt, GRAVITY, 0)
+    assert len(kept) == 1
+    a, b = kept[0]
+    assert 120 < a <= 150 and 162 <= b < 200  # the turn and up to half a window either side
+    np.testing.assert_array_equal(out[:a], path[:a])
+    np.testing.assert_allclose(np.diff(out[b - 1:], axis=0), np.diff(path[b - 1:], axis=0), atol=1e-12)
+    velocity = np.diff(out[:, 0] + com_h[:, 0]) / dt  # the COM's, transition i -> i + 1
+    # linear between the quadratic fits' velocities at frames a - 1 and b: about 0.8 and -0.8
+    assert abs(velocity[a - 1] - 0.8) < 0.05 and abs(velocity[b - 2] + 0.8) < 0.1, (velocity[a - 1], velocity[b - 2])
+    np.testing.assert_allclose(np.diff(velocity[a - 1:b - 1], 2), 0.0, atol=1e-9)
+    assert np.all(np.abs(np.diff(velocity[a - 1:b - 1])) / dt < GRAVITY)  # the turn now within friction
+
+
+def test_a_stretch_at_the_clips_end_keeps_the_velocity_before_it():
+    """A turn-back in the clip's last frames has no frame after it: the body keeps the velocity
+    it had before (CMU 03_01's cut ending in a step down)."""
+    from footfall.grounding.momentum import within_friction
+
+    dt = 1 / 120
+    path, com_h, com_y = _reversal(n=180, turn=160)
+    out, kept = within_friction(path.copy(), com_h, com_y, np.ones(len(path), bool), dt, GRAVITY, 0)
+    a, b = kept[-1]
+    assert b == len(path)
+    np.testing.assert_allclose(np.diff(out[a - 1:, 0]) / dt, 0.8, atol=1e-9)
+
+
+def test_within_friction_judges_only_free_frames_and_allows_for_noise():
+    """The same turn-back where the frames are not free (a grip, a flight's edge) is left as it
+    is; a body accelerating from rest at 0.97 g for 0.6 s, under friction, with 3 mm of white
+    noise on every frame is left too: the fits' noise, three sigmas of it, is allowed (without
+    it, 13 of its frames read beyond 1 g)."""
+    from footfall.grounding.momentum import within_friction
+
+    dt = 1 / 120
+    path, com_h, com_y = _reversal(dt=dt)
+    held = np.ones(len(path), bool)
+    held[120:200] = False
+    out, kept = within_friction(path.copy(), com_h, com_y, held, dt, GRAVITY, 0)
+    assert kept == [] and np.array_equal(out, path)
+    t = np.clip(np.arange(240) * dt - 0.5, 0.0, 0.6)  # at rest, 0.6 s at 0.97 g, then on at its speed
+    smooth = np.column_stack([0.5 * 0.97 * GRAVITY * t ** 2 + 0.97 * GRAVITY * 0.6 * np.maximum(
+        np.arange(240) * dt - 1.1, 0.0), np.zeros(240)])
+    noisy = smooth + np.random.default_rng(5).normal(0, 0.003, smooth.shape)
+    out, kept = within_friction(noisy.copy(), np.zeros((240, 2)), np.ones(240), np.ones(240, bool), dt, GRAVITY, 0)
+    assert kept == [] and np.array_equal(out, noisy)
+
+
+def test_a_stretch_at_the_first_frame_of_motion_keeps_the_velocity_after_it():
+    """A turn-back in the first frames of motion has no frame before it: the body keeps the
+    velocity it has after (a take cut in the middle of a wrong support)."""
+    from footfall.grounding.momentum import within_friction
+
+    dt = 1 / 120
+    path, com_h, com_y = _reversal(n=240, turn=30)
+    out, kept = within_friction(path.copy(), com_h, com_y, np.ones(240, bool), dt, GRAVITY, 20)
+    a, b = kept[0]
+    assert a == 20 and b < 80
+    np.testing.assert_allclose(np.diff(out[a:b + 1, 0]) / dt, -0.8, atol=1e-9)
+    np.testing.assert_array_equal(out[:a], path[:a])
+
+
+def test_within_friction_leaves_a_clip_under_three_windows_and_the_reference_frames():
+    """Under three 0.2 s windows of motion there is nothing to judge; a turn-back before ``first``
+    (a reference pose's frames) is not the motion's."""
+    from footfall.grounding.momentum import within_friction
+
+    dt = 1 / 120
+    path, com_h, com_y = _reversal(n=74, turn=30)
+    out, kept = within_friction(path.copy(), com_h, com_y, np.ones(74, bool), dt, GRAVITY, 0)
+    assert kept == [] and np.array_equal(out, path)
+    path, com_h, com_y = _reversal(n=75, turn=30)  # three windows of 25 frames: judged
+    assert within_friction(path.copy(), com_h, com_y, np.ones(75, bool), dt, GRAVITY, 0)[1]
+    path, com_h, com_y = _reversal(n=240, turn=20)
+    out, kept = within_friction(path.copy(), com_h, com_y, np.ones(240, bool), dt, GRAVITY, 60)
+    assert kept == [] and np.array_equal(out, path)

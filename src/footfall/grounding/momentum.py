@@ -259,4 +259,9 @@ def within_friction(horizontal: np.ndarray, com_h: np.ndarray, com_y: np.ndarray
         kept = (1.0 - share)[:, None] * ends[0] + share[:, None] * ends[1]
         lo = max(a - 1, 0)
         step[lo:b - 1] = kept[:b - 1 - lo]
-    return np.vstack([com[:1], com[0] + np.cumsum(step, axis=0) * dt]) - com_h, kept_within
+    if not kept_within:
+        return horizontal, []
+    start = max(kept_within[0][0] - 1, 0)  # the frames before the first stretch stay as they are
+    out = horizontal.copy()
+    out[start + 1:] = com[start] + np.cumsum(step[start:], axis=0) * dt - com_h[start + 1:]
+    return out, kept_within
