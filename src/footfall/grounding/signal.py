@@ -278,8 +278,8 @@ def smoothed_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarr
 
 
 def savgol_derivatives(series: np.ndarray, window: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """(velocity, acceleration) of ``series`` (F, ...) from the quadratic least-squares fit over
-    ``window`` frames (odd) about each frame, the ends from the fit to the first and last window:
+    """(velocity, acceleration) of ``series`` (F, ...), F at least ``window``, from the quadratic
+    least-squares fit over ``window`` frames (odd) about each frame, the ends from the fit to the first and last window:
     scipy.signal.savgol_filter(..., deriv=1 and 2, mode="interp"), to 1e-12 (tested), without
     importing scipy.signal on every run (smoothed)."""
     half = window // 2
