@@ -20,7 +20,7 @@ from . import __version__, bvh
 from .body import UNIT_NAMES, UNITS_TO_M, _signed, choose_carrier, up_axis_name
 from .bvh import BvhError
 from .grounding import METHODS
-from .pipeline import Options, counted, ground_motion, strip_parts
+from .pipeline import Options, counted, ground_motion, ranges_text, strip_parts
 
 app = typer.Typer(
     add_completion=False,
@@ -248,11 +248,6 @@ def _options(*, method: str = "footfall", joint: str | None = None, up: str | No
                    hold_toes=hold_toes, floor=floor, loop=loop)
 
 
-def _ranges_text(ranges: list, most: int = 6) -> str:
-    """The report's "a-b, c-d, ..." of [start, stop) frame ranges, the first ``most`` of them."""
-    return ", ".join(f"{a}-{b}" for a, b in ranges[:most]) + (", ..." if len(ranges) > most else "")
-
-
 def _describe(summary: dict, output: str) -> str:
     phases = sum(len(v) for v in summary["contact_phases"].values())
     lines = [
@@ -284,7 +279,7 @@ def _describe(summary: dict, output: str) -> str:
         lines.append(f"  floor work  {summary['contacts_how'][len('feet, and '):]}")
     lines += [
         f"  contacts    {counted(phases, 'foot contact phase')}; {counted(len(summary['flights']), 'flight')}"
-        + (f" (frames {_ranges_text(summary['flights'])})" if summary["flights"] else ""),
+        + (f" (frames {ranges_text(summary['flights'], 6)})" if summary["flights"] else ""),
     ]
     if summary.get("loop"):
         loop = summary["loop"]
@@ -298,7 +293,7 @@ def _describe(summary: dict, output: str) -> str:
         lines.append(f"  in the air  the take {' and '.join(e for e in ends if e)} (cut mid-flight?)")
     if summary.get("grips"):
         grips = summary["grips"]
-        lines.append(f"  hanging     from the hands in {counted(len(grips), 'phase')} (frames {_ranges_text(grips)}): "
+        lines.append(f"  hanging     from the hands in {counted(len(grips), 'phase')} (frames {ranges_text(grips, 6)}): "
                      "both hands at the chin or above holding their distance, where the feet would swing the body "
                      "harder than friction allows or it would fall; they hold its height too, and let go above the "
                      "floor it falls" + (f"; the take starts hanging, its feet {summary['starts_hanging_m']:.2f} m over "
@@ -307,13 +302,13 @@ def _describe(summary: dict, output: str) -> str:
                                          if summary.get("starts_hanging_m") is not None else ""))
     if summary.get("seats"):
         seats = summary["seats"]
-        lines.append(f"  seated      in {counted(len(seats), 'phase')} (frames {_ranges_text(seats)}): "
+        lines.append(f"  seated      in {counted(len(seats), 'phase')} (frames {ranges_text(seats, 6)}): "
                      "the centre of mass far outside what the feet stand on for 0.5 s or more, the body not "
                      "falling as it would: a seat carries it (an edge, legs dangling) and holds its height")
     if summary.get("within_friction"):
         kept = summary["within_friction"]
         stretches = "1 stretch" if len(kept) == 1 else f"{len(kept)} stretches"
-        lines.append(f"  friction    the path kept within friction in {stretches} (frames {_ranges_text(kept)}): pinned, the body "
+        lines.append(f"  friction    the path kept within friction in {stretches} (frames {ranges_text(kept, 6)}): pinned, the body "
                      "would have been pushed sideways harder than any floor's friction (1 g of its weight) by a foot that "
                      "was not carrying it, so it keeps the velocity it had either side")
     if summary.get("footholds"):

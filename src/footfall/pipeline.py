@@ -323,8 +323,8 @@ def _floor_work(result: Result, sinking: np.ndarray) -> str:
             down = (result.grounding.contact[:, columns].max(axis=1) > 0.5) & ~result.grounding.airborne
             if down.any():
                 runs = _runs(down)
-                carried.append(f"{kind}s {_ranges(runs)}")
-    where = _ranges(_runs(sinking))
+                carried.append(f"{kind}s {ranges_text(runs)}")
+    where = ranges_text(_runs(sinking))
     return ("feet, and where the feet alone left the body under the floor (frames " + where + "): "
             + ("; ".join(carried) if carried else "no other part"))
 
@@ -334,7 +334,7 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
 
 
-def _ranges(runs: list[tuple[int, int]], most: int = 4) -> str:
+def ranges_text(runs: list[tuple[int, int]], most: int = 4) -> str:
     """[start, stop) runs as the report writes every frame range: a-b, from frame a up to b."""
     text = ", ".join(f"{a}-{b}" for a, b in runs[:most])
     return text + (f" and {len(runs) - most} more" if len(runs) > most else "")
@@ -354,7 +354,7 @@ def _bridged(motion: Motion) -> tuple[Motion, list[tuple[int, int]]]:
 
 def _dropout_warning(runs: list[tuple[int, int]]) -> str:
     held = sum(b - a for a, b in runs)
-    return (f"{counted(held, 'frame')} ({_ranges(runs)}) repeat the frame before them exactly and the frame after "
+    return (f"{counted(held, 'frame')} ({ranges_text(runs)}) repeat the frame before them exactly and the frame after "
             f"jumps by what they held (a capture's dropout): the body carries on through them, grounded on the "
             f"pose between the frames around them; the file's angles there are written back as they are")
 
@@ -434,7 +434,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
         grounding.translation[:, 1] += lift
         lifted = int(np.count_nonzero(lift))
         warnings.append(f"lifted the body by up to {100 * lift.max():.1f} cm in {counted(lifted, 'frame')} "
-                        f"({_ranges(_runs(lift > 0))}) where a joint would go more than "
+                        f"({ranges_text(_runs(lift > 0))}) where a joint would go more than "
                         f"{100 * SINK_DEPTH:.0f} cm under the floor")
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T

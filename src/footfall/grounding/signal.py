@@ -239,11 +239,16 @@ PHYSICS_WINDOW_SECONDS = 0.075  # capture jitter swamps per-frame accelerations;
 # (the Savitzky-Golay window the falls, braking and grips are judged on)
 
 
+def _savgol_fit(window: int) -> np.ndarray:
+    """(3, window): the rows that give a quadratic's coefficients c0, c1, c2 (about the window's
+    middle frame, in frames) fitted by least squares to ``window`` values."""
+    x = np.arange(window, dtype=float) - window // 2
+    return np.linalg.pinv(np.vander(x, 3, increasing=True))
+
+
 def _savgol_kernel(window: int) -> np.ndarray:
     """Quadratic Savitzky-Golay smoothing weights (least squares over the window)."""
-    x = np.arange(window, dtype=float) - window // 2
-    design = np.vander(x, 3, increasing=True)
-    return np.linalg.pinv(design)[0]
+    return _savgol_fit(window)[0]
 
 
 def physics_window(dt: float) -> int:
@@ -284,7 +289,7 @@ def savgol_derivatives(series: np.ndarray, window: int, dt: float) -> tuple[np.n
     importing scipy.signal on every run (smoothed)."""
     half = window // 2
     x = np.arange(window, dtype=float) - half
-    rows = np.linalg.pinv(np.vander(x, 3, increasing=True))  # coefficients c0, c1, c2 of the fit
+    rows = _savgol_fit(window)
     flat = series.reshape(len(series), -1)
     out = []
     for order, scale in ((1, 1.0 / dt), (2, 2.0 / dt ** 2)):
