@@ -259,6 +259,32 @@ def floor_cases(data: Path) -> list[Case]:
             for m in [bvh.load(p)]]
 
 
+REACH_FAMILIES = ("whole", "cut-start", "cut-end", "loop", "toeless", "ankle")
+
+
+def _reach_line(rows: list[dict], lead: str) -> str:
+    """How far footfall carries the body through the true flights against the truth (evaluate's
+    flight_reaches: 1 is right), pooled over the flights of each class, per family and rate: the
+    horizontal speed through the air, where issue 24 finds most of the error (another studio's
+    standing long jumps came out 15-18 % short)."""
+    parts = []
+    for family in REACH_FAMILIES:
+        for rate in sorted({r["rate"] for r in rows if r["family"] == family}, reverse=True):
+            cells = []
+            for cls in ("jump", "run", "dance"):
+                reaches = [x for r in rows if r["family"] == family and r["rate"] == rate and r["class"] == cls
+                           and "error" not in r for x in r["methods"].get(lead, {}).get("flight_reaches") or []]
+                if reaches:
+                    low, high = np.percentile(reaches, [25, 75])
+                    cells.append(f"{cls} {np.median(reaches):.2f} ({low:.2f}-{high:.2f}, {len(reaches)})")
+            if cells:
+                parts.append(f"{family} at {rate} fps: " + ", ".join(cells))
+    if not parts:
+        return ""
+    return ("Flights' reach (the distance footfall carries the body over each true flight of 5 cm or more, over "
+            "the truth's: median, quartiles and count): " + "; ".join(parts) + ".\n\n")
+
+
 def _terrain_table(rows: list[dict], lead: str) -> str:
     """Per terrain take and rate: drift %, vertical RMSE raw and floor-aligned (cm), and the floor
     offset, the lowest surface stood on against the capture's floor (CMU 03_01's and 03_02's lowest
@@ -329,6 +355,7 @@ def markdown(rows: list[dict], methods: list[str]) -> str:
         text += f"Jittered clips ({JITTER_DEGREES:g} degree on every joint angle): " + "; ".join(shaken) + ".\n\n"
     text += (f"Loop cycles: stride error median {medians(rows, lead, 'net_err_pct', family='loop')[0]:.1f} % "
              f"(target 2 %); runs over 4 %: {', '.join(runs_over) or 'none'}.\n\n" if loops else "")
+    text += _reach_line(rows, lead)
     airborne_starts = []
     for rate in sorted({r["rate"] for r in rows if r["family"] == "cut-start"}, reverse=True):
         started = [r["methods"][lead] for r in rows if r["family"] == "cut-start" and r["rate"] == rate

@@ -168,3 +168,19 @@ def test_a_truth_no_body_could_move_is_left_out(tmp_path):
     assert result.exit_code == 0, result.stderr
     assert "skipped" in result.stderr and "corrupt.bvh" in result.stderr and "no body's motion" in result.stderr
     assert "walk" in result.stdout and "corrupt" not in result.stdout
+
+
+def test_a_flight_carried_short_scores_its_reach():
+    """A flight's reach: the distance a reconstruction travels over a true flight along the
+    truth's direction, over the truth's. The bundled run's three flights, each carried 80 % of
+    its way (the path after it shifted back alike), score 0.8 each; the truth scores 1."""
+    run = next(p for p in BUNDLED if "09_06_run" in p.name)
+    truth = truth_from(bvh.load(run), Options(), flights=flights_of(manifest()[run.name]))[0]
+    assert len(truth.flights) == 3
+    assert score(truth, truth.translation, 0)["flight_reaches"] == pytest.approx([1.0] * 3)
+    short = truth.translation.copy()
+    for a, b in truth.flights:
+        lost = 0.2 * (truth.translation[b, [0, 2]] - truth.translation[a, [0, 2]])
+        share = np.clip((np.arange(len(short)) - a) / (b - a), 0.0, 1.0)
+        short[:, [0, 2]] -= share[:, None] * lost
+    assert score(truth, short, 0)["flight_reaches"] == pytest.approx([0.8] * 3)

@@ -31,6 +31,7 @@ FLOOR_TILT_MAX = 0.03  # rise per metre: a capture's floor can read this tilted 
 FLOOR_WINDOW_SECONDS = 0.25  # the floor is fitted to the lowest point of each such window (half a step)
 FLOOR_SLOPE_PRIOR = 0.1  # m: the slope pulled towards level, as if each window also stood this far to either side
 TRAVEL_MIN = 0.01  # m: a truth whose carrier travels less than this has no path to score against
+REACH_MIN = 0.05  # m: a true flight travelling this far horizontally has a reach to score (a vertical jump's drifts less)
 TRUTH_SPEED_MAX = 15.0  # m/s: a truth whose carrier moves faster (a sprinter's top speed is ~12.4 m/s) is corrupt
 
 
@@ -209,6 +210,7 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
         flight_frames[a:b] = True
         apex_errors.append(abs(height_rec[a:b].max() - height_gt[a:b].max()))
         apex_aligned.append(abs(height_rec[a:b].max() - offset - height_gt[a:b].max()))
+    out["flight_reaches"] = _flight_reaches(truth, translation)
     if flight_frames.any():
         error = height_rec[flight_frames] - height_gt[flight_frames]
         out["flight_v_rmse_m"] = float(np.sqrt(np.mean(error ** 2)))
@@ -235,6 +237,23 @@ def score(truth: Truth, translation: np.ndarray, seconds: float) -> dict:
     if truth.joints is not None:  # any joint of the body (knees, hands, hips, head) under footfall's floor
         lowest = (truth.joints[f:, :, 1] + rec[:, None, 1]).min(axis=1)
         out["below_floor_frames"] = int(np.sum(lowest < -PENETRATION_DEPTH))
+    return out
+
+
+def _flight_reaches(truth: Truth, translation: np.ndarray) -> list[float]:
+    """Per true flight [a, b) of 3 frames or more that travels REACH_MIN or more: the horizontal
+    distance the reconstruction travels over it along the truth's direction, over the truth's
+    (1: right; 0.85: the flight 15 % short). The body-relative pose is the same in both, so the
+    carrier's displacement is the centre of mass's."""
+    out = []
+    for a, b in truth.flights:
+        a, b = max(a, truth.first), min(b, len(translation) - 1)
+        if b - a < 3:
+            continue
+        true_step = truth.translation[b, [0, 2]] - truth.translation[a, [0, 2]]
+        distance = float(np.linalg.norm(true_step))
+        if distance >= REACH_MIN:
+            out.append(float((translation[b, [0, 2]] - translation[a, [0, 2]]) @ true_step) / distance ** 2)
     return out
 
 
