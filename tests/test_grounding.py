@@ -1328,3 +1328,23 @@ def test_a_sideways_walk_is_not_pulled_harder_than_friction(monkeypatch):
     monkeypatch.setattr(footfall_stage, "within_friction", lambda horizontal, *args: (horizontal, []))
     unbounded = score(truth, ground_motion(clip).grounding.translation, 0.0)["drift_pct"]
     assert bounded < 5.0 and unbounded > 8.0, (bounded, unbounded)
+
+
+def test_a_clip_in_the_air_or_too_short_to_read_says_so():
+    """Issue 24: a clip under a second, or one with no stance to read a speed or a floor from, gets a
+    report line, never a silent floor-standing answer. The bundled vertical jump cut to frames
+    108-180 (its flight is 112-176) stands for under 0.1 s: "no frame stands on the floor". The
+    bundled run cut to 0.1 s inside its flight 57-73 (no landing in it tells the flight, so every
+    frame reads supported) and to 0.5 s: each "a short clip", and the 0.1 s clip no longer says no
+    frame stands while it reports all 12 supported, as it once did."""
+    import variants
+
+    def warned(path, start, stop):
+        result = ground_motion(variants.cut(bvh.load(path), start, stop))
+        return " ".join(result.warnings)
+
+    air = re.search(r"no frame stands on the floor \((\d+) of 72 supported\)", warned(JUMP, 108, 180))
+    assert air and int(air.group(1)) < 12  # 0.1 s at 120 fps
+    tenth = warned(RUN, 60, 72)
+    assert "a short clip (0.10 s)" in tenth and "no frame stands" not in tenth
+    assert "a short clip (0.50 s)" in warned(RUN, 40, 100)

@@ -732,6 +732,8 @@ def _sliced(grounding: GroundingResult, frames: slice) -> GroundingResult:
 
 
 SHORT_CLIP_SECONDS = 1.0  # a clip this short holds a step or two: little stance to read a flight's speed from
+IN_THE_AIR_SECONDS = 0.1  # a clip in the air but for less support than this (a heel strike's ~40 ms, twice) has none
+# to read a speed or a floor from
 
 
 def _clip_warnings(grounding: GroundingResult, frame_time: float, first: int) -> list[str]:
@@ -740,7 +742,7 @@ def _clip_warnings(grounding: GroundingResult, frame_time: float, first: int) ->
     frames = len(grounding.airborne) - first
     out = []
     supported = int(np.sum(~grounding.airborne[first:]))
-    if supported * frame_time < 0.1:
+    if supported < frames and supported * frame_time < IN_THE_AIR_SECONDS:
         out.append(f"no frame stands on the floor ({supported} of {frames} supported): the clip is in the air "
                    "throughout, so its height and speed follow its flight alone")
     elif frames * frame_time < SHORT_CLIP_SECONDS:
