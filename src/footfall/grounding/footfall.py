@@ -111,7 +111,8 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     changed in place). Also what the feet alone say, before the hands hold the body anywhere
     (terrain reads its footholds from it)."""
     dt, g, first = data.frame_time, data.gravity, data.first
-    support, lever, flights, leading, y, airborne, cut_in_air = vertical or _vertical(points, com, data, floor)
+    vertical = vertical or _vertical(points, com, data, floor)
+    support, y, airborne, flights = vertical.support, vertical.y, vertical.airborne, vertical.flights
     above_floor = support.heights + y[:, None] - support.floor  # pad bottoms above the floor
     # pinning: the horizontal step that keeps what stands on the floor still, the pads rolling
     pinned_step, weights = pin_contacts(points, com, data.point_rotations,
@@ -121,53 +122,18 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
     step[:first] = 0.0
     horizontal = np.zeros((len(points), 2))
     horizontal[1:] = np.cumsum(step, axis=0)
-    # momentum through the air: the stance's COM velocity, braked after landing, a friction cone at impact
-    com_h = com[:, [0, 2]]
-    braking = pendulum_velocity_change(feet_support_lever(weights, points, support.heights, com, data.point_feet, dt,
-                                                          lever), support.com_glued - support.floor, dt, g, first)
-    feet_alone = _feet_alone(flights, data, hands, dt)
-    pushing = (pendulum_velocity_change(weighted_support_lever(weights, points, com, lever),
-                                        support.com_glued - support.floor, dt, g, first, pushes_only=True)
-               if feet_alone.any() else None)
-    velocities = flight_velocities((pinned_step + np.diff(com_h, axis=0)) / dt, airborne, flights, braking, dt, first,
-                                   pushing, feet_alone)
-    vertical_velocity = np.zeros(len(points))
-    vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
-    carry_through_flights(horizontal, com_h, flights, velocities, vertical_velocity,
-                          flight_allowance(step, com_h, dt), dt)
-    # hanging: the hands hold a body that hangs from them, where the feet would need more than friction
-    # and its height: the hands hold it, and a body let go above the floor falls to it
+    _carry_through_the_air(horizontal, pinned_step, step, weights, points, com, data, vertical, hands)
+    # hanging and sitting: the hands, or a seat, hold a body that the feet cannot carry
     bottoms = pad_bottoms(points, support.radii)  # body-relative
     stepped_off = None if left_floor is None else -(bottoms - left_floor).min(axis=1)
-    unheld = y.copy()
-    grips, falls, stood = hanging.hang(horizontal, com_h, hands, dt, first, g,
-                                       y, support.glued_y, flights, support.com_glued, stepped_off)
-    # sitting: where two feet cannot carry the body (the COM far outside their support), the seat holds its height
-    seated = seating.seats(points, bottoms, com, horizontal, airborne, dt, g, first,
-                           grips) if data.seats and _two_feet(data) else []
-    if seated:  # the heights held again in time order: a grip after a seat starts at the seat's height
-        y[:] = unheld
-        hands_height, catches = hanging.holding(hands, len(y))
-        seat_set = set(seated)
-        taken, falls, stood = hanging.held_heights(y, support.glued_y, hands_height, sorted(set(grips) | seat_set),
-                                                   dt, first, g, catches, stepped_off, flights,
-                                                   (seated, _off_the_seat(bottoms, floor, stepped_off)))
-        grips = [h for h in taken if h not in seat_set]
+    grips, seated, falls, stood = _held(horizontal, points, bottoms, com, data, vertical, hands, floor, stepped_off)
     kept_within: list[tuple[int, int]] = []
     if smoothed != "jitter":  # no support moves the body sideways harder than friction (not read on jitter)
         free = _unheld_stance(airborne, flights + [(a - 1, b) for a, b in falls], grips + seated, dt)
-        horizontal, kept_within = within_friction(horizontal, com_h, com[:, 1] + y, free, dt, g, first)
-    hung_from_start = _starts_hanging(bottoms, y, floor, grips, dt, first)
+        horizontal, kept_within = within_friction(horizontal, com[:, [0, 2]], com[:, 1] + y, free, dt, g, first)
     contact = _contact_weights(weights, airborne)
     feet_reading = FeetReading(contact, airborne.copy())
-    if grips or seated:  # held, not in the air, and no pad planted; a fall after a release in the air
-        ranges = hanging.airborne_outside(airborne, grips + seated + stood, falls)
-        contact = contact.copy()
-        contact[airborne] = 0.0
-        for a, b in grips + seated:
-            contact[a:b] = 0.0
-    else:
-        ranges = airborne_ranges(flights, cut_in_air, len(points), leading is not None)
+    contact, ranges = _reported_airborne(contact, vertical, grips + seated, stood, falls, len(points))
     # checks: a supported body falling faster than gravity says the frame rate is wrong
     falling = flights + [(a - 1, b) for a, b in falls]  # (k, n), as the flights
     likely_fps, warning, falls_share = frame_rate_check(supported_falls(com[:, 1] + y, falling, dt, g, first), dt)
@@ -180,12 +146,76 @@ def _ground(points: np.ndarray, com: np.ndarray, data: GroundingInput, smoothed:
                              within_friction=kept_within,
                              toes_held=int(held[first:].sum()),
                              gravity_ratio=gravity_ratio, gravity_flights=gravity_flights,
-                             starts_in_air=bool(leading is not None and ranges and ranges[0][0] <= first),
-                             ends_in_air=bool(cut_in_air and ranges and ranges[-1][1] == len(points)),
-                             starts_hanging_m=hung_from_start)
+                             starts_in_air=bool(vertical.leading is not None and ranges and ranges[0][0] <= first),
+                             ends_in_air=bool(vertical.cut_in_air and ranges and ranges[-1][1] == len(points)),
+                             starts_hanging_m=_starts_hanging(bottoms, y, floor, grips, dt, first))
     if warning:
         result.warnings.append(warning)
     return result, support, feet_reading
+
+
+def _carry_through_the_air(horizontal: np.ndarray, pinned_step: np.ndarray, step: np.ndarray, weights: np.ndarray,
+                           points: np.ndarray, com: np.ndarray, data: GroundingInput, vertical: Vertical,
+                           hands: "hanging.Hands | None") -> None:
+    """Momentum through the air, in ``horizontal`` (F, 2) in place: each flight keeps the stance's
+    COM velocity either side (``pinned_step`` (F-1, 2), the pinning's), braked after landing and
+    pushed before take-off by the inverted pendulum about the planted pads (``weights``)."""
+    dt, g, first = data.frame_time, data.gravity, data.first
+    support, lever, flights, y = vertical.support, vertical.lever, vertical.flights, vertical.y
+    com_h = com[:, [0, 2]]
+    height = support.com_glued - support.floor
+    braking = pendulum_velocity_change(feet_support_lever(weights, points, support.heights, com, data.point_feet, dt,
+                                                          lever), height, dt, g, first)
+    feet_alone = _feet_alone(flights, data, hands, dt)
+    pushing = (pendulum_velocity_change(weighted_support_lever(weights, points, com, lever), height, dt, g, first,
+                                        pushes_only=True)
+               if feet_alone.any() else None)
+    velocities = flight_velocities((pinned_step + np.diff(com_h, axis=0)) / dt, vertical.airborne, flights, braking,
+                                   dt, first, pushing, feet_alone)
+    vertical_velocity = np.zeros(len(points))
+    vertical_velocity[1:] = np.diff(com[:, 1] + y) / dt
+    carry_through_flights(horizontal, com_h, flights, velocities, vertical_velocity,
+                          flight_allowance(step, com_h, dt), dt)
+
+
+def _held(horizontal: np.ndarray, points: np.ndarray, bottoms: np.ndarray, com: np.ndarray, data: GroundingInput,
+          vertical: Vertical, hands: "hanging.Hands | None", floor,
+          stepped_off: np.ndarray | None) -> tuple[list, list, list, list]:
+    """(grips, seats, falls, stood): where the hands hold a body that hangs from them (the feet would
+    need more than friction) and at what height, a body let go above the floor falling to it; and
+    where a seat holds it (two feet cannot carry a COM far outside their support). The carrier's
+    height ``vertical.y`` and ``horizontal`` change in place."""
+    dt, g, first = data.frame_time, data.gravity, data.first
+    support, y, flights = vertical.support, vertical.y, vertical.flights
+    unheld = y.copy()
+    grips, falls, stood = hanging.hang(horizontal, com[:, [0, 2]], hands, dt, first, g,
+                                       y, support.glued_y, flights, support.com_glued, stepped_off)
+    seated = seating.seats(points, bottoms, com, horizontal, vertical.airborne, dt, g, first,
+                           grips) if data.seats and _two_feet(data) else []
+    if seated:  # the heights held again in time order: a grip after a seat starts at the seat's height
+        y[:] = unheld
+        hands_height, catches = hanging.holding(hands, len(y))
+        seat_set = set(seated)
+        taken, falls, stood = hanging.held_heights(y, support.glued_y, hands_height, sorted(set(grips) | seat_set),
+                                                   dt, first, g, catches, stepped_off, flights,
+                                                   (seated, _off_the_seat(bottoms, floor, stepped_off)))
+        grips = [h for h in taken if h not in seat_set]
+    return grips, seated, falls, stood
+
+
+def _reported_airborne(contact: np.ndarray, vertical: Vertical, held: list, stood: list, falls: list,
+                       n_frames: int) -> tuple[np.ndarray, list]:
+    """The contact weights and airborne ranges the result reports: where the hands or a seat
+    hold the body (``held``), nothing is planted and it is not in the air; a fall after a
+    release is."""
+    if not held:
+        return contact, airborne_ranges(vertical.flights, vertical.cut_in_air, n_frames, vertical.leading is not None)
+    ranges = hanging.airborne_outside(vertical.airborne, held + stood, falls)
+    contact = contact.copy()
+    contact[vertical.airborne] = 0.0
+    for a, b in held:
+        contact[a:b] = 0.0
+    return contact, ranges
 
 
 def _unheld_stance(airborne: np.ndarray, flights: list[tuple[int, int]], held: list[tuple[int, int]],
