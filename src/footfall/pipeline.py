@@ -359,6 +359,51 @@ def _dropout_warning(runs: list[tuple[int, int]]) -> str:
             f"pose between the frames around them; the file's angles there are written back as they are")
 
 
+def _frame_time(motion: Motion, options: Options) -> tuple[float, str]:
+    """The frame time the grounding runs at, and how it was found: --fps, or the header's."""
+    if options.fps is None:
+        return motion.frame_time, "from the header's Frame Time"
+    if not options.fps > 0:
+        raise ValueError(f"--fps must be positive, not {options.fps}")
+    return 1.0 / options.fps, "given (--fps)"
+
+
+def _contact_motion(motion: Motion, body: BodyModel, pose, carrier: int, method: str):
+    """The contact points body-relative (body_relative_points) and, for footfall's rolling pads,
+    each contact joint's rotation: the joints the first kinematics pass did not keep (feet found by
+    geometry, not by name) evaluated now."""
+    rotations = None
+    if method == "footfall":  # the rolling contact needs each contact joint's rotation
+        rotations = pose.rotations
+        missing = sorted({rolling_joint(motion.skeleton, p) for p in body.contact_points} - set(rotations))
+        if missing:
+            rotations.update(forward_kinematics(motion, carrier, joints=missing,
+                                                keep_rotations=tuple(missing)).rotations)
+    unkept = sorted({p.joint for p in body.contact_points} - set(pose.kept))
+    if unkept:  # feet found by geometry, not by name: their joints were not kept by the first pass
+        pose.kept.update(forward_kinematics(motion, carrier, joints=unkept, keep_positions=unkept).kept)
+    return body_relative_points(motion, body, pose, rotations)
+
+
+def _kept_above_floor(grounding: GroundingResult, lowest: np.ndarray, options: Options,
+                      first: int) -> tuple[np.ndarray, list[str]]:
+    """(F,) the frames where a joint (``lowest``: any joint's body-relative height) would go more
+    than SINK_DEPTH under the floor, before any lift (floor work's cue), and the warning of the
+    lift that keeps footfall's body above it (the carrier's height raised in place)."""
+    sinking = lowest + grounding.translation[:, 1] - options.ground < -SINK_DEPTH
+    sinking[:first] = False
+    if options.method != "footfall":
+        return sinking, []
+    lift = _floor_lift(lowest, grounding.translation[:, 1], options.ground, sinking)
+    if not lift.any():
+        return sinking, []
+    grounding.translation[:, 1] += lift  # nothing goes through the floor: a glitch's frame, what floor work left under it
+    lifted = int(np.count_nonzero(lift))
+    return sinking, [f"lifted the body by up to {100 * lift.max():.1f} cm in {counted(lifted, 'frame')} "
+                     f"({ranges_text(_runs(lift > 0))}) where a joint would go more than "
+                     f"{100 * SINK_DEPTH:.0f} cm under the floor"]
+
+
 def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = False,
             joins: tuple[int, ...] = ()) -> Result:
     """ground_motion with the contact points of ``contacts`` (feet, ends or all)."""
@@ -373,23 +418,8 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                               keep_positions=positions_needed(motion.skeleton, carrier.value), segments=masses)
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units,
                       contacts=contacts, tpose=options.tpose, pose=pose)
-    if options.fps is not None:
-        if not options.fps > 0:
-            raise ValueError(f"--fps must be positive, not {options.fps}")
-        frame_time, fps_how = 1.0 / options.fps, "given (--fps)"
-    else:
-        frame_time, fps_how = motion.frame_time, "from the header's Frame Time"
-    rotations = None
-    if options.method == "footfall":  # the rolling contact needs each contact joint's rotation
-        rotations = pose.rotations
-        missing = sorted({rolling_joint(motion.skeleton, p) for p in body.contact_points} - set(rotations))
-        if missing:
-            rotations.update(forward_kinematics(motion, carrier.value, joints=missing,
-                                                keep_rotations=tuple(missing)).rotations)
-    unkept = sorted({p.joint for p in body.contact_points} - set(pose.kept))
-    if unkept:  # feet found by geometry, not by name: their joints were not kept by the first pass
-        pose.kept.update(forward_kinematics(motion, carrier.value, joints=unkept, keep_positions=unkept).kept)
-    points, point_rotations = body_relative_points(motion, body, pose, rotations)
+    frame_time, fps_how = _frame_time(motion, options)
+    points, point_rotations = _contact_motion(motion, body, pose, carrier.value, options.method)
     grip = grip_joints(motion.skeleton, body.carrier.value)  # the hands and the head's top, by name
     others = _other_parts_heights(motion, body, pose, grip, limbs=contacts != "all")
     hands, head_height = (_grip_parts(motion, body, pose, grip) if options.method == "footfall" and options.hang
@@ -397,7 +427,6 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     com = pose.com @ body.canonical.T
     lowest = (pose.at_many(sorted(set(pose.kept) - {carrier.value})) @ body.canonical[1]).min(axis=1)  # any joint's
     # height but the carrier's (a floor root, which sits at the floor: no body part)
-    rotations = None
     pose.kept.clear()  # every position needed is in `points` now
     input_travel = _input_travel_m(motion, body, pose)
     carrier_values = None
@@ -426,16 +455,8 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
         warnings = [_or_smaller(w, body, grounding.falls_share) for w in warnings]
     if others is not None:
         warnings += _parts_below_floor(others, grounding.translation[:, 1] - options.ground, frame_time, first)
-    sinking = lowest + grounding.translation[:, 1] - options.ground < -SINK_DEPTH  # before any lift: floor work's cue
-    sinking[:first] = False
-    lift = (_floor_lift(lowest, grounding.translation[:, 1], options.ground, sinking)
-            if options.method == "footfall" else np.zeros(len(sinking)))
-    if lift.any():  # nothing goes through the floor: a glitch's frame, what floor work left under it
-        grounding.translation[:, 1] += lift
-        lifted = int(np.count_nonzero(lift))
-        warnings.append(f"lifted the body by up to {100 * lift.max():.1f} cm in {counted(lifted, 'frame')} "
-                        f"({ranges_text(_runs(lift > 0))}) where a joint would go more than "
-                        f"{100 * SINK_DEPTH:.0f} cm under the floor")
+    sinking, lifted = _kept_above_floor(grounding, lowest, options, first)
+    warnings += lifted
     world_file = grounding.translation @ np.linalg.inv(body.canonical).T  # canonical metres -> file axes, units
     local = np.einsum("fji,fj->fi", pose.carrier_parent_rotation, world_file)  # R^T @ T
     result = Result(source=source, body=body, grounding=grounding, translation=local, frame_time=frame_time,
