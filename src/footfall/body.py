@@ -942,6 +942,61 @@ def leg_root(skeleton: Skeleton, carrier: int, feet) -> int:
     return carrier
 
 
+def _reference_pose(skeleton: Skeleton, values: np.ndarray, frame_time: float,
+                    tpose: bool | None) -> tuple[Inferred, Inferred]:
+    """(reference frame, lead-in): frame 0 as a reference pose, or a blend-in over several frames,
+    or what ``tpose`` gives."""
+    if tpose is not None:
+        return (Inferred(0 if tpose else None, "given (--tpose)" if tpose else "given (--no-tpose)"),
+                Inferred(0, ""))
+    reference = find_reference_frame(skeleton, values)
+    lead_in = find_lead_in(skeleton, values, frame_time)
+    if lead_in.value:  # several frames, not one reference pose
+        reference = Inferred(None, lead_in.how)
+    return reference, lead_in
+
+
+def _legs(skeleton: Skeleton, carrier: int, pose, rest: np.ndarray) -> tuple[tuple[int, ...], ...]:
+    """The feet (find_feet), or a BvhError that says why there are none: nothing under the carrier,
+    or no chain under it a leg."""
+    feet = find_feet(skeleton, carrier, pose, rest)
+    if feet:
+        return feet
+    below = _end_sites_below(skeleton, carrier)
+    name = skeleton.joints[carrier].name
+    if not below:
+        raise BvhError(f"nothing below '{name}' can touch the floor: the skeleton has no End Site or joint "
+                       "under the joint that carries the translation")
+    ends = ", ".join(skeleton.joints[e].name for e in below[:6]) + (", ..." if len(below) > 6 else "")
+    raise BvhError(f"no legs: none of the chains below '{name}' ({ends}) is a leg (each passes an arm, a hand, "
+                   "the head or the spine), so nothing stands on the floor; footfall grounds bodies that stand "
+                   "on their legs")
+
+
+def _given_units(units: str | float) -> tuple[Inferred, str]:
+    """(metres per file unit, its name) of a given --units: a name of UNITS_TO_M or a positive number."""
+    if isinstance(units, str) and units in UNITS_TO_M:
+        return Inferred(UNITS_TO_M[units], "given (--units)"), units
+    try:
+        value = float(units)
+    except (TypeError, ValueError):
+        raise ValueError(f"unknown units {units!r}; use one of: {', '.join(UNITS_TO_M)}, auto, "
+                         "or metres per file unit as a number") from None
+    if not value > 0:
+        raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
+    return Inferred(value, "given (--units)"), f"{value:g} m"
+
+
+def _rest_pose_note(standing: bool, points) -> Inferred:
+    """Whether the zero-angle pose stands on flat feet, and what the pads start from."""
+    if standing:
+        return Inferred(True, "the zero-angle pose stands on flat feet: the foot pads start from it")
+    return Inferred(False, "the zero-angle pose does not stand (its joints' axes run along the bones): the pads "
+                           "start at 0 and the heel's is calibrated from the motion"
+                           + ("; a toe-less foot's toes point where the motion lays it on the floor"
+                              if any(p.name.endswith("(toes)") for p in points) else ""))
+
+
 def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = None,
                units: str | float | None = None, contacts: str = "feet",
                tpose: bool | None = None, pose=None) -> BodyModel:
@@ -949,28 +1004,11 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     skeleton, values = motion.skeleton, motion.values
     warnings = []
     carrier = choose_carrier(skeleton, values, joint)
-    lead_in = Inferred(0, "")
-    if tpose is None:
-        reference = find_reference_frame(skeleton, values)
-        lead_in = find_lead_in(skeleton, values, motion.frame_time)
-        if lead_in.value:  # several frames, not one reference pose
-            reference = Inferred(None, lead_in.how)
-    else:
-        reference = Inferred(0 if tpose else None, "given (--tpose)" if tpose else "given (--no-tpose)")
+    reference, lead_in = _reference_pose(skeleton, values, motion.frame_time, tpose)
     if pose is None:
         pose = forward_kinematics(motion, carrier.value, keep_positions=positions_needed(skeleton, carrier.value))
     rest = _rest_positions(motion, carrier.value)
-    feet = find_feet(skeleton, carrier.value, pose, rest)
-    if not feet:
-        below = _end_sites_below(skeleton, carrier.value)
-        name = skeleton.joints[carrier.value].name
-        if not below:
-            raise BvhError(f"nothing below '{name}' can touch the floor: the skeleton has no End Site or joint "
-                           "under the joint that carries the translation")
-        ends = ", ".join(skeleton.joints[e].name for e in below[:6]) + (", ..." if len(below) > 6 else "")
-        raise BvhError(f"no legs: none of the chains below '{name}' ({ends}) is a leg (each passes an arm, a hand, "
-                       "the head or the spine), so nothing stands on the floor; footfall grounds bodies that stand "
-                       "on their legs")
+    feet = _legs(skeleton, carrier.value, pose, rest)
     hips = leg_root(skeleton, carrier.value, feet)
     _keep(pose, motion, carrier.value, [hips, *(j for chain in feet for j in chain)])
     if not feet_by_name(skeleton, carrier.value):
@@ -992,20 +1030,10 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
         up_axis = infer_up(pose, hips, feet, slice(first, None), head)
     up_in_rest = rest_up(rest, hips, feet)
     standing = rest_stands(rest, hips, feet, up_in_rest)
-    candidates: tuple[str, ...] = ()
     if units is None or units == "auto":
         scale, unit_name, candidates = infer_units(rest, hips, feet, up_in_rest, standing)
-    elif isinstance(units, str) and units in UNITS_TO_M:
-        scale, unit_name = Inferred(UNITS_TO_M[units], "given (--units)"), units
     else:
-        try:
-            value = float(units)
-        except (TypeError, ValueError):
-            raise ValueError(f"unknown units {units!r}; use one of: {', '.join(UNITS_TO_M)}, auto, "
-                             "or metres per file unit as a number") from None
-        if not value > 0:
-            raise ValueError(f"units must be a positive number of metres per file unit, not {units!r}")
-        scale, unit_name = Inferred(value, "given (--units)"), f"{value:g} m"
+        (scale, unit_name), candidates = _given_units(units), ()
     up_file = up_vector(up_axis.value)  # the up axis in the file's axes, for positions from the motion
     more = limbs_on_the_floor(skeleton, carrier.value, pose, feet, up_file, rest)
     if more:  # a quadruped's front legs
@@ -1028,11 +1056,7 @@ def infer_body(motion: Motion, *, joint: str | None = None, up: str | None = Non
     if not points:
         raise BvhError(f"nothing below '{skeleton.joints[carrier.value].name}' can touch the floor: "
                        "the skeleton has no End Site or joint under the joint that carries the translation")
-    rest_pose = Inferred(True, "the zero-angle pose stands on flat feet: the foot pads start from it") if standing else \
-        Inferred(False, "the zero-angle pose does not stand (its joints' axes run along the bones): the pads "
-                        "start at 0 and the heel's is calibrated from the motion"
-                        + ("; a toe-less foot's toes point where the motion lays it on the floor"
-                           if any(p.name.endswith("(toes)") for p in points) else ""))
+    rest_pose = _rest_pose_note(standing, points)
     measure = _body_measure(rest, hips, feet, up_in_rest, standing)
     if scale.how.startswith("given"):
         warnings += _given_units_check(measure, float(scale.value), unit_name)
