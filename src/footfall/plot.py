@@ -87,7 +87,25 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     grid = figure.add_gridspec(3, 2, height_ratios=[2.2, 1.3, 1.2])
     _path_panel(figure.add_subplot(grid[0, 0]), world, truth, grounding, first, label)
 
-    info = figure.add_subplot(grid[0, 1])
+    _info_panel(figure.add_subplot(grid[0, 1]), result, world, truth, first)
+    height = figure.add_subplot(grid[1, :])
+    height.plot(seconds, hips_height, color="#1565c0", lw=1.5, label=f"{label}: {own.hips_name} height")
+    if truth is not None:
+        height.plot(seconds, truth_hips_height, color="#2e7d32", lw=1, ls="--", label="truth")
+    _phases(height, grounding, seconds)
+    _contact_panel(figure.add_subplot(grid[2, :], sharex=height), grounding, body, seconds)
+    figure.suptitle(f"footfall: {Path(path).name}" + (f" vs {Path(truth_path).name}" if truth_path else "")
+                    + (" (the file's own translation; contacts and flights footfall's)" if mine else ""))
+    out = Path(png)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(out, dpi=90)
+    plt.close(figure)
+    return "the file's own translation" if mine else "footfall's grounding"
+
+
+def _info_panel(info, result, world: np.ndarray, truth: np.ndarray | None, first: int) -> None:
+    """The summary's lines (frames, units, up, carrier, flights, distance) and, beside a truth,
+    the final horizontal error against its path."""
     info.axis("off")
     summary = result.summary()
     lines = [f"frames: {summary['frames']} at {summary['fps']:g} fps ({summary['duration_s']:.2f} s)",
@@ -103,10 +121,9 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
                      f"the true {path_m:.2f} m path)")
     info.text(0.0, 1.0, "\n".join(lines), va="top", fontsize=11, family="monospace")
 
-    height = figure.add_subplot(grid[1, :])
-    height.plot(seconds, hips_height, color="#1565c0", lw=1.5, label=f"{label}: {own.hips_name} height")
-    if truth is not None:
-        height.plot(seconds, truth_hips_height, color="#2e7d32", lw=1, ls="--", label="truth")
+
+def _phases(height, grounding, seconds: np.ndarray) -> None:
+    """Under the height curve: a foot planted, flights, grips and seats as bands, footholds as levels."""
     planted = grounding.contact.max(axis=1) > 0.5
     for a, b in mask_runs(planted & ~grounding.airborne):
         height.axvspan(seconds[a], seconds[min(b, len(seconds) - 1)], color="#ffe0b2", alpha=0.6, lw=0)
@@ -133,17 +150,12 @@ def plot_files(path: str, truth_path: str | None, png: str | Path, options: Opti
     height.legend(loc="upper right", fontsize=9, ncol=4)
     height.grid(alpha=0.3)
 
-    timeline = figure.add_subplot(grid[2, :], sharex=height)
+
+def _contact_panel(timeline, grounding, body, seconds: np.ndarray) -> None:
+    """Each contact point's weight over time."""
     names = [p.name for p in body.contact_points]
     timeline.imshow(grounding.contact.T, aspect="auto", interpolation="nearest", cmap="Oranges", vmin=0, vmax=1,
                     extent=(seconds[0], seconds[-1], len(names) - 0.5, -0.5))
     timeline.set_yticks(range(len(names)), names, fontsize=8)
     timeline.set_xlabel("time (s)")
     timeline.set_title("contact weight per point (dark: planted)", fontsize=10)
-    figure.suptitle(f"footfall: {Path(path).name}" + (f" vs {Path(truth_path).name}" if truth_path else "")
-                    + (" (the file's own translation; contacts and flights footfall's)" if mine else ""))
-    out = Path(png)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(out, dpi=90)
-    plt.close(figure)
-    return "the file's own translation" if mine else "footfall's grounding"
