@@ -90,6 +90,20 @@ def generalisation(folder: Path) -> str:
             "(issue 24): walk 3.5, run 5, jump 6, dance and other 5 %.\n\n" + suite.markdown(rows, methods))
 
 
+def _reach_by_rate(rate_rows: dict) -> str:
+    """The flights' reach (evaluate's flight_reaches: footfall's distance over each true flight
+    over the truth's) pooled over the jumps' and the runs' flights, per rate."""
+    cells = []
+    for rate, rows in rate_rows.items():
+        pooled = {cls: [x for r in rows if r.get("class") == cls and "footfall" in r.get("methods", {})
+                        for x in r["methods"]["footfall"].get("flight_reaches") or []] for cls in ("jump", "run")}
+        parts = [f"{cls}s {np.median(v):.2f} ({len(v)})" for cls, v in pooled.items() if v]
+        if parts:
+            cells.append(f"{rate}: " + ", ".join(parts))
+    return ("\nFlights' reach (footfall's distance over each true flight of 5 cm or more, over the truth's; "
+            "median and count): " + "; ".join(cells) + ".\n") if cells else ""
+
+
 def main() -> int:
     folder = Path(sys.argv[1] if len(sys.argv) > 1 else "../shared/data")
     out = Path(sys.argv[2] if len(sys.argv) > 2 else "docs/accuracy.md")
@@ -118,11 +132,12 @@ def main() -> int:
              "rate of many text-to-motion outputs), and resampled to 100, 50 and 25 fps (a Vicon's, a PAL camera's: "
              "each joint's rotation interpolated by Slerp, `benchmarks/variants.py`); median drift % / vertical RMSE "
              "m per class, footfall vs paper-pin.\n\n")
-    other_rates = {}
+    other_rates, rate_rows = {}, {"120 fps": rows, "30 fps": low_rows}
     for step, rate in ((2, "60 fps"), (5, "24 fps"), (6, "20 fps")):
-        _, other_rates[rate] = evaluate_variant(files, info, step, low_methods)
+        rate_rows[rate], other_rates[rate] = evaluate_variant(files, info, step, low_methods)
     for fps in (100, 50, 25):
-        _, other_rates[f"{fps} fps (resampled)"] = evaluate_variant(files, info, 1, low_methods, fps=fps)
+        rate = f"{fps} fps (resampled)"
+        rate_rows[rate], other_rates[rate] = evaluate_variant(files, info, 1, low_methods, fps=fps)
     labels = list(low_summary)
     text += "| rate | " + " | ".join(f"{label} ({low_summary[label]['clips']})" for label in labels) + " |\n"
     text += "|---|" + "---|" * len(labels) + "\n"
@@ -130,6 +145,7 @@ def main() -> int:
         cells = [" vs ".join(f"{block[label][m]['drift_pct']:.1f} / {block[label][m]['v_rmse_m']:.3f}"
                              for m in low_methods) for label in labels]
         text += f"| {rate} | " + " | ".join(cells) + " |\n"
+    text += _reach_by_rate(rate_rows)
     text += ("\n## The same clips with pose-estimation jitter\n\nWhite noise added to every joint angle "
              "of every frame (seeded), then stripped and grounded; median drift % per class, footfall / "
              "paper-pin. footfall filters input that jitters beyond what motion explains (README "
