@@ -93,10 +93,11 @@ def generalisation(folder: Path) -> str:
 def _reach_by_rate(rate_rows: dict) -> str:
     """The flights' reach (evaluate's flight_reaches: footfall's distance over each true flight
     over the truth's) pooled over the jumps' and the runs' flights, per rate."""
+    import suite
+
     cells = []
     for rate, rows in rate_rows.items():
-        pooled = {cls: [x for r in rows if r.get("class") == cls and "footfall" in r.get("methods", {})
-                        for x in r["methods"]["footfall"].get("flight_reaches") or []] for cls in ("jump", "run")}
+        pooled = {cls: suite.pooled_reaches(rows, "footfall", **{"class": cls}) for cls in ("jump", "run")}
         parts = [f"{cls}s {np.median(v):.2f} ({len(v)})" for cls, v in pooled.items() if v]
         if parts:
             cells.append(f"{rate}: " + ", ".join(parts))

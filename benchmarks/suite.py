@@ -262,6 +262,13 @@ def floor_cases(data: Path) -> list[Case]:
 REACH_FAMILIES = ("whole", "cut-start", "cut-end", "loop", "toeless", "ankle")
 
 
+def pooled_reaches(rows: list[dict], method: str, **where) -> list[float]:
+    """Every flight's reach (evaluate's flight_reaches) of ``method`` over the rows matching
+    ``where`` (family, rate, class), the rows that failed left out."""
+    return [x for r in rows if "error" not in r and all(r.get(k) == v for k, v in where.items())
+            for x in r["methods"].get(method, {}).get("flight_reaches") or []]
+
+
 def _reach_line(rows: list[dict], lead: str) -> str:
     """How far footfall carries the body through the true flights against the truth (evaluate's
     flight_reaches: 1 is right), pooled over the flights of each class, per family and rate: the
@@ -272,8 +279,7 @@ def _reach_line(rows: list[dict], lead: str) -> str:
         for rate in sorted({r["rate"] for r in rows if r["family"] == family}, reverse=True):
             cells = []
             for cls in ("jump", "run", "dance"):
-                reaches = [x for r in rows if r["family"] == family and r["rate"] == rate and r["class"] == cls
-                           and "error" not in r for x in r["methods"].get(lead, {}).get("flight_reaches") or []]
+                reaches = pooled_reaches(rows, lead, family=family, rate=rate, **{"class": cls})
                 if reaches:
                     low, high = np.percentile(reaches, [25, 75])
                     cells.append(f"{cls} {np.median(reaches):.2f} ({low:.2f}-{high:.2f}, {len(reaches)})")
