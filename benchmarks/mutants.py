@@ -82,6 +82,12 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
      "            if False:"),
     ("the started-in-air reading off", "grounding/flights.py", "def started_in_air(com_glued: np.ndarray,",
      "def _unused(com_glued: np.ndarray,"),
+    ("a 20 fps take grounded at its own rate", "grounding/rate.py",
+     "    if rate >= UPSAMPLE_BELOW_FPS or n_frames - first < MIN_FRAMES or smooth:",
+     "    if rate >= 0 or n_frames - first < MIN_FRAMES or smooth:"),
+    ("the interpolated result read a frame off", "grounding/rate.py",
+     "    return np.concatenate([np.arange(first), first + k * np.arange(n_frames - first)])",
+     "    return np.concatenate([np.arange(first), first + (k - 1) * np.arange(n_frames - first)])"),
 ]
 
 

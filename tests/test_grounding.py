@@ -1128,6 +1128,75 @@ def test_a_run_at_a_text_to_motion_rate_keeps_its_speed_through_a_misread_flight
     assert score(truth, g.translation, 0.0)["drift_pct"] < 15.0
 
 
+def _drift_at_20_fps(path, monkeypatch=None) -> tuple[float, object]:
+    import variants
+
+    motion = variants.decimated(bvh.load(path), 6)
+    truth, _ = truth_from(motion, Options(), flights=[])
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    return score(truth, result.grounding.translation, 0.0)["drift_pct"], result
+
+
+def test_a_20_fps_take_is_grounded_on_its_pose_interpolated_to_120_fps(monkeypatch):
+    """Text-to-motion output runs at 20 fps, where a run's flight spans a frame or two and the
+    contact and flight stages, which place each event on a frame, lose it. The bundled CMU takes
+    at 20 fps (every 6th frame), grounded on their pose interpolated to 120 fps (grounding.rate,
+    kinematics.interpolated), each come out nearer their capture's path than grounded at 20 fps:
+    the run 5.4 -> 4.3 %, the walk 4.4 -> 3.9, the vertical jump 11.5 -> 9.0, the terrain walk
+    2.3 -> 2.0. The result is the input's: one row per input frame, its flights in its frames,
+    and the report says so. (The DAZ run loses, 1.0 -> 2.2 %: docs/decisions.md.)"""
+    from footfall.grounding import rate
+
+    clips = [RUN, WALK, JUMP, DATA / "cmu_03_01_walk_uneven_terrain.bvh"]
+    interpolated = {path.name: _drift_at_20_fps(path) for path in clips}
+    monkeypatch.setattr(rate, "UPSAMPLE_BELOW_FPS", 0.0)
+    as_they_are = {path.name: _drift_at_20_fps(path)[0] for path in clips}
+    for name, (drift, result) in interpolated.items():
+        assert drift < as_they_are[name] - 0.2, (name, drift, as_they_are[name])
+        assert result.grounding.upsampled_by == 6 and len(result.grounding.translation) == result.source.n_frames
+        assert all(0 <= a < b <= result.source.n_frames for a, b in result.grounding.flights)
+        assert result.summary()["interpolated_to_fps"] == pytest.approx(120.0)
+    run = interpolated[RUN.name][1]
+    assert len(run.grounding.flights) >= 2 and run.grounding.contact.shape[0] == run.source.n_frames
+
+
+def test_a_jittering_20_fps_solve_is_grounded_at_its_own_rate():
+    """A pose estimate's frame-to-frame noise, interpolated, would read as motion, and its filter
+    is judged at the input's rate: the bundled run at 20 fps with 1 degree of noise on every joint
+    angle is smoothed and grounded as it is, not interpolated."""
+    import variants
+
+    noisy = variants.jittered(variants.decimated(bvh.load(RUN), 6), 1.0)
+    grounding = ground_motion(bvh.parse_bvh(strip_bytes(noisy))).grounding
+    assert grounding.smoothed_how == "jitter" and grounding.upsampled_by == 1
+
+
+def test_the_pose_between_frames_keeps_every_frame_and_turns_at_its_rate():
+    """kinematics.interpolated: the input's frames come back exactly (its reference frame 0 too,
+    not interpolated), and a joint turning at a steady 25 degrees a frame about its Y axis, past
+    +-180 (as files write it, unwrapped: 100, 125 ... 700), turns 25 / 6 degrees a fine frame all
+    the way (the angles written may take another branch: only the rotation is grounded on)."""
+    import variants
+    from scipy.spatial.transform import Rotation
+
+    from footfall.kinematics import interpolated
+
+    motion = variants.decimated(bvh.load(RUN), 6)
+    hips = motion.skeleton.joints[0]
+    values = motion.values.copy()
+    values[1:, hips.channel_column("Yrotation")] = 100.0 + 25.0 * np.arange(motion.n_frames - 1)
+    values[1:, hips.channel_column("Xrotation")] = values[1:, hips.channel_column("Zrotation")] = 0.0
+    turning = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, values, motion.frame_time))
+    fine = interpolated(turning, 6, first=1)
+    assert fine.n_frames == 1 + (motion.n_frames - 2) * 6 + 1 and fine.frame_time == pytest.approx(motion.frame_time / 6)
+    assert np.array_equal(fine.values[0], turning.values[0]) and np.array_equal(fine.values[1::6], turning.values[1:])
+    columns = [hips.channel_column(c) for c in hips.channels if c.endswith("rotation")]
+    order = "".join(c[0] for c in hips.channels if c.endswith("rotation"))
+    turned = Rotation.from_euler(order, fine.values[1:, columns], degrees=True)
+    steady = Rotation.from_euler("Y", (100.0 + 25.0 / 6 * np.arange(fine.n_frames - 1))[:, None], degrees=True)
+    assert np.all((steady.inv() * turned).magnitude() < 1e-6)  # the same rotations, whatever the angles
+
+
 def test_a_run_starting_in_its_stance_is_not_read_as_cut_in_the_air():
     """Backwards, a take-off looks like a landing (the supported body drops as the feet leave): the
     bundled run, from its first stance, takes off upward at ~1 m/s right after, so it stands."""

@@ -20,6 +20,7 @@ from . import __version__, bvh
 from .body import UNIT_NAMES, UNITS_TO_M, _signed, choose_carrier, up_axis_name
 from .bvh import BvhError
 from .grounding import METHODS
+from .grounding.rate import UPSAMPLE_BELOW_FPS
 from .pipeline import Options, counted, ground_motion, ranges_text, strip_parts
 
 app = typer.Typer(
@@ -258,6 +259,9 @@ def _describe(summary: dict, output: str) -> str:
         f"  up axis     {_signed(summary['up'])}: {summary['up_how']}",
         f"  carrier     {summary['carrier']}: {summary['carrier_how']}",
     ]
+    if summary.get("interpolated_to_fps"):
+        lines.append(f"  rate        grounded on the pose interpolated to {summary['interpolated_to_fps']:g} fps, read back at "
+                     f"the file's frames: below {UPSAMPLE_BELOW_FPS:g} fps a run's flight spans a frame or two")
     if summary["reference_frame"] is not None or summary.get("motion_start"):
         lines.append(f"  reference   {summary['reference_how']}")
     if summary.get("rest_pose_stands") is False:

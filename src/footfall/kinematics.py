@@ -8,9 +8,10 @@ channels replace a joint's OFFSET. Column vectors: world = R_parent @ local + p_
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import os
+import warnings
 
 import numpy as np
 
@@ -239,3 +240,46 @@ def world_positions(motion: Motion, joints: list[int] | None = None) -> np.ndarr
     wanted = list(range(len(motion.skeleton.joints))) if joints is None else list(joints)
     pose = forward_kinematics(motion, -1, joints=wanted, keep_positions=wanted)
     return pose.at_many(wanted)
+
+
+def _hermite(values: np.ndarray, k: int) -> np.ndarray:
+    """(n - 1) * k + 1 rows: ``values`` (n, ...) on a cubic Hermite spline with Catmull-Rom
+    tangents (C1, through every row; one-sided at the ends), k rows per interval. In numpy:
+    scipy.interpolate's import alone takes ~0.6 s, more than a short clip's grounding."""
+    tangent = np.gradient(values, axis=0)
+    s = (np.arange(k) / k)[:, None]
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    a, b, ta, tb = values[:-1, None], values[1:, None], tangent[:-1, None], tangent[1:, None]
+    shape = (-1,) + (1,) * (values.ndim - 1)
+    rows = (h00.reshape((1, k) + shape[1:]) * a + h10.reshape((1, k) + shape[1:]) * ta
+            + h01.reshape((1, k) + shape[1:]) * b + h11.reshape((1, k) + shape[1:]) * tb)
+    return np.concatenate([rows.reshape((-1,) + values.shape[1:]), values[-1:]])
+
+
+def interpolated(motion: Motion, k: int, first: int = 0) -> Motion:
+    """The motion with k frames in each frame interval from frame ``first`` on (the frames before it,
+    a reference pose, kept as they are): the pose between frames for a grounding at a finer rate.
+    Each joint's rotation on scipy's RotationSpline (C2: its angular velocity continuous), its
+    angles re-derived in the joint's own channel order on the branch nearest the input's (at
+    gimbal lock another triple for the same rotation: only the rotation is grounded on); position
+    channels on a cubic (_hermite). Frame f >= first of the input is frame first + (f - first) * k,
+    exactly; only the values and the frame time change (the file's text is the input's)."""
+    from scipy.spatial.transform import Rotation, RotationSpline
+
+    source = motion.values[first:]
+    times = np.arange(len(source), dtype=float)
+    fine = np.arange((len(source) - 1) * k + 1) / k
+    values = _hermite(source, k)
+    for joint in motion.skeleton.joints:
+        names = [name for name in joint.channels if name.endswith("rotation")]
+        if not names:
+            continue
+        columns = [joint.channel_column(name) for name in names]
+        order = "".join(name[0] for name in names)
+        turns = Rotation.from_euler(order, source[:, columns], degrees=True)
+        with warnings.catch_warnings():  # gimbal lock: other angles for the same rotation, all FK needs
+            warnings.simplefilter("ignore", UserWarning)
+            angles = RotationSpline(times, turns)(fine).as_euler(order, degrees=True)
+        values[:, columns] = angles + 360.0 * np.round((values[:, columns] - angles) / 360.0)
+    values[::k] = source  # the input's frames, exactly
+    return replace(motion, values=np.concatenate([motion.values[:first], values]), frame_time=motion.frame_time / k)

@@ -17,8 +17,9 @@ from .body import (TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYP
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
 from .grounding.checks import is_rate_warning
+from .grounding.rate import at_input_frames, fine_joins, upsample_factor
 from .grounding.signal import bridged, dropouts
-from .kinematics import forward_kinematics
+from .kinematics import forward_kinematics, interpolated
 
 
 @dataclass(frozen=True)
@@ -146,6 +147,8 @@ class Result:
             "fps": round(1.0 / self.frame_time, 3),
             "fps_how": self.fps_how,
             "fps_likely": self.grounding.likely_fps,
+            "interpolated_to_fps": (None if self.grounding.upsampled_by == 1
+                                    else round(self.grounding.upsampled_by / self.frame_time, 3)),
             "duration_s": round(self.source.n_frames * self.frame_time, 3),
             "units": self.body.unit_name,
             "metres_per_unit": scale,
@@ -441,14 +444,22 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                                           for p in body.contact_points]),
                           smooth=options.smooth, hands=hands, head_height=head_height,
                           hold_toes=options.hold_toes, terrain=options.floor, seats=options.hang, joins=joins)
-    grounding = _solve_at_size(data, options.method, body_size(body))
+    k = (upsample_factor(frame_time, len(points), first, options.smooth, com, GRAVITY, joins)
+         if options.method == "footfall" else 1)
+    solved_on = data if k == 1 else _interpolated_input(data, motion, body, carrier.value, named_feet, masses, k)
+    grounding = _solve_at_size(solved_on, options.method, body_size(body))
+    if k > 1 and grounding.likely_fps is not None:  # it looks played too fast: the report names rates of the file's
+        solved_on, k = data, 1
+        grounding = _solve_at_size(data, options.method, body_size(body))
     if options.units is None and len(body.unit_candidates) > 1 and options.method == "footfall":
         read_at = float(body.units.value)
-        body, grounding = _scale_from_flights(body, data, grounding, options)
+        body, grounding = _scale_from_flights(body, solved_on, grounding, options)
         rescale = float(body.units.value) / read_at  # the motion chose another unit: every metre read so far
         if rescale != 1.0:
             others = None if others is None else {part: h * rescale for part, h in others.items()}
             lowest, input_travel = lowest * rescale, input_travel * rescale
+    if k > 1:
+        grounding = at_input_frames(grounding, len(points), first, k)
     warnings = (list(body.warnings) + ([_dropout_warning(held)] if held else []) + list(grounding.warnings)
                 + _clip_warnings(grounding, frame_time, first))
     if options.units is None:
@@ -465,6 +476,22 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                     sinking=sinking)
     result.seconds = time.perf_counter() - started
     return result
+
+
+def _interpolated_input(data: GroundingInput, motion: Motion, body: BodyModel, carrier: int, named_feet,
+                        masses, k: int) -> GroundingInput:
+    """``data`` from the motion interpolated k-fold from its first frame of motion on
+    (kinematics.interpolated; grounding.rate: below 22 fps): the contact points, their rotations,
+    the centre of mass, the hands and the head evaluated on it, a loop's joins where they fall."""
+    fine = interpolated(motion, k, data.first)
+    pose = forward_kinematics(fine, carrier, keep_rotations=tuple(j for chain in named_feet for j in chain),
+                              keep_positions=positions_needed(fine.skeleton, carrier), segments=masses)
+    points, rotations = _contact_motion(fine, body, pose, carrier, "footfall")
+    hands, head_height = (None, None) if data.hands is None else _grip_parts(fine, body, pose,
+                                                                             grip_joints(fine.skeleton, body.carrier.value))
+    return replace(data, points=points, com=pose.com @ body.canonical.T, frame_time=data.frame_time / k,
+                   point_rotations=rotations, hands=hands, head_height=head_height,
+                   joins=fine_joins(data.joins, data.first, k))
 
 
 SIZE_LIMITS = (0.3, 3.0)  # the body sizes, against an adult's, footfall scales to (a toddler's to a giant's)
