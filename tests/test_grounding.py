@@ -1160,6 +1160,29 @@ def test_a_20_fps_take_is_grounded_on_its_pose_interpolated_to_120_fps(monkeypat
     assert len(run.grounding.flights) >= 2 and run.grounding.contact.shape[0] == run.source.n_frames
 
 
+def test_ranges_found_between_input_frames_become_the_input_frames_inside_them():
+    """grounding.rate.at_input_frames, k = 6 after a reference frame (input frame f >= 1 is fine
+    frame 1 + 6 (f - 1): 0, 1, 7, 13, 19, 25, 31 ...): a flight over fine frames [8, 19) holds
+    input frame 3 (fine 13); one over [2, 6) lies between input frames 1 and 2 and leaves none of
+    them in the air (dropped); [21, 26) and [27, 32), parted by a touch-down at fine frame 26 that
+    no input frame sees, are one flight over input frames 5 and 6; each per-frame array is read
+    at the input's frames."""
+    from footfall.grounding import GroundingResult
+    from footfall.grounding.rate import at_input_frames
+
+    fine = 1 + 6 * 9  # 10 input frames
+    flights = [(2, 6), (8, 19), (21, 26), (27, 32)]
+    airborne = np.zeros(fine, bool)
+    for a, b in flights:
+        airborne[a:b] = True
+    translation = np.arange(fine, dtype=float)[:, None] * np.ones(3)
+    result = at_input_frames(GroundingResult(translation, np.zeros((fine, 2)), airborne, flights, "footfall"), 10, 1, 6)
+    assert result.flights == [(3, 4), (5, 7)]
+    assert np.array_equal(result.airborne, [False, False, False, True, False, True, True, False, False, False])
+    assert np.array_equal(result.translation[:, 0], [0, 1, 7, 13, 19, 25, 31, 37, 43, 49])
+    assert result.upsampled_by == 6 and result.contact.shape == (10, 2)
+
+
 def test_a_jittering_20_fps_solve_is_grounded_at_its_own_rate():
     """A pose estimate's frame-to-frame noise, interpolated, would read as motion, and its filter
     is judged at the input's rate: the bundled run at 20 fps with 1 degree of noise on every joint

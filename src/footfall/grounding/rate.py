@@ -55,13 +55,19 @@ def fine_joins(joins: tuple[int, ...], first: int, k: int) -> tuple[int, ...]:
 def at_input_frames(result: GroundingResult, n_frames: int, first: int, k: int) -> GroundingResult:
     """``result``, found on the motion interpolated k-fold, at the input's ``n_frames`` frames:
     each per-frame array at the input's frames, each range [a, b) the input frames inside it (a
-    flight between two input frames leaves none of them in the air, and is dropped), the toes
-    held counted in the input's transitions."""
+    flight between two input frames leaves none of them in the air, and is dropped; two that meet,
+    a touch-down between two input frames, are one), the toes held counted in the input's
+    transitions."""
     at = fine_frames(n_frames, first, k)
 
     def inside(ranges: list[tuple[int, int]]) -> list[tuple[int, int]]:
-        out = [(int(np.searchsorted(at, a)), int(np.searchsorted(at, b))) for a, b in ranges]
-        return [(a, b) for a, b in out if b > a]
+        out: list[tuple[int, int]] = []
+        for a, b in ((int(np.searchsorted(at, a)), int(np.searchsorted(at, b))) for a, b in ranges):
+            if b > a and out and a <= out[-1][1]:  # a touch-down between two input frames: one range there
+                out[-1] = (out[-1][0], max(b, out[-1][1]))
+            elif b > a:
+                out.append((a, b))
+        return out
 
     holds = [replace(h, start=int(np.searchsorted(at, h.start)), stop=int(np.searchsorted(at, h.stop)))
              for h in result.footholds]
