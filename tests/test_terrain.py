@@ -479,3 +479,19 @@ def test_a_take_that_starts_on_the_bars_hangs_at_20_fps():
     result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
     assert result.grounding.starts_hanging_m is not None and not any(a <= 5 for a, _ in result.grounding.seats)
     assert score(truth, result.grounding.translation, 0.0)["v_rmse_m"] < 0.18  # was 0.229
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_03_02_terrain_walk.bvh").exists(), reason="../shared/terrain is not here")
+def test_a_dropouts_frames_are_kept_above_the_floor_as_written():
+    """03_02 at 20 fps (every 6th frame) has a capture's dropout at frames 3-4 (they repeat frame
+    2 exactly). footfall grounds the pose bridged across it, but writes the file's own values
+    there: the lift that keeps every joint above the floor judged the bridged pose, and frame 4
+    as written held a joint 2.9 cm under it. Judged on the pose written too, no frame has a
+    joint over 2 cm under the floor."""
+    import variants
+
+    motion = variants.decimated(bvh.load(SHARED_TERRAIN / "cmu_03_02_terrain_walk.bvh"), 6)
+    truth, _ = truth_from(motion, Options(), flights=[])
+    result = ground_motion(bvh.parse_bvh(strip_bytes(motion)))
+    assert any("dropout" in w for w in result.warnings)
+    assert score(truth, result.grounding.translation, 0.0)["below_floor_frames"] == 0

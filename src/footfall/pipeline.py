@@ -428,8 +428,12 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     hands, head_height = (_grip_parts(motion, body, pose, grip) if options.method == "footfall" and options.hang
                           else (None, None))
     com = pose.com @ body.canonical.T
-    lowest = (pose.at_many(sorted(set(pose.kept) - {carrier.value})) @ body.canonical[1]).min(axis=1)  # any joint's
+    joints = sorted(set(pose.kept) - {carrier.value})
+    lowest = (pose.at_many(joints) @ body.canonical[1]).min(axis=1)  # any joint's
     # height but the carrier's (a floor root, which sits at the floor: no body part)
+    if held:  # a dropout's frames are written as the file holds them, not bridged: the lift judges those
+        written = forward_kinematics(source, carrier.value, keep_positions=joints)
+        lowest = np.minimum(lowest, (written.at_many(joints) @ body.canonical[1]).min(axis=1))
     pose.kept.clear()  # every position needed is in `points` now
     input_travel = _input_travel_m(motion, body, pose)
     carrier_values = None
