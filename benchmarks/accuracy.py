@@ -79,7 +79,7 @@ def generalisation(folder: Path) -> str:
     Path("out").mkdir(exist_ok=True)
     Path("out/suite.json").write_text(json.dumps(rows, indent=1, default=float))
     return ("\n## Generalisation: clips as users bring them\n\n"
-            "`benchmarks/suite.py` (every case in out/suite.json): each shared clip as a whole take, cut to "
+            "`benchmarks/suite.py` (every case in out/suite.json): each shared clip at 120, 30 and 20 fps as a whole take, cut to "
             "start mid-flight (or mid-stance) and to end mid-flight (3 s), one pose-matched loop cycle of each "
             "walk and run, in a toe-less skeleton (the End Site at the ball) and an ankle-only one, Y-down "
             "(mirrored and turned), Z-up, child-sized (0.55 x and 0.65 x, in inches, time x 0.74 and 0.81) and 2x-sized, with five "

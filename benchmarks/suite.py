@@ -1,8 +1,8 @@
 """The generalisation suite: the shared clips as users bring them, scored against their truth.
 
-Families (each at 120 and 30 fps unless said): ``whole`` takes; ``cut-start`` (starting in the
-middle of a flight, or of a stance where there is none) and ``cut-end`` (ending in the middle of a
-flight), 3 s long; ``loop``, one pose-matched cycle of a walk or run; ``toeless`` (the toes folded
+Families (each at 120, 30 and 20 fps unless said; 20 is text-to-motion's rate): ``whole`` takes;
+``cut-start`` (starting in the middle of a flight, or of a stance where there is none) and
+``cut-end`` (ending in the middle of a flight), 3 s long; ``loop``, one pose-matched cycle of a walk or run; ``toeless`` (the toes folded
 into the foot, the End Site at the ball) and ``ankle`` (the foot ends at the ankle); the wild
 forms of issue 25 at 120 fps (``y-down`` mirrored and turned, ``z-up``, ``child``, ``older-child``
 and ``giant`` scales, ``five-toes``, ``quadruped``); ``jitter``, 1 degree of frame-to-frame noise on every joint
@@ -26,6 +26,7 @@ from footfall.kinematics import forward_kinematics
 from footfall.pipeline import Options
 
 CUT_SECONDS = 3.0
+RATE_STEPS = (1, 4, 6)  # every n-th frame of the 120 fps captures: 120, 30 and 20 fps
 LOOP_SECONDS = (0.5, 1.6)  # a cycle's length
 LOOP_MIN_TRAVEL = 0.6  # m the truth moves over the cycle
 JITTER_DEGREES = 1.0  # frame-to-frame noise on every joint angle: a pose-estimation solve's (1-3 degrees)
@@ -164,7 +165,7 @@ def cases(data: Path, terrain: Path | None = None, families: set[str] | None = N
         row = info.get(path.name, {})
         cls, flights, clip = row.get("class") or evaluate.classify(path.name), row.get("flights", []), path.stem
         cmu = "daz_release" not in path.name
-        for step in (1, 4):
+        for step in RATE_STEPS:
             at_rate = motion if step == 1 else variants.decimated(motion, step)
             rate_flights = _shift(flights, 0, motion.n_frames, step)
             fps = _fps(at_rate)
@@ -197,7 +198,7 @@ def cases(data: Path, terrain: Path | None = None, families: set[str] | None = N
         for path, rows in sources:
             motion = bvh.load(path)
             flights = rows.get(path.name, {}).get("flights", [])
-            for step in (1, 4):
+            for step in RATE_STEPS:
                 at_rate = motion if step == 1 else variants.decimated(motion, step)
                 out.append(Case("terrain", path.stem, "terrain", _fps(at_rate), at_rate,
                                 _shift(flights, 0, motion.n_frames, step)))
@@ -305,9 +306,13 @@ def _terrain_table(rows: list[dict], lead: str) -> str:
         s = r["methods"][lead]
         lines.append(f"| {r['clip']} | {r['rate']} | {s['drift_pct']:.1f} | {100 * s['v_rmse_m']:.1f} | "
                      f"{100 * s['v_rmse_aligned_m']:.1f} | {100 * s['floor_offset_m']:+.1f} |")
-    aligned = [r["methods"][lead]["v_rmse_aligned_m"] * 100 for r in terrain]
-    lines += ["", f"Floor-aligned vertical RMSE median {np.median(aligned):.1f} cm over {len(terrain)} "
-                  f"(raw {np.median([r['methods'][lead]['v_rmse_m'] * 100 for r in terrain]):.1f}; target 3, none over 6)."]
+    parts = []
+    for rates, said in (((120, 30), "at 120 and 30 fps"), ((20,), "at 20 fps")):
+        at = [r["methods"][lead] for r in terrain if r["rate"] in rates]
+        if at:
+            parts.append(f"{said} {np.median([s['v_rmse_aligned_m'] * 100 for s in at]):.1f} cm over {len(at)} "
+                         f"(raw {np.median([s['v_rmse_m'] * 100 for s in at]):.1f})")
+    lines += ["", "Floor-aligned vertical RMSE median " + "; ".join(parts) + " (target 3, none over 6)."]
     return "\n".join(lines) + "\n\n"
 
 
@@ -359,8 +364,11 @@ def markdown(rows: list[dict], methods: list[str]) -> str:
         text += "Units and up axis inferred right: " + "; ".join(notes) + ".\n\n"
     if shaken:
         text += f"Jittered clips ({JITTER_DEGREES:g} degree on every joint angle): " + "; ".join(shaken) + ".\n\n"
-    text += (f"Loop cycles: stride error median {medians(rows, lead, 'net_err_pct', family='loop')[0]:.1f} % "
-             f"(target 2 %); runs over 4 %: {', '.join(runs_over) or 'none'}.\n\n" if loops else "")
+    if loops:
+        both = np.median([r["methods"][lead]["net_err_pct"] for r in loops if r["rate"] in (120, 30)])
+        slow = [r["methods"][lead]["net_err_pct"] for r in loops if r["rate"] == 20]
+        text += (f"Loop cycles: stride error median {both:.1f} % at 120 and 30 fps (target 2 %)"
+                 + (f", {np.median(slow):.1f} % at 20" if slow else "") + f"; runs over 4 %: {', '.join(runs_over) or 'none'}.\n\n")
     text += _reach_line(rows, lead)
     airborne_starts = []
     for rate in sorted({r["rate"] for r in rows if r["family"] == "cut-start"}, reverse=True):
