@@ -88,6 +88,9 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
     ("the interpolated result read a frame off", "grounding/rate.py",
      "    return np.concatenate([np.arange(first), first + k * np.arange(n_frames - first)])",
      "    return np.concatenate([np.arange(first), first + (k - 1) * np.arange(n_frames - first)])"),
+    ("a coarse flight's rest never searched", "grounding/flights.py",
+     "        if coarse_landing.get(k, n) > solved[-1][1] + stance_frames:",
+     "        if False:"),
 ]
 
 

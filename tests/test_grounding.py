@@ -1183,6 +1183,24 @@ def test_ranges_found_between_input_frames_become_the_input_frames_inside_them()
     assert result.upsampled_by == 6 and result.contact.shape == (10, 2)
 
 
+def test_a_coarse_flight_over_two_flights_finds_the_second():
+    """The bundled run at 20 fps, interpolated: the first coarse flight (the parabola from the
+    first take-off) flew over the run's first two flights and the stance between them, the solved
+    flight landed at the first one's end, and the rest of that coarse flight was never searched:
+    the second flight (frames 10-12 in the capture) was read as stance, the vertical RMSE 3.2 cm.
+    Searched again from the landing, each of the capture's three flights is found (1.8 cm)."""
+    import variants
+
+    motion = variants.decimated(bvh.load(RUN), 6)
+    truth, _ = truth_from(motion, Options(), flights=[])
+    true = [(-(-a // 6), -(-b // 6)) for a, b in flights_of(manifest()[RUN.name])]  # the capture's, every 6th frame
+    grounding = ground_motion(bvh.parse_bvh(strip_bytes(motion))).grounding
+    assert len(true) == 3
+    for a, b in true:
+        assert any(min(b, d) > max(a, c) for c, d in grounding.flights), (a, b, grounding.flights)
+    assert score(truth, grounding.translation, 0.0)["v_rmse_m"] < 0.025
+
+
 def test_a_jittering_20_fps_solve_is_grounded_at_its_own_rate():
     """A pose estimate's frame-to-frame noise, interpolated, would read as motion, and its filter
     is judged at the input's rate: the bundled run at 20 fps with 1 degree of noise on every joint

@@ -407,13 +407,16 @@ def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: n
     stance after that stance starts. A later coarse flight that the solved one swallows is
     dropped; one that took off inside it but lands well after it was searched on a "stance" that
     was in the air, and is searched again from the solved landing, after the shortest stance (the
-    impact's first frames would read as falls)."""
+    impact's first frames would read as falls). So is the rest of a coarse flight the solved one
+    lands a stance or more before (a run's two flights and the stance between them read as one at
+    20 fps: its second flight was never searched)."""
     n_frames = len(com_glued)
     fitter = FlightFitter(com_glued, dt, gravity, first)
     pad_velocity = -np.diff(lever, axis=0) / dt  # the support's velocity relative to the COM
     stance_frames = shortest_stance(dt)
     landed_by = {}  # take-off -> the latest landing, where a stance inside its coarse flight says
     pending, solved = [], []
+    coarse_landing = dict(coarse)
     for k, n in coarse:
         planted = stance_inside(pad_velocity, lowest_foot, k, n, stance_frames, dt, first)
         if planted is not None:
@@ -431,7 +434,10 @@ def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: n
         else:
             k2, n2, mismatch = fitter.refine(k, n, earliest, latest)
         solved.append((k2, n2) if np.isfinite(mismatch) else (k, n))
-        pending = _after_landing(com_glued, pending[1:], solved[-1][1], stance_frames, dt, gravity)
+        rest = pending[1:]
+        if coarse_landing.get(k, n) > solved[-1][1] + stance_frames:  # landed a stance or more before its coarse
+            rest = [(k, coarse_landing[k])] + rest  # flight did: the rest of that is searched again from the landing
+        pending = _after_landing(com_glued, rest, solved[-1][1], stance_frames, dt, gravity)
     return solved
 
 
