@@ -1201,6 +1201,32 @@ def test_a_coarse_flight_over_two_flights_finds_the_second():
     assert score(truth, grounding.translation, 0.0)["v_rmse_m"] < 0.025
 
 
+def test_a_30_fps_run_cycle_is_grounded_on_its_pose_interpolated(monkeypatch):
+    """A game's run cycle at 30 fps: the bundled fast run's pose-matched cycle (the suite's) missed
+    its stride by 8 % grounded at its own rate; on its pose interpolated to 120 fps (a loop's
+    cycle below CYCLE_BELOW_FPS), by under 4 %. A take at 30 fps is not interpolated."""
+    import suite
+    import variants
+    from footfall.grounding import rate
+
+    run = variants.decimated(bvh.load(RUN), 4)
+    a, b = suite.loop_cycle(run)
+    cycle = variants.cut(run, a, b + 1)
+    truth, _ = truth_from(cycle, Options(), flights=[])
+
+    def stride_error() -> tuple[float, int]:
+        grounding = ground_motion(bvh.parse_bvh(strip_bytes(cycle))).grounding
+        assert grounding.loop
+        return score(truth, grounding.translation, 0.0)["net_err_pct"], grounding.upsampled_by
+
+    interpolated, k = stride_error()
+    monkeypatch.setattr(rate, "CYCLE_BELOW_FPS", 0.0)
+    as_it_is, k_native = stride_error()
+    assert (k, k_native) == (4, 1)
+    assert interpolated < 4.0 < as_it_is, (interpolated, as_it_is)
+    assert ground_motion(bvh.parse_bvh(strip_bytes(run))).grounding.upsampled_by == 1
+
+
 def test_a_jittering_20_fps_solve_is_grounded_at_its_own_rate():
     """A pose estimate's frame-to-frame noise, interpolated, would read as motion, and its filter
     is judged at the input's rate: the bundled run at 20 fps with 1 degree of noise on every joint
@@ -1314,7 +1340,8 @@ def test_a_clean_loop_is_not_read_as_jittery_at_its_joins():
     frames had put the clean capture's frame noise over the jitter bound (1.61 mm against 1.59),
     and the filter for a video solve's jitter smoothed it: stride errors 3.7-4.0 %, where the
     other phases of the same cycle score 1.4-3.2. Left out of the noise measure, the joins leave
-    them clean, and within 2.5 %."""
+    them clean. Grounded at 30 fps they came out within 1.7 %; a cycle at 30 fps is now grounded on
+    its pose interpolated (grounding.rate.CYCLE_BELOW_FPS), 3.0, 1.3 and 1.2 %."""
     import suite
     import variants
 
@@ -1325,7 +1352,7 @@ def test_a_clean_loop_is_not_read_as_jittery_at_its_joins():
         truth, _ = truth_from(cycle, Options(), flights=[])
         looped = ground_motion(bvh.parse_bvh(strip_bytes(cycle)))
         assert looped.grounding.loop and looped.grounding.smoothed_how is None, shift
-        assert score(truth, looped.grounding.translation, 0.0)["net_err_pct"] < 2.5, shift
+        assert score(truth, looped.grounding.translation, 0.0)["net_err_pct"] < 3.5, shift
 
 
 def test_a_take_is_no_loop():

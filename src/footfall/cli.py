@@ -20,7 +20,7 @@ from . import __version__, bvh
 from .body import UNIT_NAMES, UNITS_TO_M, _signed, choose_carrier, up_axis_name
 from .bvh import BvhError
 from .grounding import METHODS
-from .grounding.rate import UPSAMPLE_BELOW_FPS
+from .grounding.rate import CYCLE_BELOW_FPS, UPSAMPLE_BELOW_FPS
 from .pipeline import Options, counted, ground_motion, ranges_text, strip_parts
 
 app = typer.Typer(
@@ -261,7 +261,8 @@ def _describe(summary: dict, output: str) -> str:
     ]
     if summary.get("interpolated_to_fps"):
         lines.append(f"  rate        grounded on the pose interpolated to {summary['interpolated_to_fps']:g} fps, read back at "
-                     f"the file's frames: below {UPSAMPLE_BELOW_FPS:g} fps a run's flight spans a frame or two")
+                     f"the file's frames: below {UPSAMPLE_BELOW_FPS:g} fps (a loop's cycle: {CYCLE_BELOW_FPS:g}) a run's "
+                     "flight spans a frame or two")
     if summary["reference_frame"] is not None or summary.get("motion_start"):
         lines.append(f"  reference   {summary['reference_how']}")
     if summary.get("rest_pose_stands") is False:

@@ -24,18 +24,24 @@ from .signal import jitters
 # landings, smoothed by the spline, land their leaps late) and at 30 fps worse (40 better, 55 worse).
 # So it applies to 20 fps text-to-motion output and slower, not to film's 23.976 and 24 fps.
 UPSAMPLE_BELOW_FPS = 22.0  # fps
+# A loop's cycle (a game's walk or run: copies of it laid end to end, its joins given) has no leaps to
+# lose: interpolated, the suite's 12 cycles at 30 fps miss their stride by 3.99 -> 3.02 % (median; the
+# fast run 09_06 8.2 -> 2.5, none over 4 %), at 24 fps 4.02 -> 3.12 (3 runs over 4 % -> 0), at 40 fps
+# 3.32 -> 3.12, but at 60 fps 2.68 -> 3.36.
+CYCLE_BELOW_FPS = 31.0  # fps: 30 fps and slower (29.97 video, 25, 24)
 UPSAMPLE_TO_FPS = 120.0  # fps: the rate the stages were built and measured at (CMU's)
 MIN_FRAMES = 4  # frames of motion, at least, for a spline through them
 
 
 def upsample_factor(frame_time: float, n_frames: int, first: int, smooth: bool | None, com: np.ndarray,
                     gravity: float, joins: tuple[int, ...] = ()) -> int:
-    """Frames of the interpolated motion per input frame: 1 (none) at UPSAMPLE_BELOW_FPS and over,
-    on fewer than MIN_FRAMES frames of motion, on input asked to be smoothed, and on input that
-    jitters (``com`` (F, 3), the body-relative centre of mass: signal.jitters): a pose estimate's
-    noise, interpolated, reads as motion, and its filter is judged at the input's own rate."""
+    """Frames of the interpolated motion per input frame: 1 (none) at UPSAMPLE_BELOW_FPS and over
+    (CYCLE_BELOW_FPS for a loop's copies, ``joins`` given), on fewer than MIN_FRAMES frames of
+    motion, on input asked to be smoothed, and on input that jitters (``com`` (F, 3), the
+    body-relative centre of mass: signal.jitters): a pose estimate's noise, interpolated, reads as
+    motion, and its filter is judged at the input's own rate."""
     rate = 1.0 / frame_time
-    if rate >= UPSAMPLE_BELOW_FPS or n_frames - first < MIN_FRAMES or smooth:
+    if rate >= (CYCLE_BELOW_FPS if joins else UPSAMPLE_BELOW_FPS) or n_frames - first < MIN_FRAMES or smooth:
         return 1
     if smooth is None and jitters(com, frame_time, gravity, first, joins) is not None:
         return 1
