@@ -261,8 +261,8 @@ def _describe(summary: dict, output: str) -> str:
     ]
     if summary.get("interpolated_to_fps"):
         lines.append(f"  rate        grounded on the pose interpolated to {summary['interpolated_to_fps']:g} fps, read back at "
-                     f"the file's frames: below {UPSAMPLE_BELOW_FPS:g} fps (a loop's cycle: {CYCLE_BELOW_FPS:g}) a run's "
-                     "flight spans a frame or two")
+                     f"the file's frames (below {UPSAMPLE_BELOW_FPS:g} fps, a loop's cycle below {CYCLE_BELOW_FPS:g}: a run's "
+                     "flight spans only a few frames there, a touch-down a frame or less)")
     if summary["reference_frame"] is not None or summary.get("motion_start"):
         lines.append(f"  reference   {summary['reference_how']}")
     if summary.get("rest_pose_stands") is False:

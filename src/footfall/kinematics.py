@@ -247,12 +247,10 @@ def _hermite(values: np.ndarray, k: int) -> np.ndarray:
     tangents (C1, through every row; one-sided at the ends), k rows per interval. In numpy:
     scipy.interpolate's import alone takes ~0.6 s, more than a short clip's grounding."""
     tangent = np.gradient(values, axis=0)
-    s = (np.arange(k) / k)[:, None]
-    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
-    a, b, ta, tb = values[:-1, None], values[1:, None], tangent[:-1, None], tangent[1:, None]
-    shape = (-1,) + (1,) * (values.ndim - 1)
-    rows = (h00.reshape((1, k) + shape[1:]) * a + h10.reshape((1, k) + shape[1:]) * ta
-            + h01.reshape((1, k) + shape[1:]) * b + h11.reshape((1, k) + shape[1:]) * tb)
+    s = np.arange(k) / k
+    basis = np.stack([2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2])  # (4, k)
+    ends = np.stack([values[:-1], tangent[:-1], values[1:], tangent[1:]])  # (4, n - 1, ...)
+    rows = np.swapaxes(np.tensordot(basis.T, ends, axes=(1, 0)), 0, 1)  # (n - 1, k, ...)
     return np.concatenate([rows.reshape((-1,) + values.shape[1:]), values[-1:]])
 
 

@@ -485,7 +485,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
 def _interpolated_input(data: GroundingInput, motion: Motion, body: BodyModel, carrier: int, named_feet,
                         masses, k: int) -> GroundingInput:
     """``data`` from the motion interpolated k-fold from its first frame of motion on
-    (kinematics.interpolated; grounding.rate: below 22 fps): the contact points, their rotations,
+    (kinematics.interpolated; grounding.rate: below 22 fps, a loop's cycle below 31): the contact points, their rotations,
     the centre of mass, the hands and the head evaluated on it, a loop's joins where they fall."""
     fine = interpolated(motion, k, data.first)
     pose = forward_kinematics(fine, carrier, keep_rotations=tuple(j for chain in named_feet for j in chain),

@@ -69,7 +69,8 @@ class GroundingResult:
     starts_hanging_m: float | None = None  # the take starts hanging (its first grip): the feet's median height over the floor there
     loop: dict | None = None  # one cycle of a loop: period_frames, stride_m, velocity_mps (x, z), speed_mps
     footholds: list = field(default_factory=list)  # terrain.Foothold per support: foot, [start, stop), height, position
-    upsampled_by: int = 1  # the input was interpolated this many frames per frame to ground it (rate.py: below 24 fps)
+    upsampled_by: int = 1  # the input was interpolated this many frames per frame to ground it (rate.py: below 22 fps,
+    # a loop's cycle below 31)
 
     def __repr__(self) -> str:
         return (f"GroundingResult({self.method}: {len(self.translation)} frames, {self.contact.shape[1]} points, "
