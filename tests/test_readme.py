@@ -46,3 +46,21 @@ def test_the_make_targets_and_files_it_names_exist():
     for target in re.findall(r"`make ([a-z-]+)`", README):
         assert re.search(rf"^{target}:", makefile, re.M), target
     assert "dist/footfall_blender.zip" in (ROOT / "Makefile").read_text()
+
+
+def test_every_key_of_the_json_report_is_in_docs_report():
+    """docs/report.md's table names every key Result.summary() gives (the --report line), on a
+    bundled take and on one at 20 fps (interpolated): within_friction had gone unlisted."""
+    import sys
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import variants
+    from footfall import bvh
+    from footfall.pipeline import ground_motion, strip_bytes
+
+    table = (ROOT / "docs" / "report.md").read_text()
+    run = bvh.load(ROOT / "data" / "cmu_09_06_run.bvh")
+    for motion in (run, variants.decimated(run, 6)):
+        summary = ground_motion(bvh.parse_bvh(strip_bytes(motion))).summary()
+        missing = [key for key in summary if not re.search(rf"\b{re.escape(key)}\b", table)]
+        assert not missing, missing
