@@ -17,7 +17,7 @@ from .body import (TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYP
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
 from .grounding.checks import is_rate_warning
-from .grounding.rate import at_input_frames, fine_joins, upsample_factor
+from .grounding.rate import at_input_frames, fine_joins, read_at, upsample_factor
 from .grounding.signal import bridged, dropouts
 from .kinematics import forward_kinematics, interpolated
 
@@ -417,8 +417,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
     named_feet = feet_by_name(motion.skeleton, carrier.value)  # their rotations come with the one FK pass
     masses = segment_masses(motion.skeleton, carrier.value)
-    pose = forward_kinematics(motion, carrier.value, keep_rotations=tuple(j for chain in named_feet for j in chain),
-                              keep_positions=positions_needed(motion.skeleton, carrier.value), segments=masses)
+    pose = _pose(motion, carrier.value, named_feet, masses)
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units,
                       contacts=contacts, tpose=options.tpose, pose=pose)
     frame_time, fps_how = _frame_time(motion, options)
@@ -482,14 +481,20 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     return result
 
 
+def _pose(motion: Motion, carrier: int, named_feet, masses):
+    """The one kinematics pass the grounding reads: the centre of mass (``masses``), the named feet's
+    rotations and the positions the body model needs."""
+    return forward_kinematics(motion, carrier, keep_rotations=tuple(j for chain in named_feet for j in chain),
+                              keep_positions=positions_needed(motion.skeleton, carrier), segments=masses)
+
+
 def _interpolated_input(data: GroundingInput, motion: Motion, body: BodyModel, carrier: int, named_feet,
                         masses, k: int) -> GroundingInput:
     """``data`` from the motion interpolated k-fold from its first frame of motion on
     (kinematics.interpolated; grounding.rate: below 22 fps, a loop's cycle below 31): the contact points, their rotations,
     the centre of mass, the hands and the head evaluated on it, a loop's joins where they fall."""
     fine = interpolated(motion, k, data.first)
-    pose = forward_kinematics(fine, carrier, keep_rotations=tuple(j for chain in named_feet for j in chain),
-                              keep_positions=positions_needed(fine.skeleton, carrier), segments=masses)
+    pose = _pose(fine, carrier, named_feet, masses)
     points, rotations = _contact_motion(fine, body, pose, carrier, "footfall")
     hands, head_height = (None, None) if data.hands is None else _grip_parts(fine, body, pose,
                                                                              grip_joints(fine.skeleton, body.carrier.value))
@@ -755,28 +760,12 @@ def _ground_loop(motion: Motion, options: Options, period: int) -> Result:
 
 
 def _sliced(grounding: GroundingResult, frames: slice) -> GroundingResult:
-    """The grounding of ``frames`` of a longer one: its arrays cut, its ranges shifted and clipped,
-    its horizontal path starting at the origin."""
-    start, stop = frames.start, frames.stop
-
-    def ranges(items):
-        out = []
-        for a, b in items:
-            a2, b2 = max(a, start), min(b, stop)
-            if b2 > a2:
-                out.append((a2 - start, b2 - start))
-        return out
-
-    translation = grounding.translation[frames].copy()
-    translation[:, [0, 2]] -= translation[0, [0, 2]]
-    out = replace(grounding, translation=translation, contact=grounding.contact[frames],
-                  airborne=grounding.airborne[frames], flights=ranges(grounding.flights),
-                  grips=ranges(grounding.grips), seats=ranges(grounding.seats),
-                  within_friction=ranges(grounding.within_friction),
-                  clearance=None if grounding.clearance is None else grounding.clearance[frames],
-                  warnings=list(grounding.warnings),
-                  footholds=[replace(h, start=max(h.start, start) - start, stop=min(h.stop, stop) - start)
-                             for h in grounding.footholds if h.stop > start and h.start < stop])
+    """The grounding of ``frames`` of a longer one (grounding.rate.read_at): its arrays cut, its
+    ranges shifted and clipped, its horizontal path starting at the origin."""
+    start = frames.start
+    out = read_at(grounding, np.arange(start, frames.stop))  # its arrays copies (indexed by an array)
+    out.translation[:, [0, 2]] -= out.translation[0, [0, 2]]
+    out.warnings = list(grounding.warnings)
     out.starts_in_air = bool(out.airborne[0]) if len(out.airborne) else False
     out.ends_in_air = bool(out.airborne[-1]) if len(out.airborne) else False
     out.starts_hanging_m = grounding.starts_hanging_m if start == 0 else None

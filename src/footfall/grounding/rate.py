@@ -58,18 +58,14 @@ def fine_joins(joins: tuple[int, ...], first: int, k: int) -> tuple[int, ...]:
     return tuple(int(first + (j - first) * k) for j in joins)
 
 
-def at_input_frames(result: GroundingResult, n_frames: int, first: int, k: int) -> GroundingResult:
-    """``result``, found on the motion interpolated k-fold, at the input's ``n_frames`` frames:
-    each per-frame array at the input's frames, each range [a, b) the input frames inside it (a
-    flight between two input frames leaves none of them in the air, and is dropped; two that meet,
-    a touch-down between two input frames, are one), the toes held counted in the input's
-    transitions."""
-    at = fine_frames(n_frames, first, k)
-
+def read_at(result: GroundingResult, at: np.ndarray) -> GroundingResult:
+    """``result`` at its frames ``at`` (increasing), renumbered 0 .. len(at) - 1: each per-frame array
+    there, each range [a, b) the frames of ``at`` inside it (one with none dropped; two that then
+    meet, parted by frames ``at`` leaves out, one), the footholds alike."""
     def inside(ranges: list[tuple[int, int]]) -> list[tuple[int, int]]:
         out: list[tuple[int, int]] = []
         for a, b in ((int(np.searchsorted(at, a)), int(np.searchsorted(at, b))) for a, b in ranges):
-            if b > a and out and a <= out[-1][1]:  # a touch-down between two input frames: one range there
+            if b > a and out and a <= out[-1][1]:
                 out[-1] = (out[-1][0], max(b, out[-1][1]))
             elif b > a:
                 out.append((a, b))
@@ -81,5 +77,14 @@ def at_input_frames(result: GroundingResult, n_frames: int, first: int, k: int) 
                    airborne=result.airborne[at], flights=inside(result.flights),
                    clearance=None if result.clearance is None else result.clearance[at],
                    grips=inside(result.grips), seats=inside(result.seats),
-                   within_friction=inside(result.within_friction), toes_held=int(round(result.toes_held / k)),
-                   footholds=[h for h in holds if h.stop > h.start], upsampled_by=k)
+                   within_friction=inside(result.within_friction),
+                   footholds=[h for h in holds if h.stop > h.start])
+
+
+def at_input_frames(result: GroundingResult, n_frames: int, first: int, k: int) -> GroundingResult:
+    """``result``, found on the motion interpolated k-fold, at the input's ``n_frames`` frames
+    (read_at: a flight between two input frames leaves none of them in the air, and is dropped;
+    two parted by a touch-down between two input frames are one), the toes held counted in the
+    input's transitions."""
+    return replace(read_at(result, fine_frames(n_frames, first, k)), toes_held=int(round(result.toes_held / k)),
+                   upsampled_by=k)
