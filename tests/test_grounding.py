@@ -240,6 +240,28 @@ def test_a_run_takes_off_at_the_speed_its_push_gives(monkeypatch):
     assert pushed < 0.75 * median_kept, (pushed, median_kept)
 
 
+def test_the_body_turning_moves_the_grounds_force_off_the_lever(monkeypatch):
+    """The ground's force passes the centre of mass by the moment that changes the body's angular
+    momentum about it: through a take-off and a landing the body swings its arms and turns, and
+    the inverted pendulum alone, the force along the line from the support to the COM, had the
+    forward jumps' push 0.06-0.16 m/s short of the truth's (docs/decisions.md). With the
+    angular momentum's rate (kinematics.angular_momentum), the bundled vertical jump drifts
+    4.0 % against 6.7 and ends 2.9 cm from its true end against 4.9; the bundled walk, no flight,
+    is the same to the micrometre."""
+    from footfall import pipeline
+
+    def scores(path) -> dict:
+        truth = truth_from(bvh.load(path), Options())[0]
+        return score(truth, ground_motion(stripped(path)).grounding.translation, 0.0)
+
+    turning = {path: scores(path) for path in (JUMP, WALK)}
+    monkeypatch.setattr(pipeline, "angular_momentum", lambda motion, *args: np.zeros((motion.n_frames, 3)))
+    along_the_lever = {path: scores(path) for path in (JUMP, WALK)}
+    assert turning[JUMP]["drift_pct"] < 0.7 * along_the_lever[JUMP]["drift_pct"], (turning, along_the_lever)
+    assert turning[JUMP]["final_h_err_m"] < 0.7 * along_the_lever[JUMP]["final_h_err_m"]
+    assert abs(turning[WALK]["final_h_err_m"] - along_the_lever[WALK]["final_h_err_m"]) < 1e-6
+
+
 def test_two_planted_feet_brake_from_between_them():
     """Two feet planted alike share the ground's force: its line runs from between them, so a
     body centred over both has no lever sideways (read from the lowest pad alone it had half the
@@ -264,7 +286,9 @@ def test_standing_long_jumps_land_on_two_feet(monkeypatch):
     """CMU 01_01's ten standing long jumps land on both feet. The landing's braking, carried back
     to each flight, was read about the lowest pad alone, one foot, 15 cm beside the centre of
     mass: the flights flew 0.17 m/s off the truth's velocity on average; about the planted feet
-    together (momentum.feet_support_lever), 0.13."""
+    together (momentum.feet_support_lever), 0.13. With the body's turning in the ground's force
+    (the angular momentum's rate, momentum.pendulum_acceleration): 0.15 about one foot, 0.09
+    about both."""
     path = SHARED / "cmu_01_01_forward_jumps_turn_around.bvh"
     motion = bvh.load(path)
     truth, _ = truth_from(motion, Options())
@@ -284,7 +308,7 @@ def test_standing_long_jumps_land_on_two_feet(monkeypatch):
     between = flight_velocity_error()
     monkeypatch.setattr(footfall_stage, "feet_support_lever", lambda *args: args[-1])  # the lowest pad's lever
     lowest_pad = flight_velocity_error()
-    assert between < 0.145 and lowest_pad > 0.16, (between, lowest_pad)
+    assert between < 0.11 and lowest_pad > 0.14, (between, lowest_pad)
 
 
 @needs_shared
@@ -841,16 +865,17 @@ def test_jitter_at_30_fps_does_not_shorten_the_path(path, most):
 def test_the_jitter_filter_keeps_a_clean_captures_path(path, most):
     """Smoothed though clean (``--smooth``), a capture keeps its path: the filter, Winter's 6 Hz
     Butterworth run both ways, passes what moves under ~5 Hz nearly whole. The bundled walk
-    drifts within 0.1 points of its unsmoothed reading, the jump 0.8 (6.7 % against 5.9: its
-    landing's two feet share the braking by weights the filter steadies; 0.2 about the lowest
-    pad alone), the fast run 0.5. The Gaussian of the same 3 dB point took the stance's edges
-    with the noise: 1.8, 2.9 and 3.1 points more."""
+    drifts within 0.1 points of its unsmoothed reading, the fast run 0.5, and the jump less
+    smoothed than not (2.6 % against 4.0: its landing's two feet share the braking by weights the
+    filter steadies; 6.7 against 5.9 before the body's turning was in the pendulum). The Gaussian
+    of the same 3 dB point took the stance's edges with the noise: 1.8, 2.9 and 3.1 points more.
+    What is asserted is the cost: smoothing adds at most ``most`` points."""
     motion = bvh.load(path)
     truth, _ = truth_from(motion, Options())
     clip = bvh.parse_bvh(strip_bytes(motion))
     drift = [score(truth, ground_motion(clip, Options(smooth=smooth)).grounding.translation, 0.0)["drift_pct"]
              for smooth in (False, True)]
-    assert abs(drift[1] - drift[0]) < most, drift
+    assert drift[1] - drift[0] < most, drift
 
 
 def _two_feet_walking(heel_above_toes: np.ndarray, frames: int = 240, dt: float = 1 / 120):
@@ -1335,24 +1360,27 @@ def test_a_loop_reads_the_same_wherever_its_cycle_was_cut():
 
 
 def test_a_clean_loop_is_not_read_as_jittery_at_its_joins():
-    """The bundled DAZ run at 30 fps: its suite cycle (23 frames) and the cycles begun 8 and 9
-    frames later, laid end to end, jump by the cycle's mismatch at each join of the copies. Those
-    frames had put the clean capture's frame noise over the jitter bound (1.61 mm against 1.59),
-    and the filter for a video solve's jitter smoothed it: stride errors 3.7-4.0 %, where the
-    other phases of the same cycle score 1.4-3.2. Left out of the noise measure, the joins leave
-    them clean. Grounded at 30 fps they came out within 1.7 %; a cycle at 30 fps is now grounded on
-    its pose interpolated (grounding.rate.CYCLE_BELOW_FPS), 3.0, 1.3 and 1.2 %."""
+    """The bundled DAZ run at 30 fps: its suite cycle (23 frames) begun at each of 12 phases, laid
+    end to end, jumps by the cycle's mismatch at each join of the copies. Those frames had put the
+    clean capture's frame noise over the jitter bound (1.61 mm against 1.59), and the filter for a
+    video solve's jitter smoothed it: stride errors 3.7-4.0 % at the phases 0, 8 and 9, where the
+    other phases of the same cycle scored 1.4-3.2. Left out of the noise measure, the joins leave
+    every phase clean. A cycle at 30 fps is now grounded on its pose interpolated
+    (grounding.rate.CYCLE_BELOW_FPS): the 12 phases' stride error median 1.0 % (1.2 before the
+    body's turning was in the pendulum; 1.6 smoothed, phases 0-4 at 6-8 %), the worst 5.1 (4.3)."""
     import suite
     import variants
 
     run = variants.decimated(bvh.load(DAZ_RUN), 4)
     a, b = suite.loop_cycle(run)
-    for shift in (0, 8, 9):
+    errors = []
+    for shift in range(12):
         cycle = variants.cut(run, a + shift, b + shift + 1)
         truth, _ = truth_from(cycle, Options(), flights=[])
         looped = ground_motion(bvh.parse_bvh(strip_bytes(cycle)))
         assert looped.grounding.loop and looped.grounding.smoothed_how is None, shift
-        assert score(truth, looped.grounding.translation, 0.0)["net_err_pct"] < 3.5, shift
+        errors.append(score(truth, looped.grounding.translation, 0.0)["net_err_pct"])
+    assert np.median(errors) < 1.4 and max(errors) < 6.0, errors
 
 
 def test_a_take_is_no_loop():

@@ -77,3 +77,47 @@ def test_position_channels_replace_the_offset():
     assert pose.positions[0, 0].tolist() == [1, 2, 3]  # not 101 102 103
     assert pose.positions[0, 1].tolist() == [1, 2, 3]  # B's channels (0 0 0) replace its offset
     assert np.allclose(pose.positions[0, 2], [1, 2, 4])  # Xrotation 90 turns +Y into +Z
+
+
+def _turning(motion, frame: int, rate: float, n_frames: int):
+    """``motion``'s pose at ``frame`` held for ``n_frames`` while the whole body turns about the
+    world's vertical (+Y) at ``rate`` rad/s: the root's rotation channels re-derived for
+    Ry(rate t) R0 (scipy), every other value kept."""
+    root = motion.skeleton.joints[0]
+    names = [c for c in root.channels if c.endswith("rotation")]
+    columns = [root.first_channel + root.channels.index(c) for c in names]
+    order = "".join(c[0] for c in names)
+    start = Rotation.from_euler(order, motion.values[frame, columns], degrees=True)
+    dt = motion.frame_time
+    values = np.tile(motion.values[frame], (n_frames, 1))
+    turned = Rotation.from_euler("Y", rate * dt * np.arange(n_frames)[:, None]) * start
+    values[:, columns] = turned.as_euler(order, degrees=True)
+    return motion.with_values(values)
+
+
+def test_angular_momentum_of_a_body_turning_whole(monkeypatch):
+    """A rigid body turning at omega about the vertical has, about its centre of mass, the
+    angular momentum sum m u x (omega x u) / M (u: each point mass from the COM): the bundled
+    run's pose at frame 50 turned at 2 rad/s, its segments as point masses at their midpoints.
+    Central differences leave (omega dt)^2 / 6 of it; the ends (one-sided) are left out. Computed
+    a few frames at a time it is the same; in axes scaled by 2, four times it."""
+    from footfall import kinematics
+    from footfall.body import segment_masses
+
+    motion = _turning(bvh.load(RUN), 50, 2.0, 40)
+    segments = segment_masses(motion.skeleton, 0)
+    pose = forward_kinematics(motion, 0)
+    masses = np.array([m for _, _, m in segments])
+    middle = np.stack([0.5 * (pose.at(p) + pose.at(c)) for p, c, _ in segments], axis=1)
+    u = middle - np.einsum("s,fsj->fj", masses, middle)[:, None] / masses.sum()
+    omega = np.array([0.0, 2.0, 0.0])
+    expected = np.einsum("s,fsj->fj", masses, np.cross(u, np.cross(omega, u))) / masses.sum()
+    spin = kinematics.angular_momentum(motion, 0, segments, motion.frame_time, np.eye(3))
+    inner = slice(1, -1)
+    assert np.abs(spin[inner] - expected[inner]).max() < 1e-4 * np.abs(expected[inner, 1]).max()
+    # 6.5 CMU units^2 / s: a radius of gyration about the vertical of 0.10 m, a standing adult's
+    assert 0.08 < np.sqrt(expected[inner, 1].min() / 2.0) * 0.05644 < 0.15
+    monkeypatch.setattr(kinematics, "SPIN_CHUNK_FRAMES", 7)
+    assert np.allclose(kinematics.angular_momentum(motion, 0, segments, motion.frame_time, np.eye(3)), spin,
+                       rtol=0, atol=1e-9)
+    assert np.allclose(kinematics.angular_momentum(motion, 0, segments, motion.frame_time, 2 * np.eye(3)), 4 * spin)

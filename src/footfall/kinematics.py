@@ -234,6 +234,41 @@ def _forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None =
     return Pose(kept=kept_positions, carrier_parent_rotation=parent_rotation, rotations=kept, com=com)
 
 
+SPIN_CHUNK_FRAMES = 20000  # frames whose segment positions angular_momentum holds at once
+
+
+def angular_momentum(motion: Motion, carrier: int, segments, frame_time: float, axes: np.ndarray) -> np.ndarray:
+    """(frames, 3) the body's angular momentum about its centre of mass per unit of its mass:
+    each segment a point mass at its midpoint (``segments``: (parent, child, mass), as
+    forward_kinematics takes them), sum of m (r - c) x (v - v_c) over the total mass, which is
+    sum m r x v / M - c x v_c (velocities by central differences, np.gradient). Positions are
+    turned by ``axes`` (3x3: file axes and units to the frame wanted, e.g. canonical metres) first.
+    The carrier's own translation moves every point alike and leaves it unchanged, so the pose
+    alone gives it. Computed SPIN_CHUNK_FRAMES at a time, one frame of overlap either side."""
+    n_frames = motion.n_frames
+    joints = sorted({j for parent, child, _ in segments for j in (parent, child)})
+    masses = np.array([m for _, _, m in segments], float)
+    total = float(masses.sum())
+    out = np.zeros((n_frames, 3))
+    if n_frames < 2 or not len(segments) or not total > 0:
+        return out
+    for start in range(0, n_frames, SPIN_CHUNK_FRAMES):
+        stop = min(n_frames, start + SPIN_CHUNK_FRAMES)
+        lo, hi = max(0, start - 1), min(n_frames, stop + 1)
+        pose = forward_kinematics(motion.with_values(motion.values[lo:hi]), carrier, joints=joints,
+                                  keep_positions=joints)
+        moment, com, com_velocity = (np.zeros((hi - lo, 3)) for _ in range(3))
+        for (parent, child, mass) in segments:
+            middle = 0.5 * (pose.kept[parent] + pose.kept[child]) @ axes.T
+            velocity = np.gradient(middle, frame_time, axis=0)
+            moment += mass * np.cross(middle, velocity)
+            com += mass * middle
+            com_velocity += mass * velocity
+        spin = moment / total - np.cross(com / total, com_velocity / total)
+        out[start:stop] = spin[start - lo:start - lo + (stop - start)]
+    return out
+
+
 def world_positions(motion: Motion, joints: list[int] | None = None) -> np.ndarray:
     """(frames, joints, 3) every joint's (or ``joints``') world position, End Sites included, in
     the file's axes and units, the motion's own translation applied (carrier -1: none left out)."""

@@ -19,7 +19,7 @@ from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingR
 from .grounding.checks import is_rate_warning
 from .grounding.rate import at_input_frames, fine_joins, read_at, upsample_factor
 from .grounding.signal import bridged, dropouts
-from .kinematics import forward_kinematics, interpolated
+from .kinematics import angular_momentum, forward_kinematics, interpolated
 
 
 @dataclass(frozen=True)
@@ -446,7 +446,9 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                           radii=np.array([p.radius * float(body.units.value) + options.sole
                                           for p in body.contact_points]),
                           smooth=options.smooth, hands=hands, head_height=head_height,
-                          hold_toes=options.hold_toes, terrain=options.floor, seats=options.hang, joins=joins)
+                          hold_toes=options.hold_toes, terrain=options.floor, seats=options.hang, joins=joins,
+                          spin=(angular_momentum(motion, carrier.value, masses, frame_time, body.canonical)
+                                if options.method == "footfall" else None))
     k = (upsample_factor(frame_time, len(points), first, options.smooth, com, GRAVITY, joins)
          if options.method == "footfall" else 1)
     solved_on = data if k == 1 else _interpolated_input(data, motion, body, carrier.value, named_feet, masses, k)
@@ -498,7 +500,8 @@ def _interpolated_input(data: GroundingInput, motion: Motion, body: BodyModel, c
     points, rotations = _contact_motion(fine, body, pose, carrier, "footfall")
     hands, head_height = (None, None) if data.hands is None else _grip_parts(fine, body, pose,
                                                                              grip_joints(fine.skeleton, body.carrier.value))
-    return replace(data, points=points, com=pose.com @ body.canonical.T, frame_time=data.frame_time / k,
+    spin = None if data.spin is None else angular_momentum(fine, carrier, masses, data.frame_time / k, body.canonical)
+    return replace(data, points=points, com=pose.com @ body.canonical.T, frame_time=data.frame_time / k, spin=spin,
                    point_rotations=rotations, hands=hands, head_height=head_height,
                    joins=fine_joins(data.joins, data.first, k))
 
@@ -537,7 +540,8 @@ def _solve_at_size(data: GroundingInput, method: str, size: float) -> GroundingR
     adult = replace(data, points=data.points * k, com=data.com * k, frame_time=data.frame_time / np.sqrt(size),
                     ground=data.ground * k, radii=None if data.radii is None else data.radii * k,
                     hands=None if data.hands is None else data.hands * k,
-                    head_height=None if data.head_height is None else data.head_height * k)
+                    head_height=None if data.head_height is None else data.head_height * k,
+                    spin=None if data.spin is None else data.spin * size ** -1.5)  # length^2 / time
     result = solve(adult, method)
     result.translation = result.translation * size
     if result.radii is not None:
@@ -574,6 +578,7 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
                 data, points=data.points * k, com=data.com * k,
                 hands=None if data.hands is None else data.hands * k,
                 head_height=None if data.head_height is None else data.head_height * k,
+                spin=None if data.spin is None else data.spin * k * k,
                 radii=np.array([p.radius * UNITS_TO_M[name] + options.sole for p in body.contact_points])),
                 "footfall", body_size(body, UNITS_TO_M[name]))
     ratios = {name: result.gravity_ratio for name, result in tries.items()}

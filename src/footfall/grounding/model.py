@@ -39,6 +39,8 @@ class GroundingInput:
     joins: tuple[int, ...] = ()  # frames at which one copy of a loop's cycle follows another: the pose
     # jumps there by the cycle's mismatch, a cut, not by motion
     terrain: str = "auto"  # "auto": footholds at distinct heights are terrain; "flat": one floor; "terrain"
+    spin: np.ndarray | None = None  # (frames, 3) the body's angular momentum about its centre of mass per unit
+    # mass, m^2/s (kinematics.angular_momentum): the ground's force passes the COM by the moment that changes it
 
 
 @dataclass

@@ -78,23 +78,33 @@ def feet_support_lever(weights: np.ndarray, points: np.ndarray, heights: np.ndar
 
 
 def pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float,
-                          first: int, pushes_only: bool = False) -> np.ndarray:
-    """(F, 2) horizontal COM acceleration while supported, from the inverted-pendulum relation:
-    the ground's force points from the support (the lowest pad) to the centre of mass, and its
-    vertical part is m (g + a_v), so a_h = (g + a_v) (COM - support)_h / (COM height). ``lever``:
-    support_lever; ``height``: the supported COM's height above the floor, a_v from it, smoothed
-    like the flight test. ``pushes_only``: the ground cannot pull, g + a_v at least 0 (a frame
-    falling faster than gravity, at a take-off, would turn the lever around)."""
+                          first: int, pushes_only: bool = False, spin: np.ndarray | None = None) -> np.ndarray:
+    """(F, 2) horizontal COM acceleration while supported, from the moments about the centre of
+    mass: the ground's force F acts at the support p (the lowest pad), its vertical part is
+    m (g + a_v), and its moment (p - COM) x F is the rate of the body's angular momentum L about
+    the COM. So a_h = (g + a_v) (COM - p)_h / h + (dL_z/dt, -dL_x/dt) / (m h), h the COM's height:
+    the inverted pendulum, with the force passing the COM where the body turns (arms swung
+    forward at a take-off; the forward jumps' push, on the pendulum alone, fell 0.06-0.16 m/s
+    short of the truth's). ``lever``: support_lever; ``height``: the supported COM's height
+    above the floor, a_v from it, smoothed like the flight test; ``spin``: (F, 3) L per unit mass
+    (GroundingInput.spin), smoothed alike before its rate is taken; None leaves the term out.
+    ``pushes_only``: the ground cannot pull, g + a_v at least 0 (a frame falling faster than
+    gravity, at a take-off, would turn the lever around)."""
     vertical = smoothed_acceleration(height, dt, first)
     push = np.maximum(gravity + vertical, 0.0) if pushes_only else gravity + vertical
-    return push[:, None] * lever / np.maximum(height, PENDULUM_MIN_HEIGHT)[:, None]
+    over_height = 1.0 / np.maximum(height, PENDULUM_MIN_HEIGHT)[:, None]
+    acceleration = push[:, None] * lever * over_height
+    if spin is not None and len(spin) > 1:
+        rate = np.column_stack([np.gradient(smoothed(spin[:, axis], dt, first), dt) for axis in (2, 0)])
+        acceleration += rate * np.array([1.0, -1.0]) * over_height
+    return acceleration
 
 
 def pendulum_velocity_change(lever: np.ndarray, height: np.ndarray, dt: float, gravity: float, first: int,
-                             pushes_only: bool = False) -> np.ndarray:
+                             pushes_only: bool = False, spin: np.ndarray | None = None) -> np.ndarray:
     """(F, 2) the integrated horizontal acceleration while supported (pendulum_acceleration): a
     landing's braking, a take-off's push."""
-    return np.cumsum(pendulum_acceleration(lever, height, dt, gravity, first, pushes_only), axis=0) * dt
+    return np.cumsum(pendulum_acceleration(lever, height, dt, gravity, first, pushes_only, spin), axis=0) * dt
 
 
 def _friction_limited(pinned: np.ndarray, start: np.ndarray, vertical_change: np.ndarray,
