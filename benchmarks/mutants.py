@@ -94,6 +94,12 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
     ("a coarse flight's rest never searched", "grounding/flights.py",
      "        if coarse_landing.get(k, n) > solved[-1][1] + stance_frames:",
      "        if False:"),
+    ("the body's turning with its sign flipped", "grounding/momentum.py",
+     "        acceleration += rate * np.array([1.0, -1.0]) * over_height",
+     "        acceleration += rate * np.array([-1.0, 1.0]) * over_height"),
+    ("a loop's joins in the angular momentum", "grounding/footfall.py",
+     "    spin = _spin_across_joins(data.spin, data.joins, dt)",
+     "    spin = data.spin"),
 ]
 
 

@@ -245,7 +245,7 @@ def test_the_body_turning_moves_the_grounds_force_off_the_lever(monkeypatch):
     momentum about it: through a take-off and a landing the body swings its arms and turns, and
     the inverted pendulum alone, the force along the line from the support to the COM, had the
     forward jumps' push 0.06-0.16 m/s short of the truth's (docs/decisions.md). With the
-    angular momentum's rate (kinematics.angular_momentum), the bundled vertical jump drifts
+    angular momentum's rate (kinematics.forward_kinematics' spin), the bundled vertical jump drifts
     4.0 % against 6.7 and ends 2.9 cm from its true end against 4.9; the bundled walk, no flight,
     is the same to the micrometre."""
     from footfall import pipeline
@@ -255,7 +255,7 @@ def test_the_body_turning_moves_the_grounds_force_off_the_lever(monkeypatch):
         return score(truth, ground_motion(stripped(path)).grounding.translation, 0.0)
 
     turning = {path: scores(path) for path in (JUMP, WALK)}
-    monkeypatch.setattr(pipeline, "angular_momentum", lambda motion, *args: np.zeros((motion.n_frames, 3)))
+    monkeypatch.setattr(pipeline, "spin_in", lambda spin, *args: np.zeros_like(spin))
     along_the_lever = {path: scores(path) for path in (JUMP, WALK)}
     assert turning[JUMP]["drift_pct"] < 0.7 * along_the_lever[JUMP]["drift_pct"], (turning, along_the_lever)
     assert turning[JUMP]["final_h_err_m"] < 0.7 * along_the_lever[JUMP]["final_h_err_m"]

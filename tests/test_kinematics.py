@@ -99,25 +99,28 @@ def test_angular_momentum_of_a_body_turning_whole(monkeypatch):
     """A rigid body turning at omega about the vertical has, about its centre of mass, the
     angular momentum sum m u x (omega x u) / M (u: each point mass from the COM): the bundled
     run's pose at frame 50 turned at 2 rad/s, its segments as point masses at their midpoints.
-    Central differences leave (omega dt)^2 / 6 of it; the ends (one-sided) are left out. Computed
-    a few frames at a time it is the same; in axes scaled by 2, four times it."""
+    Central differences leave (omega dt)^2 / 6 of it; the ends (one-sided) are left out. Split
+    in two halves on two threads it is the same (the frames at the split get their velocities
+    across it); in axes scaled by 2 it is four times it, mirrored in z its x and y turn over."""
     from footfall import kinematics
     from footfall.body import segment_masses
 
     motion = _turning(bvh.load(RUN), 50, 2.0, 40)
     segments = segment_masses(motion.skeleton, 0)
-    pose = forward_kinematics(motion, 0)
+    pose = forward_kinematics(motion, 0, segments=segments, spin=True)
     masses = np.array([m for _, _, m in segments])
     middle = np.stack([0.5 * (pose.at(p) + pose.at(c)) for p, c, _ in segments], axis=1)
     u = middle - np.einsum("s,fsj->fj", masses, middle)[:, None] / masses.sum()
     omega = np.array([0.0, 2.0, 0.0])
     expected = np.einsum("s,fsj->fj", masses, np.cross(u, np.cross(omega, u))) / masses.sum()
-    spin = kinematics.angular_momentum(motion, 0, segments, motion.frame_time, np.eye(3))
+    spin = kinematics.spin_in(pose.spin, np.eye(3), motion.frame_time)
     inner = slice(1, -1)
     assert np.abs(spin[inner] - expected[inner]).max() < 1e-4 * np.abs(expected[inner, 1]).max()
     # 6.5 CMU units^2 / s: a radius of gyration about the vertical of 0.10 m, a standing adult's
     assert 0.08 < np.sqrt(expected[inner, 1].min() / 2.0) * 0.05644 < 0.15
-    monkeypatch.setattr(kinematics, "SPIN_CHUNK_FRAMES", 7)
-    assert np.allclose(kinematics.angular_momentum(motion, 0, segments, motion.frame_time, np.eye(3)), spin,
-                       rtol=0, atol=1e-9)
-    assert np.allclose(kinematics.angular_momentum(motion, 0, segments, motion.frame_time, 2 * np.eye(3)), 4 * spin)
+    monkeypatch.setattr(kinematics, "PARALLEL_ABOVE", 10)
+    split = forward_kinematics(motion, 0, segments=segments, spin=True).spin
+    assert np.allclose(split, pose.spin, rtol=0, atol=1e-9)
+    assert np.allclose(kinematics.spin_in(pose.spin, 2 * np.eye(3), motion.frame_time), 4 * spin)
+    assert np.allclose(kinematics.spin_in(pose.spin, np.diag([1.0, 1.0, -1.0]), motion.frame_time),
+                       spin * [-1.0, -1.0, 1.0])

@@ -101,6 +101,8 @@ class Pose:
     carrier_parent_rotation: np.ndarray  # (frames, 3, 3): maps the carrier's local translation to world
     rotations: dict[int, np.ndarray]  # world rotations kept on request
     com: np.ndarray | None = None  # (frames, 3) mass-weighted segment midpoints, when segments were given
+    spin: np.ndarray | None = None  # (frames, 3) angular momentum about the COM per unit mass and per frame
+    # (file axes and units, time in frames), when asked for with the segments (forward_kinematics)
 
     def at(self, joint: int) -> np.ndarray:
         return self.kept[joint]
@@ -122,20 +124,26 @@ PARALLEL_ABOVE = 20000  # frames: longer clips are split in two halves computed 
 
 
 def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = None,
-                       keep_rotations: tuple[int, ...] = (), keep_positions=None, segments=None) -> Pose:
+                       keep_rotations: tuple[int, ...] = (), keep_positions=None, segments=None,
+                       spin: bool = False) -> Pose:
     """World positions with ``carrier``'s local translation set to zero (its rotation kept).
 
     ``joints`` limits the work to those joints and their ancestors (default: all);
     ``keep_positions`` the joints whose positions are returned (default: all evaluated);
     ``segments``, (parent, child, mass) triples, makes it also return the centre of mass
-    (the sum of mass * segment midpoint, in segment order).
+    (the sum of mass * segment midpoint, in segment order); ``spin`` with them, the angular
+    momentum about it per unit mass (each segment a point mass at its midpoint: sum m r x v / M
+    - c x v_c, velocities by central differences per frame). The carrier's translation moves
+    every point alike and leaves that unchanged, so the pose alone gives it.
     A point below the carrier then sits at ``positions + carrier_parent_rotation @ t``
     for a carrier translation ``t``. Frames are independent, so a long clip is computed in
-    two halves on two threads (numpy releases the GIL): the same numbers, sooner.
+    two halves on two threads (numpy releases the GIL): the same numbers, sooner (the two
+    frames where the halves meet get their velocities from a pass over the four around them).
     """
     n_frames = motion.values.shape[0]
+    spin = bool(spin and segments)
     if n_frames <= PARALLEL_ABOVE or (os.cpu_count() or 1) < 2:
-        return _forward_kinematics(motion, carrier, joints, keep_rotations, keep_positions, segments)
+        return _forward_kinematics(motion, carrier, joints, keep_rotations, keep_positions, segments, spin=spin)
     from concurrent.futures import ThreadPoolExecutor
 
     half = n_frames // 2
@@ -144,6 +152,7 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
     kept = {j: np.empty((n_frames, 3)) for j in probe.kept}
     rotations = {j: np.empty((n_frames, 3, 3)) for j in probe.rotations}
     com = None if probe.com is None else np.zeros((n_frames, 3))
+    turning = np.zeros((n_frames, 3)) if spin else None
     identity = probe.carrier_parent_rotation.strides[0] == 0
     parent = np.broadcast_to(np.eye(3), (n_frames, 3, 3)) if identity else np.empty((n_frames, 3, 3))
 
@@ -151,19 +160,24 @@ def forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = 
         _forward_kinematics(motion.with_values(motion.values[rows]), carrier, joints, keep_rotations, keep_positions,
                             segments, out=({j: a[rows] for j, a in kept.items()},
                                            {j: a[rows] for j, a in rotations.items()},
-                                           None if com is None else com[rows], None if identity else parent[rows]))
+                                           None if com is None else com[rows], None if identity else parent[rows],
+                                           None if turning is None else turning[rows]), spin=spin)
 
     with ThreadPoolExecutor(max_workers=2) as pool:  # each half writes its rows: no copies to join
         list(pool.map(run, [slice(0, half), slice(half, n_frames)]))
-    return Pose(kept=kept, carrier_parent_rotation=parent, rotations=rotations, com=com)
+    if turning is not None:  # the frames either side of the split, from central differences across it
+        across = _forward_kinematics(motion.with_values(motion.values[half - 2:half + 2]), carrier, joints, (),
+                                     [], segments, spin=True)
+        turning[half - 1:half + 1] = across.spin[1:3]
+    return Pose(kept=kept, carrier_parent_rotation=parent, rotations=rotations, com=com, spin=turning)
 
 
 def _forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None = None,
                         keep_rotations: tuple[int, ...] = (), keep_positions=None, segments=None,
-                        out=None) -> Pose:
-    """forward_kinematics on one thread; ``out`` = (positions, rotations, com, parent rotation)
-    arrays to write the results into instead of new ones."""
-    out_kept, out_rotations, out_com, out_parent = out or ({}, {}, None, None)
+                        out=None, spin: bool = False) -> Pose:
+    """forward_kinematics on one thread; ``out`` = (positions, rotations, com, parent rotation,
+    spin) arrays to write the results into instead of new ones."""
+    out_kept, out_rotations, out_com, out_parent, out_spin = out or ({}, {}, None, None, None)
     skeleton, values = motion.skeleton, motion.values
     n_frames, n_joints = values.shape[0], len(skeleton.joints)
     wanted = np.zeros(n_joints, bool)
@@ -178,6 +192,8 @@ def _forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None =
     kept_positions: dict[int, np.ndarray] = {}
     segment_of = {child: (parent, mass) for parent, child, mass in (segments or ())}
     com = (out_com if out_com is not None else np.zeros((n_frames, 3))) if segments else None
+    moment = np.zeros((n_frames, 3)) if spin and segments else None  # sum m r x v, then the spin
+    com_velocity = np.zeros((n_frames, 3)) if moment is not None else None
     if segments:
         order = [child for _, child, _ in segments]
         if order != sorted(order):
@@ -214,8 +230,11 @@ def _forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None =
             kept_positions[j] = stacked
         if j in segment_of:  # com += mass * 0.5 * (parent + child), in segment order
             parent_of_segment, mass = segment_of[j]
+            middle = [0.5 * (world_position[parent_of_segment][axis] + position[axis]) for axis in range(3)]
             for axis in range(3):
-                com[:, axis] += mass * 0.5 * (world_position[parent_of_segment][axis] + position[axis])
+                com[:, axis] += mass * middle[axis]
+            if moment is not None:
+                _add_moment(moment, com_velocity, middle, mass, n_frames)
         local = _local_entries(skeleton, values, j)
         if local is None:
             rotation = parent_rotation
@@ -231,42 +250,35 @@ def _forward_kinematics(motion: Motion, carrier: int, joints: list[int] | None =
             world_position.pop(parent, None)
     parent_rotation = (np.broadcast_to(np.eye(3), (n_frames, 3, 3)) if carrier_parent_rotation is None
                        else _stacked(carrier_parent_rotation, n_frames, out_parent))
-    return Pose(kept=kept_positions, carrier_parent_rotation=parent_rotation, rotations=kept, com=com)
+    turning = None
+    if moment is not None:
+        total = float(sum(mass for _, _, mass in segments))
+        turning = out_spin if out_spin is not None else np.empty((n_frames, 3))
+        turning[:] = moment / total - np.cross(com / total, com_velocity / total)
+    return Pose(kept=kept_positions, carrier_parent_rotation=parent_rotation, rotations=kept, com=com,
+                spin=turning)
 
 
-SPIN_CHUNK_FRAMES = 20000  # frames whose segment positions angular_momentum holds at once
+def _add_moment(moment: np.ndarray, com_velocity: np.ndarray, middle: list, mass: float, n_frames: int) -> None:
+    """moment += mass * r x v and com_velocity += mass * v for one segment's midpoint ``middle``
+    (three per-frame arrays, or constants), v by central differences in frames (np.gradient)."""
+    if n_frames < 2:
+        return
+    r = [np.broadcast_to(np.asarray(c, float), (n_frames,)) for c in middle]
+    v = [np.gradient(c) if c.strides[0] else np.zeros(n_frames) for c in r]
+    moment[:, 0] += mass * (r[1] * v[2] - r[2] * v[1])
+    moment[:, 1] += mass * (r[2] * v[0] - r[0] * v[2])
+    moment[:, 2] += mass * (r[0] * v[1] - r[1] * v[0])
+    for axis in range(3):
+        com_velocity[:, axis] += mass * v[axis]
 
 
-def angular_momentum(motion: Motion, carrier: int, segments, frame_time: float, axes: np.ndarray) -> np.ndarray:
-    """(frames, 3) the body's angular momentum about its centre of mass per unit of its mass:
-    each segment a point mass at its midpoint (``segments``: (parent, child, mass), as
-    forward_kinematics takes them), sum of m (r - c) x (v - v_c) over the total mass, which is
-    sum m r x v / M - c x v_c (velocities by central differences, np.gradient). Positions are
-    turned by ``axes`` (3x3: file axes and units to the frame wanted, e.g. canonical metres) first.
-    The carrier's own translation moves every point alike and leaves it unchanged, so the pose
-    alone gives it. Computed SPIN_CHUNK_FRAMES at a time, one frame of overlap either side."""
-    n_frames = motion.n_frames
-    joints = sorted({j for parent, child, _ in segments for j in (parent, child)})
-    masses = np.array([m for _, _, m in segments], float)
-    total = float(masses.sum())
-    out = np.zeros((n_frames, 3))
-    if n_frames < 2 or not len(segments) or not total > 0:
-        return out
-    for start in range(0, n_frames, SPIN_CHUNK_FRAMES):
-        stop = min(n_frames, start + SPIN_CHUNK_FRAMES)
-        lo, hi = max(0, start - 1), min(n_frames, stop + 1)
-        pose = forward_kinematics(motion.with_values(motion.values[lo:hi]), carrier, joints=joints,
-                                  keep_positions=joints)
-        moment, com, com_velocity = (np.zeros((hi - lo, 3)) for _ in range(3))
-        for (parent, child, mass) in segments:
-            middle = 0.5 * (pose.kept[parent] + pose.kept[child]) @ axes.T
-            velocity = np.gradient(middle, frame_time, axis=0)
-            moment += mass * np.cross(middle, velocity)
-            com += mass * middle
-            com_velocity += mass * velocity
-        spin = moment / total - np.cross(com / total, com_velocity / total)
-        out[start:stop] = spin[start - lo:start - lo + (stop - start)]
-    return out
+def spin_in(spin: np.ndarray, axes: np.ndarray, frame_time: float) -> np.ndarray:
+    """A Pose's spin (file axes and units, per frame) in the frame ``axes`` maps positions to
+    (3x3, e.g. file units to canonical metres) and per second: a cross product of two mapped
+    vectors is det(A) A^-T of theirs."""
+    axes = np.asarray(axes, float)
+    return spin @ (np.linalg.det(axes) * np.linalg.inv(axes)) / frame_time
 
 
 def world_positions(motion: Motion, joints: list[int] | None = None) -> np.ndarray:

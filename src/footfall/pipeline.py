@@ -19,7 +19,7 @@ from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingR
 from .grounding.checks import is_rate_warning
 from .grounding.rate import at_input_frames, fine_joins, read_at, upsample_factor
 from .grounding.signal import bridged, dropouts
-from .kinematics import angular_momentum, forward_kinematics, interpolated
+from .kinematics import forward_kinematics, interpolated, spin_in
 
 
 @dataclass(frozen=True)
@@ -417,7 +417,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     carrier = choose_carrier(motion.skeleton, motion.values, options.joint)
     named_feet = feet_by_name(motion.skeleton, carrier.value)  # their rotations come with the one FK pass
     masses = segment_masses(motion.skeleton, carrier.value)
-    pose = _pose(motion, carrier.value, named_feet, masses)
+    pose = _pose(motion, carrier.value, named_feet, masses, spin=options.method == "footfall")
     body = infer_body(motion, joint=options.joint, up=options.up, units=options.units,
                       contacts=contacts, tpose=options.tpose, pose=pose)
     frame_time, fps_how = _frame_time(motion, options)
@@ -447,8 +447,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                                           for p in body.contact_points]),
                           smooth=options.smooth, hands=hands, head_height=head_height,
                           hold_toes=options.hold_toes, terrain=options.floor, seats=options.hang, joins=joins,
-                          spin=(angular_momentum(motion, carrier.value, masses, frame_time, body.canonical)
-                                if options.method == "footfall" else None))
+                          spin=None if pose.spin is None else spin_in(pose.spin, body.canonical, frame_time))
     k = (upsample_factor(frame_time, len(points), first, options.smooth, com, GRAVITY, joins)
          if options.method == "footfall" else 1)
     solved_on = data if k == 1 else _interpolated_input(data, motion, body, carrier.value, named_feet, masses, k)
@@ -483,11 +482,11 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     return result
 
 
-def _pose(motion: Motion, carrier: int, named_feet, masses):
-    """The one kinematics pass the grounding reads: the centre of mass (``masses``), the named feet's
-    rotations and the positions the body model needs."""
+def _pose(motion: Motion, carrier: int, named_feet, masses, spin: bool = False):
+    """The one kinematics pass the grounding reads: the centre of mass (``masses``), with ``spin``
+    the angular momentum about it, the named feet's rotations and the positions the body model needs."""
     return forward_kinematics(motion, carrier, keep_rotations=tuple(j for chain in named_feet for j in chain),
-                              keep_positions=positions_needed(motion.skeleton, carrier), segments=masses)
+                              keep_positions=positions_needed(motion.skeleton, carrier), segments=masses, spin=spin)
 
 
 def _interpolated_input(data: GroundingInput, motion: Motion, body: BodyModel, carrier: int, named_feet,
@@ -496,11 +495,11 @@ def _interpolated_input(data: GroundingInput, motion: Motion, body: BodyModel, c
     (kinematics.interpolated; grounding.rate: below 22 fps, a loop's cycle below 31): the contact points, their rotations,
     the centre of mass, the hands and the head evaluated on it, a loop's joins where they fall."""
     fine = interpolated(motion, k, data.first)
-    pose = _pose(fine, carrier, named_feet, masses)
+    pose = _pose(fine, carrier, named_feet, masses, spin=data.spin is not None)
     points, rotations = _contact_motion(fine, body, pose, carrier, "footfall")
     hands, head_height = (None, None) if data.hands is None else _grip_parts(fine, body, pose,
                                                                              grip_joints(fine.skeleton, body.carrier.value))
-    spin = None if data.spin is None else angular_momentum(fine, carrier, masses, data.frame_time / k, body.canonical)
+    spin = None if pose.spin is None else spin_in(pose.spin, body.canonical, data.frame_time / k)
     return replace(data, points=points, com=pose.com @ body.canonical.T, frame_time=data.frame_time / k, spin=spin,
                    point_rotations=rotations, hands=hands, head_height=head_height,
                    joins=fine_joins(data.joins, data.first, k))

@@ -40,7 +40,7 @@ class GroundingInput:
     # jumps there by the cycle's mismatch, a cut, not by motion
     terrain: str = "auto"  # "auto": footholds at distinct heights are terrain; "flat": one floor; "terrain"
     spin: np.ndarray | None = None  # (frames, 3) the body's angular momentum about its centre of mass per unit
-    # mass, m^2/s (kinematics.angular_momentum): the ground's force passes the COM by the moment that changes it
+    # mass, m^2/s (kinematics.forward_kinematics' spin): the ground's force passes the COM by the moment that changes it
 
 
 @dataclass
