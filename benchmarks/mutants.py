@@ -97,9 +97,6 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
     ("the body's turning with its sign flipped", "grounding/momentum.py",
      "        acceleration += rate * np.array([1.0, -1.0]) * over_height",
      "        acceleration += rate * np.array([-1.0, 1.0]) * over_height"),
-    ("a loop's joins in the angular momentum", "grounding/footfall.py",
-     "    spin = _spin_across_joins(data.spin, data.joins, dt)",
-     "    spin = data.spin"),
 ]
 
 

@@ -1367,7 +1367,7 @@ def test_a_clean_loop_is_not_read_as_jittery_at_its_joins():
     other phases of the same cycle scored 1.4-3.2. Left out of the noise measure, the joins leave
     every phase clean. A cycle at 30 fps is now grounded on its pose interpolated
     (grounding.rate.CYCLE_BELOW_FPS): the 12 phases' stride error median 1.0 % (1.2 before the
-    body's turning was in the pendulum; 1.6 smoothed, phases 0-4 at 6-8 %), the worst 5.1 (4.3)."""
+    body's turning was in the pendulum; 1.6 smoothed, phases 0-4 at 6-8 %), the worst 5.0 (4.3)."""
     import suite
     import variants
 

@@ -164,12 +164,11 @@ def _carry_through_the_air(horizontal: np.ndarray, pinned_step: np.ndarray, step
     support, lever, flights, y = vertical.support, vertical.lever, vertical.flights, vertical.y
     com_h = com[:, [0, 2]]
     height = support.com_glued - support.floor
-    spin = _spin_across_joins(data.spin, data.joins, dt)
     braking = pendulum_velocity_change(feet_support_lever(weights, points, support.heights, com, data.point_feet, dt,
-                                                          lever), height, dt, g, first, spin=spin)
+                                                          lever), height, dt, g, first, spin=data.spin)
     feet_alone = _feet_alone(flights, data, hands, dt)
     pushing = (pendulum_velocity_change(weighted_support_lever(weights, points, com, lever), height, dt, g, first,
-                                        pushes_only=True, spin=spin)
+                                        pushes_only=True, spin=data.spin)
                if feet_alone.any() else None)
     velocities = flight_velocities((pinned_step + np.diff(com_h, axis=0)) / dt, vertical.airborne, flights, braking,
                                    dt, first, pushing, feet_alone)
@@ -304,18 +303,6 @@ def _away_from_joins(n_frames: int, joins: tuple[int, ...], dt: float) -> np.nda
     for join in joins:
         away[max(0, join - reach):join + reach] = False
     return away
-
-
-def _spin_across_joins(spin: np.ndarray | None, joins: tuple[int, ...], dt: float) -> np.ndarray | None:
-    """The angular momentum (GroundingInput.spin) bridged linearly over each of a loop's joins
-    (_away_from_joins): the pose jumps there by the cycle's mismatch, and its velocities with it."""
-    if spin is None or not joins:
-        return spin
-    away = _away_from_joins(len(spin), joins, dt)
-    if away.sum() < 2:
-        return spin
-    frames, kept = np.arange(len(spin)), np.flatnonzero(away)
-    return np.column_stack([np.interp(frames, kept, spin[kept, axis]) for axis in range(spin.shape[1])])
 
 
 def _calibrated_support(points: np.ndarray, com: np.ndarray, data: GroundingInput, floor) -> Support:
