@@ -523,6 +523,21 @@ def test_a_flight_searched_again_after_the_long_one_before_it():
         assert any(k < b and a < n for k, n in found), ((a, b), found)
 
 
+def test_a_flight_searched_again_that_lands_early_is_searched_on():
+    """A flight searched again from a landing (no coarse flight of its own) whose solved flight
+    lands a stance or more before its search's end has the rest of that searched on from there,
+    like a coarse one: `make bench`'s smooth random motion (benchmarks/make_inputs.py), in its
+    frames 49000-52000, stopped with a KeyError there (the landing looked up among the coarse
+    flights only). Its flights come out in order, apart, and the path finite."""
+    from make_inputs import SOURCE, smooth_values
+
+    motion = bvh.load(SOURCE)
+    result = ground_motion(motion.with_values(smooth_values(motion, 52000)[49000:].copy()))
+    flights = result.grounding.flights
+    assert len(flights) > 10 and np.isfinite(result.translation).all()
+    assert all(n <= k2 for (_, n), (k2, _) in zip(flights, flights[1:])), flights
+
+
 def _jittered(path, degrees: float, step: int = 1, seed: int = 0) -> bvh.Motion:
     """The clip (every ``step``-th frame) with white noise on every joint angle, as pose estimation
     gives (each frame solved on its own; ``seed`` draws it), its carrier's translation stripped."""

@@ -435,8 +435,9 @@ def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: n
             k2, n2, mismatch = fitter.refine(k, n, earliest, latest)
         solved.append((k2, n2) if np.isfinite(mismatch) else (k, n))
         rest = pending[1:]
-        if coarse_landing.get(k, n) > solved[-1][1] + stance_frames:  # landed a stance or more before its coarse
-            rest = [(k, coarse_landing[k])] + rest  # flight did: the rest of that is searched again from the landing
+        landing = coarse_landing.get(k, n)  # a flight searched again (not coarse) lands where its search ended
+        if landing > solved[-1][1] + stance_frames:  # landed a stance or more before its coarse flight
+            rest = [(k, landing)] + rest  # did: the rest of that is searched again from the landing
         pending = _after_landing(com_glued, rest, solved[-1][1], stance_frames, dt, gravity)
     return solved
 
