@@ -92,7 +92,7 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
      "    return np.concatenate([np.arange(first), first + k * np.arange(n_frames - first)])",
      "    return np.concatenate([np.arange(first), first + (k - 1) * np.arange(n_frames - first)])"),
     ("a coarse flight's rest never searched", "grounding/flights.py",
-     "        if coarse_landing.get(k, n) > solved[-1][1] + stance_frames:",
+     "        if landing > solved[-1][1] + stance_frames:",
      "        if False:"),
     ("the body's turning with its sign flipped", "grounding/momentum.py",
      "        acceleration += rate * np.array([1.0, -1.0]) * over_height",
