@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 SHARED ?= ../shared/data
 
-.PHONY: demo test fuzz eval bench clean setup browser-deps blender-addon test-blender mutate
+.PHONY: demo test fuzz eval bench large clean setup browser-deps blender-addon test-blender mutate
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -32,6 +32,12 @@ eval: $(VENV)/.installed
 bench: $(VENV)/.installed
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[bench]'
 	$(BIN)/python benchmarks/speed.py
+
+# The benchmark's inputs (72,000 frames each: smooth random angles, a real walk tiled) grounded once
+# by the CLI, no timing: a long take's paths (threaded kinematics, many flights) run to the end; ~15 s
+large: $(VENV)/.installed
+	$(BIN)/python benchmarks/make_inputs.py out/bench
+	$(BIN)/footfall ground out/bench/smooth_72000.bvh out/bench/tiled_72000.bvh -o out/bench/grounded --force -q
 
 # Debian's Chromium for the viewer test (needs root and the package registry; else it skips)
 browser-deps:
