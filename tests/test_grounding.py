@@ -350,6 +350,22 @@ def test_the_ground_only_pushes():
     assert np.all(pushed[:, 0] >= 0.0) and np.allclose(pushed[5:-5], 0.0)
 
 
+@pytest.mark.parametrize("frames", [2, 40])
+def test_the_body_turning_adds_its_rate_over_the_height(frames):
+    """(p - c) x F = dL/dt: with the centre of mass right over its support (no lever), a body
+    whose angular momentum per unit mass grows steadily by (0.3, 0, -0.6) m^2/s per second at a
+    COM height of 0.9 m is pushed at dL_z/dt / h = -0.67 m/s^2 along x and -dL_x/dt / h = -0.33
+    along z (a body pitching forward faster is pushed back), from two frames on."""
+    dt = 1 / 120
+    t = np.arange(frames) * dt
+    spin = np.column_stack([0.3 * t, np.zeros(frames), -0.6 * t])
+    height = np.full(frames, 0.9)
+    lever = np.zeros((frames, 2))
+    pushed = momentum.pendulum_acceleration(lever, height, dt, GRAVITY, 0, spin=spin)
+    assert np.allclose(pushed, [[-0.6 / 0.9, -0.3 / 0.9]] * frames), pushed
+    assert np.allclose(momentum.pendulum_acceleration(lever, height, dt, GRAVITY, 0), 0.0)
+
+
 def test_jump_leaves_the_floor_in_its_flight_frames():
     (a, b), = flights_of(manifest()[JUMP.name])
     clip = stripped(JUMP)
