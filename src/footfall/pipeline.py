@@ -450,15 +450,15 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
                           spin=None if pose.spin is None else spin_in(pose.spin, body.canonical, frame_time))
     k = (upsample_factor(frame_time, len(points), first, options.smooth, com, GRAVITY, joins)
          if options.method == "footfall" else 1)
-    solved_on = data if k == 1 else _interpolated_input(data, motion, body, carrier.value, named_feet, masses, k)
+    solved_on = data if k == 1 else _interpolated_input(data, motion, body, carrier.value, named_feet, masses, grip, k)
     grounding = _solve_at_size(solved_on, options.method, body_size(body))
     if k > 1 and grounding.likely_fps is not None:  # it looks played too fast: the report names rates of the file's
         solved_on, k = data, 1
         grounding = _solve_at_size(data, options.method, body_size(body))
     if options.units is None and len(body.unit_candidates) > 1 and options.method == "footfall":
-        read_at = float(body.units.value)
+        metres_read = float(body.units.value)
         body, grounding = _scale_from_flights(body, solved_on, grounding, options)
-        rescale = float(body.units.value) / read_at  # the motion chose another unit: every metre read so far
+        rescale = float(body.units.value) / metres_read  # the motion chose another unit: every metre read so far
         if rescale != 1.0:
             others = None if others is None else {part: h * rescale for part, h in others.items()}
             lowest, input_travel = lowest * rescale, input_travel * rescale
@@ -490,15 +490,14 @@ def _pose(motion: Motion, carrier: int, named_feet, masses, spin: bool = False):
 
 
 def _interpolated_input(data: GroundingInput, motion: Motion, body: BodyModel, carrier: int, named_feet,
-                        masses, k: int) -> GroundingInput:
+                        masses, grip, k: int) -> GroundingInput:
     """``data`` from the motion interpolated k-fold from its first frame of motion on
     (kinematics.interpolated; grounding.rate: below 22 fps, a loop's cycle below 31): the contact points, their rotations,
     the centre of mass, the hands and the head evaluated on it, a loop's joins where they fall."""
     fine = interpolated(motion, k, data.first)
     pose = _pose(fine, carrier, named_feet, masses, spin=data.spin is not None)
     points, rotations = _contact_motion(fine, body, pose, carrier, "footfall")
-    hands, head_height = (None, None) if data.hands is None else _grip_parts(fine, body, pose,
-                                                                             grip_joints(fine.skeleton, body.carrier.value))
+    hands, head_height = (None, None) if data.hands is None else _grip_parts(fine, body, pose, grip)
     spin = None if pose.spin is None else spin_in(pose.spin, body.canonical, data.frame_time / k)
     return replace(data, points=points, com=pose.com @ body.canonical.T, frame_time=data.frame_time / k, spin=spin,
                    point_rotations=rotations, hands=hands, head_height=head_height,
