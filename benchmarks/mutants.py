@@ -94,6 +94,8 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
     ("a coarse flight's rest never searched", "grounding/flights.py",
      "        if landing > solved[-1][1] + stance_frames:",
      "        if False:"),
+    ("a push at 30 fps read over two central differences", "grounding/signal.py",
+     "    if physics_window(dt) >= 5 or len(series) - first < 3:", "    if True:"),
     ("the body's turning with its sign flipped", "grounding/momentum.py",
      "        acceleration += rate * np.array([1.0, -1.0]) * over_height",
      "        acceleration += rate * np.array([-1.0, 1.0]) * over_height"),

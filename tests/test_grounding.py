@@ -1168,6 +1168,27 @@ def test_the_squat_after_a_first_landing_is_no_flight():
     assert 0.6 < speed < 1.1  # the truth: 0.86 m/s
 
 
+@needs_shared
+def test_forward_jumps_at_30_fps_fly_as_far_as_at_120():
+    """CMU 01_01's forward jumps, every 4th frame: the pendulum's push before each take-off (and
+    its braking after each landing) reads the supported COM's vertical acceleration over the
+    physics window's 75 ms (signal.push_acceleration), not over two central differences' 133 ms,
+    which spread the 0.1 s push into the flight: the flights carried 0.86 of the truth's distance
+    (median over 11), against 0.95 at 120 fps; now 0.95."""
+    import variants
+
+    path = SHARED / "cmu_01_01_forward_jumps_turn_around.bvh"
+    reaches = {}
+    for step in (1, 4):
+        motion = variants.decimated(bvh.load(path), step)
+        truth, _ = truth_from(motion, Options())
+        reaches[step] = score(truth, ground_motion(bvh.parse_bvh(strip_bytes(motion))).grounding.translation,
+                              0.0)["flight_reaches"]
+    assert len(reaches[4]) >= 10
+    assert np.median(reaches[4]) > 0.92, reaches
+    assert abs(np.median(reaches[4]) - np.median(reaches[1])) < 0.03, reaches
+
+
 @pytest.mark.parametrize("step", [5, 6], ids=["24fps", "20fps"])
 def test_a_run_at_a_text_to_motion_rate_keeps_its_speed_through_a_misread_flight(step):
     """The bundled run at 24 and 20 fps (every 5th and 6th frame): a flight of three frames was

@@ -94,3 +94,21 @@ def test_savgol_derivatives_are_scipys():
         expected_a = savgol_filter(series, window, 2, deriv=2, axis=0) * 120 ** 2
         np.testing.assert_allclose(velocity, expected_v, rtol=0, atol=1e-12 * np.abs(expected_v).max())
         np.testing.assert_allclose(acceleration, expected_a, rtol=0, atol=1e-12 * np.abs(expected_a).max())
+
+
+def test_a_push_at_30_fps_is_read_within_the_frames_it_lasts():
+    """A take-off at 30 fps: the COM height accelerates at 5 m/s^2 up to frame 15, then rises at a
+    steady speed (the ground lets go). push_acceleration reads the push over the physics window's
+    75 ms as at 120 fps: its 3-point second difference, exact on the parabola, puts nothing of the
+    push past the frame after it ends, where two central differences (smoothed_acceleration, over
+    4 frames: 133 ms) carry 0.6 m/s^2 of it into the flight and take it from the stance (the
+    forward jumps' push was half of 120 fps's). At 120 fps the two are one."""
+    dt, end = 1 / 30, 15
+    t = np.arange(40) * dt
+    height = np.where(t <= end * dt, 2.5 * t ** 2, 2.5 * (end * dt) ** 2 + 5.0 * end * dt * (t - end * dt))
+    pushed = signal.push_acceleration(height, dt, 0)
+    assert np.allclose(pushed[1:end], 5.0) and np.allclose(pushed[end + 1:], 0.0)
+    spread = signal.smoothed_acceleration(height, dt, 0)
+    assert spread[end + 1] > 0.5 and spread[end - 1] < 4.5  # the old reading, for contrast
+    fine = 1.0 + 0.03 * np.sin(7 * np.arange(400) / 120)
+    assert np.array_equal(signal.push_acceleration(fine, 1 / 120, 3), signal.smoothed_acceleration(fine, 1 / 120, 3))

@@ -15,7 +15,7 @@ import numpy as np
 
 from .flights import impact_frames
 from .model import COM_PRIOR_SECONDS, FRICTION, FRICTION_MOST
-from .signal import frame_noise, mask_runs, savgol_derivatives, smoothed, smoothed_acceleration
+from .signal import frame_noise, mask_runs, push_acceleration, savgol_derivatives, smoothed
 
 PENDULUM_MIN_HEIGHT = 0.3  # m: the COM height the pendulum's lever is divided by, at least (a squat's is ~0.5 m)
 
@@ -86,11 +86,11 @@ def pendulum_acceleration(lever: np.ndarray, height: np.ndarray, dt: float, grav
     the inverted pendulum, with the force passing the COM where the body turns (arms swung
     forward at a take-off; the forward jumps' push, on the pendulum alone, fell 0.06-0.16 m/s
     short of the truth's). ``lever``: support_lever; ``height``: the supported COM's height
-    above the floor, a_v from it, smoothed like the flight test; ``spin``: (F, 3) L per unit mass
+    above the floor, a_v from it over the physics window (push_acceleration); ``spin``: (F, 3) L per unit mass
     (GroundingInput.spin), smoothed alike before its rate is taken; None leaves the term out.
     ``pushes_only``: the ground cannot pull, g + a_v at least 0 (a frame falling faster than
     gravity, at a take-off, would turn the lever around)."""
-    vertical = smoothed_acceleration(height, dt, first)
+    vertical = push_acceleration(height, dt, first)
     push = np.maximum(gravity + vertical, 0.0) if pushes_only else gravity + vertical
     over_height = 1.0 / np.maximum(height, PENDULUM_MIN_HEIGHT)[:, None]
     acceleration = push[:, None] * lever * over_height

@@ -282,6 +282,22 @@ def smoothed_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarr
     return np.gradient(np.gradient(smoothed(series, dt, first), dt), dt)
 
 
+def push_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarray:
+    """(F,) the second derivative of ``series`` over the physics window, as a push or a brake is
+    integrated: smoothed_acceleration where the window spans 5 frames or more; at coarser rates
+    (30 fps and below) the 3-point second difference, over 2 frames (67 ms at 30 fps), where two
+    central differences span 4 (133 ms) and spread a take-off's 0.1 s push into the flight, which
+    halved it (CMU 01_01's forward jumps at 30 fps: the push 0.09-0.20 m/s against 0.27-0.49 at
+    120). Frames before ``first`` are 0; the ends repeat their neighbours'."""
+    if physics_window(dt) >= 5 or len(series) - first < 3:
+        return smoothed_acceleration(series, dt, first)
+    out = np.zeros(len(series))
+    part = out[first:]
+    part[1:-1] = np.diff(series[first:], n=2) / (dt * dt)
+    part[0], part[-1] = part[1], part[-2]
+    return out
+
+
 def savgol_derivatives(series: np.ndarray, window: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """(velocity, acceleration) of ``series`` (F, ...), F at least ``window``, from the quadratic
     least-squares fit over ``window`` frames (odd) about each frame, the ends from the fit to the first and last window:
