@@ -300,3 +300,27 @@ def test_a_leg_that_ends_at_the_ankle_gets_a_foot():
     scores = evaluate_motion(ankle, ["footfall"], Options(), name="ankle")["methods"]["footfall"]
     own = evaluate_motion(run, ["footfall"], Options(), name="run")["methods"]["footfall"]
     assert scores["drift_pct"] < 1.3 * own["drift_pct"]
+
+
+def test_units_given_that_the_flights_contradict_are_questioned():
+    """Issue 25: a given --units is checked against the motion too. The bundled vertical jump as a
+    child's capture in inches (0.55 the size, sqrt(0.55) the time): given as CMU's unit, its long
+    flight falls at 0.34 g in it and at 0.94 g in inches, and the report says so, naming inches;
+    given in inches, nothing. The adult take given in inches falls at 0.52 g (and at g in CMU's
+    unit); given in CMU's unit, nothing. A flight off gravity alone is no contradiction (a hang, a
+    cartwheel): another human-sized unit must explain it."""
+    import math
+
+    adult = bvh.load(DATA / "cmu_02_04_jump_vertical_balance.bvh")
+    child = variants.scaled(variants.in_units(adult, 0.05644, 0.0254), 0.55, math.sqrt(0.55))
+
+    def questioned(motion, units) -> list[str]:
+        result = ground_motion(bvh.parse_bvh(strip_bytes(motion)), Options(units=units))
+        return [w for w in result.warnings if "contradict the motion" in w]
+
+    told = questioned(child, "cmu")
+    assert len(told) == 1 and "in inches" in told[0] and "check --units" in told[0], told
+    assert not questioned(child, "in")
+    told = questioned(adult, "in")
+    assert len(told) == 1 and "in CMU" in told[0], told
+    assert not questioned(adult, "cmu")

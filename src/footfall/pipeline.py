@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import bvh
-from .body import (TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYPICAL_LEG_LENGTH_M, UNIT_NAMES, UNITS_TO_M, BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
+from .body import (HUMAN_HEIGHTS, TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYPICAL_LEG_LENGTH_M, UNIT_NAMES, UNITS_TO_M, BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
                    knee_of, leg_root, positions_needed, rolling_joint, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
@@ -455,6 +455,7 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
     if k > 1 and grounding.likely_fps is not None:  # it looks played too fast: the report names rates of the file's
         solved_on, k = data, 1
         grounding = _solve_at_size(data, options.method, body_size(body))
+    units_warning: list[str] = []
     if options.units is None and len(body.unit_candidates) > 1 and options.method == "footfall":
         metres_read = float(body.units.value)
         body, grounding = _scale_from_flights(body, solved_on, grounding, options)
@@ -462,9 +463,11 @@ def _ground(motion: Motion, options: Options, contacts: str, *, release: bool = 
         if rescale != 1.0:
             others = None if others is None else {part: h * rescale for part, h in others.items()}
             lowest, input_travel = lowest * rescale, input_travel * rescale
+    elif options.units is not None and options.method == "footfall":
+        units_warning = _given_units_against_flights(body, solved_on, grounding, options)
     if k > 1:
         grounding = at_input_frames(grounding, len(points), first, k)
-    warnings = (list(body.warnings) + ([_dropout_warning(held)] if held else []) + list(grounding.warnings)
+    warnings = (list(body.warnings) + units_warning + ([_dropout_warning(held)] if held else []) + list(grounding.warnings)
                 + _clip_warnings(grounding, frame_time, first))
     if options.units is None:
         warnings = [_or_smaller(w, body, grounding.falls_share) for w in warnings]
@@ -560,6 +563,46 @@ def _solve_at_size(data: GroundingInput, method: str, size: float) -> GroundingR
 SCALE_FIT = 0.3  # |log| of the flights' gravity over the one assumed, at most, for a scale they confirm (CMU's: 0.06)
 
 
+def _solved_in(unit: str, body: BodyModel, data: GroundingInput, options: Options) -> GroundingResult:
+    """The grounding with the file read in ``unit`` instead of the units ``data`` was read in."""
+    k = UNITS_TO_M[unit] / float(body.units.value)
+    return _solve_at_size(replace(
+        data, points=data.points * k, com=data.com * k,
+        hands=None if data.hands is None else data.hands * k,
+        head_height=None if data.head_height is None else data.head_height * k,
+        spin=None if data.spin is None else data.spin * k * k,
+        radii=np.array([p.radius * UNITS_TO_M[unit] + options.sole for p in body.contact_points])),
+        "footfall", body_size(body, UNITS_TO_M[unit]))
+
+
+def _given_units_against_flights(body: BodyModel, data: GroundingInput, grounding: GroundingResult,
+                                 options: Options) -> list[str]:
+    """A warning where the units given (--units) contradict the motion: its long flights fall at
+    more than SCALE_FIT (in log) off gravity in them and at gravity in another common unit of a
+    human's size (a child's capture in inches given as CMU's unit: 0.49 g, and 1.01 in inches).
+    Flights off gravity alone say nothing: a hang from a bar or a cartwheel reads as one (CMU's
+    playground takes at their true scale: 0.06-0.54 g). None where no flight is long enough to
+    tell (walks, runs)."""
+    ratio = grounding.gravity_ratio
+    if ratio is None or abs(np.log(max(ratio, 1e-6))) <= SCALE_FIT:
+        return []
+    what, length = body.measure
+    low, high = HUMAN_HEIGHTS[what]
+    read = float(body.units.value)
+    fits = {}
+    for unit, metres in UNITS_TO_M.items():
+        if not np.isclose(metres, read) and low <= length * metres <= high:
+            tried = _solved_in(unit, body, data, options).gravity_ratio
+            if tried is not None and abs(np.log(max(tried, 1e-6))) <= SCALE_FIT:
+                fits[unit] = tried
+    if not fits:
+        return []
+    hint = "; ".join(f"in {UNIT_NAMES.get(u, u)} ({what} {length * UNITS_TO_M[u]:.2f} m) they fall at {r:.2f} g"
+                     for u, r in fits.items())
+    return [f"the units given ({body.unit_name}) contradict the motion: its long flights fall at {ratio:.2f} g "
+            f"in them, not 1 g; {hint}: check --units"]
+
+
 def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: GroundingResult,
                         options: Options) -> tuple[BodyModel, GroundingResult]:
     """Where more than one common unit gives a human's size (hips 19.7 units: 1.11 m in CMU's unit,
@@ -571,14 +614,7 @@ def _scale_from_flights(body: BodyModel, data: GroundingInput, grounding: Ground
     tries = {body.unit_name: grounding}
     for name in body.unit_candidates:
         if name != body.unit_name:
-            k = UNITS_TO_M[name] / scale
-            tries[name] = _solve_at_size(replace(
-                data, points=data.points * k, com=data.com * k,
-                hands=None if data.hands is None else data.hands * k,
-                head_height=None if data.head_height is None else data.head_height * k,
-                spin=None if data.spin is None else data.spin * k * k,
-                radii=np.array([p.radius * UNITS_TO_M[name] + options.sole for p in body.contact_points])),
-                "footfall", body_size(body, UNITS_TO_M[name]))
+            tries[name] = _solved_in(name, body, data, options)
     ratios = {name: result.gravity_ratio for name, result in tries.items()}
     others = ", ".join(f"{body.measure[1] * UNITS_TO_M[n]:.2f} m in {n}" for n in body.unit_candidates
                        if n != body.unit_name)
