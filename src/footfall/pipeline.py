@@ -587,6 +587,8 @@ def _given_units_against_flights(body: BodyModel, data: GroundingInput, groundin
     if ratio is None or abs(np.log(max(ratio, 1e-6))) <= SCALE_FIT:
         return []
     what, length = body.measure
+    if what not in HUMAN_HEIGHTS or not length > 0:
+        return []
     low, high = HUMAN_HEIGHTS[what]
     read = float(body.units.value)
     fits = {}

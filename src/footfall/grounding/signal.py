@@ -285,7 +285,7 @@ def smoothed_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarr
 def push_acceleration(series: np.ndarray, dt: float, first: int) -> np.ndarray:
     """(F,) the second derivative of ``series`` over the physics window, as a push or a brake is
     integrated: smoothed_acceleration where the window spans 5 frames or more; at coarser rates
-    (30 fps and below) the 3-point second difference, over 2 frames (67 ms at 30 fps), where two
+    (under 47 fps: 3 frames) the 3-point second difference, over 2 frames (67 ms at 30 fps), where two
     central differences span 4 (133 ms) and spread a take-off's 0.1 s push into the flight, which
     halved it (CMU 01_01's forward jumps at 30 fps: the push 0.09-0.20 m/s against 0.27-0.49 at
     120). Frames before ``first`` are 0; the ends repeat their neighbours'."""
