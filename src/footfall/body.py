@@ -739,6 +739,15 @@ def _signed(up: str) -> str:
 HUMAN_HEIGHTS = {"hip height": (0.45, 1.25), "leg length": (0.5, 1.45)}  # m: a child's to a tall adult's
 
 
+def human_sized_units(what: str, length: float) -> list[str]:
+    """The common units (UNITS_TO_M's order) in which a body measured ``length`` file units
+    (``what``: "hip height" or "leg length") is a human's size (HUMAN_HEIGHTS); none for no measure."""
+    if what not in HUMAN_HEIGHTS or not length > 0:
+        return []
+    low, high = HUMAN_HEIGHTS[what]
+    return [u for u, metres in UNITS_TO_M.items() if low <= length * metres <= high]
+
+
 def _body_measure(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.ndarray,
                   standing: bool) -> tuple[str, float, tuple[str, float]]:
     """(what was measured, its length in file units, (what it is typically, metres)): the rest
@@ -759,7 +768,7 @@ def _given_units_check(measure: tuple, scale: float, name: str) -> list[str]:
     low, high = HUMAN_HEIGHTS[what]
     if low <= length * scale <= high:
         return []
-    fits = [u for u in UNITS_TO_M if low <= length * UNITS_TO_M[u] <= high]
+    fits = human_sized_units(what, length)
     hint = f"; in {fits[0]} it is {length * UNITS_TO_M[fits[0]]:.2f} m" if fits else ""
     return [f"in the units given ({name}) the {what} is {length * scale:.3g} m, no human's ({low}-{high} m){hint}: "
             "check --units"]
@@ -779,9 +788,9 @@ def infer_units(rest_positions: np.ndarray, carrier: int, feet, up_vector: np.nd
     measured, length, typical = _body_measure(rest_positions, carrier, feet, up_vector, standing)
     if not length > 0:
         return Inferred(UNITS_TO_M["cm"], "assumed cm: the skeleton has no leg length"), "cm", ()
-    low, high = HUMAN_HEIGHTS[measured]
     scores = {u: abs(np.log(length * s / typical[1])) for u, s in UNITS_TO_M.items()}
-    human = tuple(u for u in sorted(scores, key=scores.get) if low <= length * UNITS_TO_M[u] <= high)
+    fitting = human_sized_units(measured, length)
+    human = tuple(u for u in sorted(scores, key=scores.get) if u in fitting)
     best = min(scores, key=scores.get)
     if human and best not in human:
         # the nearest an adult's is no human's, another unit's is: the motion chooses between them (a

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from . import bvh
-from .body import (HUMAN_HEIGHTS, TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYPICAL_LEG_LENGTH_M, UNIT_NAMES, UNITS_TO_M, BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, infer_body,
+from .body import (TYPICAL_HIP_HEIGHT_M, find_lead_in, find_reference_frame, TYPICAL_LEG_LENGTH_M, UNIT_NAMES, UNITS_TO_M, BodyModel, Inferred, choose_carrier, feet_by_name, grip_joints, hand_end_sites, human_sized_units, infer_body,
                    knee_of, leg_root, positions_needed, rolling_joint, segment_masses)
 from .bvh import POSITION_CHANNELS, Motion
 from .grounding import GRAVITY, gait, PLANTAR_TISSUE, GroundingInput, GroundingResult, ground as solve
@@ -587,13 +587,9 @@ def _given_units_against_flights(body: BodyModel, data: GroundingInput, groundin
     if ratio is None or abs(np.log(max(ratio, 1e-6))) <= SCALE_FIT:
         return []
     what, length = body.measure
-    if what not in HUMAN_HEIGHTS or not length > 0:
-        return []
-    low, high = HUMAN_HEIGHTS[what]
-    read = float(body.units.value)
     fits = {}
-    for unit, metres in UNITS_TO_M.items():
-        if not np.isclose(metres, read) and low <= length * metres <= high:
+    for unit in human_sized_units(what, length):
+        if not np.isclose(UNITS_TO_M[unit], float(body.units.value)):
             tried = _solved_in(unit, body, data, options).gravity_ratio
             if tried is not None and abs(np.log(max(tried, 1e-6))) <= SCALE_FIT:
                 fits[unit] = tried
