@@ -143,3 +143,21 @@ def test_one_ctrl_c_stops_a_batch_and_reports_what_finished(tmp_path):
     assert 0 < len(written) < 150 and len(rows) == len(written)
     assert sorted(row["output"].rsplit("/", 1)[-1] for row in rows) == written
     assert not list(out.rglob(".*.tmp"))
+
+
+def test_a_mistyped_input_is_named_not_read_as_a_batch(tmp_path):
+    """One input that names nothing (a typo) is told as a missing file, exit 1, by ground (with -o
+    FILE, -o FOLDER, --plot or --in-place) and strip; it was read as a batch of several inputs
+    wanting an output folder (exit 2), which sent the user after the wrong option."""
+    typo = str(tmp_path / "wlak.bvh")
+    calls = [("ground", typo, "-o", tmp_path / "out.bvh"), ("ground", typo, "--in-place"),
+             ("ground", typo, "-o", tmp_path, "--plot", tmp_path / "p.png"),
+             ("strip", typo, "-o", tmp_path / "out.bvh")]
+    for call in calls:
+        done = run(*call)
+        assert done.returncode == 1, (call, done.stderr)
+        assert f"{typo}: no such file or folder" in done.stderr.decode(), done.stderr.decode()
+        assert "several inputs" not in done.stderr.decode()
+    assert not list(tmp_path.iterdir())  # nothing written
+    done = run("ground", SAMPLE, typo, "-o", tmp_path / "out")  # one good file beside it: the same line
+    assert done.returncode == 1 and f"{typo}: no such file or folder" in done.stderr.decode()

@@ -392,13 +392,26 @@ def _file_failure(error: BaseException, source: str, debug: bool) -> str:
     return _one_line(error, source)
 
 
-def _expand(inputs: list[str]) -> list[tuple[str, str]]:
-    """(file, path relative to its input root) for files, folders (recursive) and globs."""
+def _matches(item: str) -> list[str]:
+    """The paths an input names: itself where it exists, else its glob's matches (maybe none)."""
     import glob
 
+    return [item] if os.path.exists(item) else sorted(glob.glob(item, recursive=True))
+
+
+def _check_inputs(inputs: list[str]) -> None:
+    """Fail on the first input (not stdin's "-") that names nothing: a mistyped file name is told
+    as such, not as a batch's missing output folder."""
+    for item in inputs:
+        if item != "-" and not _matches(item):
+            raise _fail(f"{item}: no such file or folder", 1)
+
+
+def _expand(inputs: list[str]) -> list[tuple[str, str]]:
+    """(file, path relative to its input root) for files, folders (recursive) and globs."""
     out = []
     for item in inputs:
-        matches = [item] if os.path.exists(item) else sorted(glob.glob(item, recursive=True))
+        matches = _matches(item)
         if not matches:
             raise _fail(f"{item}: no such file or folder", 1)
         for match in matches:
@@ -454,6 +467,7 @@ def ground(
     for extra, flag in ((report, "--report"), (plot, "--plot")):
         if extra is not None:
             _check_output(str(extra), force, flag)
+    _check_inputs(inputs)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))
     if plot is not None and not (single and inputs[0] != "-"):
         raise _fail("--plot draws one input file; for stdin or several files, plot an output: "
@@ -786,6 +800,7 @@ def strip(
 ) -> None:
     """Remove the carrier's translation (everything else byte-identical): test inputs for footfall."""
     _check_output(output, True)
+    _check_inputs(inputs)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))
     if single:
         target = output
