@@ -161,3 +161,26 @@ def test_a_mistyped_input_is_named_not_read_as_a_batch(tmp_path):
     assert not list(tmp_path.iterdir())  # nothing written
     done = run("ground", SAMPLE, typo, "-o", tmp_path / "out")  # one good file beside it: the same line
     assert done.returncode == 1 and f"{typo}: no such file or folder" in done.stderr.decode()
+
+
+def test_a_batch_never_writes_two_inputs_to_one_output(tmp_path):
+    """a/walk.bvh and b/walk.bvh given as files would both be written as out/walk.bvh: the second
+    silently replaced the first (both reported "ok"). Now the batch refuses before writing
+    anything (exit 2), naming both; their folder keeps them apart under its subfolders, and a
+    file named twice (by a glob and its folder) is grounded once."""
+    for name, clip in (("a", SAMPLE), ("b", DATA / "cmu_09_06_run.bvh")):
+        (tmp_path / name).mkdir()
+        shutil.copy(clip, tmp_path / name / "walk.bvh")
+    first, second = tmp_path / "a" / "walk.bvh", tmp_path / "b" / "walk.bvh"
+    for command in ("ground", "strip"):
+        done = run(command, first, second, "-o", tmp_path / f"out_{command}")
+        assert done.returncode == 2, done.stderr
+        assert f"{first} and {second} would both be written as walk.bvh" in done.stderr.decode()
+        assert not (tmp_path / f"out_{command}").exists()
+    done = run("ground", tmp_path / "a", tmp_path / "b", "-o", tmp_path / "out")  # two folders: the same clash
+    assert done.returncode == 2
+    done = run("ground", tmp_path, str(tmp_path / "*" / "walk.bvh"), "-o", tmp_path / "kept")
+    assert done.returncode == 0, done.stderr
+    written = sorted(p.relative_to(tmp_path / "kept") for p in (tmp_path / "kept").rglob("*.bvh"))
+    assert [str(p) for p in written] == ["a/walk.bvh", "b/walk.bvh"]
+    assert (tmp_path / "kept" / "a" / "walk.bvh").read_bytes() != (tmp_path / "kept" / "b" / "walk.bvh").read_bytes()

@@ -407,20 +407,33 @@ def _check_inputs(inputs: list[str]) -> None:
             raise _fail(f"{item}: no such file or folder", 1)
 
 
-def _expand(inputs: list[str]) -> list[tuple[str, str]]:
-    """(file, path relative to its input root) for files, folders (recursive) and globs."""
-    out = []
+def _expand(inputs: list[str], written: bool = True) -> list[tuple[str, str]]:
+    """(file, path relative to its input root) for files, folders (recursive) and globs; a file
+    named twice (by two inputs, or a glob and a folder) once. Where the files are ``written``
+    under an output folder, two that would be written to the same path there (a/walk.bvh and
+    b/walk.bvh, given as files) fail the batch before anything is: the second would silently
+    replace the first."""
+    out, seen, writers = [], set(), {}
     for item in inputs:
         matches = _matches(item)
         if not matches:
             raise _fail(f"{item}: no such file or folder", 1)
         for match in matches:
             if os.path.isdir(match):
-                for path in sorted(Path(match).rglob("*")):
-                    if path.suffix.lower() == ".bvh" and path.is_file():
-                        out.append((str(path), str(path.relative_to(match))))
+                found = [(str(path), str(path.relative_to(match))) for path in sorted(Path(match).rglob("*"))
+                         if path.suffix.lower() == ".bvh" and path.is_file()]
             else:
-                out.append((match, os.path.basename(match)))
+                found = [(match, os.path.basename(match))]
+            for source, relative in found:
+                if os.path.realpath(source) in seen:
+                    continue
+                seen.add(os.path.realpath(source))
+                if written and relative in writers:
+                    raise _fail(f"{writers[relative]} and {source} would both be written as {relative}: give "
+                                "their folder instead (a folder's files keep their subfolders under -o), or "
+                                "run them apart", 2)
+                writers[relative] = source
+                out.append((source, relative))
     return out
 
 
@@ -728,7 +741,7 @@ def info(
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
     """What footfall sees in a file: joints, channels, frames, units, up axis, carrier, contacts."""
-    files = [p for p, _ in _expand(paths)] if not (len(paths) == 1 and paths[0] == "-") else ["-"]
+    files = [p for p, _ in _expand(paths, written=False)] if not (len(paths) == 1 and paths[0] == "-") else ["-"]
     options = _options(joint=joint, up=up, units=units)
     rows, failed = [], 0
     for path in files:
