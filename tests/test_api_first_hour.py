@@ -1,6 +1,8 @@
 """The Python API as a new user meets it: ground() on a path or a Motion, Options positional,
 world joint positions, named contacts and phases, units and rates named, short reprs."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -90,3 +92,44 @@ def test_a_stance_is_one_phase():
     for foot, phases in result.phases.items():
         gaps = [b2 - a1 for (_, a1), (b2, _) in zip(phases, phases[1:])]
         assert gaps and min(gaps) * result.frame_time > 0.3, (foot, phases)
+
+
+@pytest.mark.parametrize("field, value, says", [
+    ("contacts", "knees", "unknown --contacts 'knees'; use auto, feet, ends or all"),
+    ("floor", "bumpy", "unknown --floor 'bumpy'"),
+    ("ground", "a", "--ground is metres, a number, not 'a'"),
+    ("ground", float("nan"), "--ground is metres"),
+    ("sole", -0.01, "--sole is metres of sole under the feet, 0 to 0.2"),
+    ("smooth", "yes", "smooth is True or False"),
+    ("hang", None, "hang is True or False, not None"),
+])
+def test_options_refuse_a_value_no_option_takes(field, value, says):
+    """Options checks its values as the command line does: the API took contacts="knees" (and
+    grounded the feet alone), floor="bumpy", smooth="yes" without a word, and ground="a" failed
+    inside numpy. Through Options(...) and through ground()'s keyword overrides alike."""
+    with pytest.raises(ValueError, match=re.escape(says)):
+        footfall.Options(**{field: value})
+    with pytest.raises(ValueError, match=re.escape(says)):
+        footfall.ground(SAMPLE, **{field: value})
+
+
+def test_options_take_every_value_the_command_line_gives():
+    for contacts in (None, "auto", "feet", "ends", "all"):
+        assert footfall.Options(contacts=contacts).contacts == contacts
+    for floor in ("auto", "flat", "terrain"):
+        footfall.Options(floor=floor)
+    footfall.Options(ground=-0.015, sole=0.01, tpose=np.bool_(True), smooth=False, loop=None, hang=False, hold_toes=True)
+
+
+def test_ground_names_a_files_contents_and_save_makes_its_folder(tmp_path):
+    """A BVH file's text or bytes passed as the path (read it and pass it on) is told to go
+    through parse_bvh, not read as a file name ("File name too long"); save() writes into a
+    folder it makes, as ``ground -o`` does (it failed on a hidden temporary file's name)."""
+    for contents in (SAMPLE.read_bytes(), SAMPLE.read_text()):
+        with pytest.raises(TypeError, match=re.escape("footfall.ground(footfall.parse_bvh(data))")):
+            footfall.ground(contents)
+    result = footfall.ground(footfall.parse_bvh(SAMPLE.read_bytes()))
+    target = tmp_path / "new" / "deeper" / "walk.bvh"
+    footfall.save(result, target)
+    assert target.read_bytes() == result.to_bytes()
+    assert [p.name for p in target.parent.iterdir()] == ["walk.bvh"]  # no temporary file left

@@ -22,6 +22,10 @@ def ground(motion: Motion | str | os.PathLike, options: Options | None = None, *
     """Ground a motion: a loaded ``Motion`` or a BVH file's path. ``options``: a
     ``footfall.Options``; keyword ``overrides`` set its fields (method, joint, up, units, fps,
     ground, contacts, tpose, sole, smooth, hang, hold_toes, floor, loop)."""
+    contents = isinstance(motion, (bytes, bytearray)) or (isinstance(motion, str) and "\n" in motion)
+    if contents:  # a file's bytes or text, not its name (as "File name too long" would have it)
+        raise TypeError("ground takes a Motion (footfall.load) or a BVH file's path, not the file's contents: "
+                        "footfall.ground(footfall.parse_bvh(data)) grounds those")
     if isinstance(motion, (str, os.PathLike)):
         motion = load(motion)
     elif not isinstance(motion, Motion):
@@ -33,8 +37,13 @@ def ground(motion: Motion | str | os.PathLike, options: Options | None = None, *
 
 def save(what: Result | Motion, path: str | os.PathLike) -> None:
     """Write a grounded ``Result`` (or any loaded ``Motion``, such as ``result.motion``) to
-    ``path``, atomically: a temporary file beside it, renamed into place."""
+    ``path``, atomically: a temporary file beside it, renamed into place; its folder is made
+    where missing, as ``footfall ground -o`` does."""
+    from pathlib import Path
+
     from .bvh import write_atomic
+
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
 
     if isinstance(what, Result):
         write_atomic(what.parts(), path)

@@ -226,8 +226,6 @@ def _options(*, method: str = "footfall", joint: str | None = None, up: str | No
             up = up_axis_name(up)
         except ValueError as error:
             raise _fail(str(error).replace("unknown up axis", "unknown --up"), 2)
-    if contacts not in (None, "auto", "feet", "ends", "all"):
-        raise _fail(f"unknown --contacts {contacts!r}; use auto, feet, ends or all", 2)
     if isinstance(units, str) and units.lower() in tuple(UNITS_TO_M) + ("auto",):
         units = units.lower()  # --units CM is cm
     if units is not None and units != "auto" and units not in UNITS_TO_M:
@@ -238,15 +236,14 @@ def _options(*, method: str = "footfall", joint: str | None = None, up: str | No
             raise _fail(f"unknown --units {units!r}; use {'|'.join(UNITS_TO_M)}|auto or metres per unit", 2)
     if fps is not None and fps <= 0:
         raise _fail("--fps must be positive", 2)
-    if not 0.0 <= sole < 0.2:
-        raise _fail(f"--sole is metres of sole under the feet, 0 to 0.2, not {sole}", 2)
-    if floor not in ("auto", "flat", "terrain"):
-        raise _fail(f"unknown --floor {floor!r}; use auto, flat or terrain", 2)
     if hold_toes and method != "footfall":
         raise _fail(f"--hold-toes is footfall's own (the paper's methods pin one point as written), not {method}'s", 2)
-    return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
-                   ground=ground_height, contacts=None if contacts == "auto" else contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang,
-                   hold_toes=hold_toes, floor=floor, loop=loop)
+    try:  # the values no option takes (Options says which)
+        return Options(method=method, joint=joint, up=up, units=None if units == "auto" else units, fps=fps,
+                       ground=ground_height, contacts=None if contacts == "auto" else contacts, tpose=tpose, sole=sole,
+                       smooth=smooth, hang=hang, hold_toes=hold_toes, floor=floor, loop=loop)
+    except ValueError as error:
+        raise _fail(str(error), 2)
 
 
 def _describe(summary: dict, output: str) -> str:

@@ -6,6 +6,8 @@ the canonical frame (metres, +Y up). Frames are 0-based.
 
 from __future__ import annotations
 
+import math
+import numbers
 import time
 from dataclasses import dataclass, field, replace
 
@@ -20,6 +22,11 @@ from .grounding.checks import is_rate_warning
 from .grounding.rate import at_input_frames, fine_joins, read_at, upsample_factor
 from .grounding.signal import bridged, dropouts
 from .kinematics import forward_kinematics, interpolated, spin_in
+
+
+CONTACT_SETS = (None, "auto", "feet", "ends", "all")  # Options.contacts (None: auto, or ends for the paper's methods)
+FLOOR_READINGS = ("auto", "flat", "terrain")
+SOLE_MOST = 0.2  # m: --sole is a shoe's sole under the feet, less than this
 
 
 @dataclass(frozen=True)
@@ -38,6 +45,25 @@ class Options:
     hold_toes: bool = False  # hold planted toes still, the heel's roll giving way (footfall's method only)
     floor: str = "auto"  # "auto": terrain where the feet stand at distinct heights; "flat": one floor; "terrain"
     loop: bool | None = None  # ground as one cycle of a loop; default: when the last pose meets the first
+
+    def __post_init__(self) -> None:
+        """A value no option takes fails here, naming the option as the command line does (the
+        Python API took ``contacts="knees"`` and grounded the feet, ``ground="a"`` failed in numpy)."""
+        if self.contacts not in CONTACT_SETS:
+            raise ValueError(f"unknown --contacts {self.contacts!r}; use auto, feet, ends or all")
+        if self.floor not in FLOOR_READINGS:
+            raise ValueError(f"unknown --floor {self.floor!r}; use auto, flat or terrain")
+        for name in ("ground", "sole"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+                raise ValueError(f"--{name} is metres, a number, not {value!r}")
+        if not 0.0 <= self.sole < SOLE_MOST:
+            raise ValueError(f"--sole is metres of sole under the feet, 0 to {SOLE_MOST:g}, not {self.sole}")
+        for name in ("tpose", "smooth", "loop", "hang", "hold_toes"):
+            value = getattr(self, name)
+            if not (isinstance(value, (bool, np.bool_)) or (value is None and name not in ("hang", "hold_toes"))):
+                raise ValueError(f"{name} is True or False{'' if name in ('hang', 'hold_toes') else ' (or None: inferred)'}, "
+                                 f"not {value!r}")
 
 
 def counted(n: int, noun: str) -> str:
