@@ -103,6 +103,15 @@ def test_the_configuration_is_credited_and_checked_by_name(tmp_path):
     (tmp_path / "footfall.toml").write_text('units = "nonsense"\n')
     done = run("ground", SAMPLE, "-o", tmp_path / "w.bvh", cwd=tmp_path)
     assert done.returncode == 2 and "footfall.toml: units = 'nonsense'" in done.stderr.decode()
+    # the values Options refuses are refused naming the file and the key as written (a sole of
+    # 0.5 m was told as a flag's, "--sole is ...", with no word of the file)
+    for line, said in (('sole = 0.5', "footfall.toml: sole = 0.5 (ground): --sole is metres of sole"),
+                       ('ground = "low"', "footfall.toml: ground = 'low' (ground): --ground is metres"),
+                       ('[ground]\ncontacts = "knees"', "footfall.toml: contacts = 'knees' (ground): unknown --contacts")):
+        (tmp_path / "footfall.toml").write_text(line + "\n")
+        done = run("ground", SAMPLE, "-o", tmp_path / "w.bvh", cwd=tmp_path)
+        assert done.returncode == 2 and said in done.stderr.decode(), done.stderr
+    assert not (tmp_path / "w.bvh").exists()
 
 
 def test_units_are_read_in_any_case_and_checked_against_the_body(tmp_path):

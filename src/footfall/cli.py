@@ -154,6 +154,9 @@ def main(ctx: typer.Context,
         _err(f"footfall: options from {where}: " + ", ".join(f"{k.replace('_', '-')} = {v!r}" for k, v in used.items()))
 
 
+_CHECKED_BY_OPTIONS = {"contacts": "contacts", "floor": "floor", "sole": "sole", "ground_height": "ground"}  # key: field
+
+
 def _validate_config(defaults: dict, where: str) -> None:
     """A configured value the flag would refuse is refused naming the file (a typo in
     footfall.toml must not read as one on the command line)."""
@@ -162,10 +165,11 @@ def _validate_config(defaults: dict, where: str) -> None:
             problem = None
             if key == "method" and value not in METHODS:
                 problem = f"use one of: {', '.join(METHODS)}"
-            elif key == "contacts" and value not in ("auto", "feet", "ends", "all"):
-                problem = "use auto, feet, ends or all"
-            elif key == "floor" and value not in ("auto", "flat", "terrain"):
-                problem = "use auto, flat or terrain"
+            elif key in _CHECKED_BY_OPTIONS:  # the values Options refuses, as it says
+                try:
+                    Options(**{_CHECKED_BY_OPTIONS[key]: value})
+                except (TypeError, ValueError) as error:
+                    problem = str(error)
             elif key == "up":
                 try:
                     up_axis_name(str(value))
@@ -181,7 +185,8 @@ def _validate_config(defaults: dict, where: str) -> None:
             elif key == "fps" and not (isinstance(value, (int, float)) and value > 0):
                 problem = "a frame rate is a positive number"
             if problem:
-                raise _fail(f"{where}: {key.replace('_', '-')} = {value!r} ({command}): {problem}", 2)
+                shown = {"ground_height": "ground"}.get(key, key).replace("_", "-")  # as the file (and the flag) has it
+                raise _fail(f"{where}: {shown} = {value!r} ({command}): {problem}", 2)
 
 
 def _credit_config(ctx: typer.Context, summary: dict) -> dict:
