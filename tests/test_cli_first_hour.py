@@ -193,3 +193,28 @@ def test_a_batch_never_writes_two_inputs_to_one_output(tmp_path):
     written = sorted(p.relative_to(tmp_path / "kept") for p in (tmp_path / "kept").rglob("*.bvh"))
     assert [str(p) for p in written] == ["a/walk.bvh", "b/walk.bvh"]
     assert (tmp_path / "kept" / "a" / "walk.bvh").read_bytes() != (tmp_path / "kept" / "b" / "walk.bvh").read_bytes()
+
+
+def test_plot_and_view_write_where_they_say(tmp_path):
+    """-o FOLDER/ writes the input's name inside it (plot wrote FOLDER.png and reported FOLDER);
+    a name that is not an image (plot) or a page (view) is refused before any work, exit 2 (view
+    wrote its HTML to x.png); --plot follows the same rules."""
+    folder = tmp_path / "pictures"
+    done = run("plot", SAMPLE, "-o", f"{folder}/")
+    assert done.returncode == 0, done.stderr
+    target = folder / "sample_walk_in_place.png"
+    assert f"plot written to {target}" in done.stderr.decode()
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and not (tmp_path / "pictures.png").exists()
+    done = run("view", SAMPLE, "-o", folder)  # an existing folder, no slash
+    assert done.returncode == 0, done.stderr
+    assert (folder / "sample_walk_in_place.html").read_text().lstrip().lower().startswith("<!doctype html")
+    for call, said in ((("plot", SAMPLE, "-o", tmp_path / "noext"), "the plot"),
+                       (("plot", SAMPLE, "-o", tmp_path / "p.bvh"), "the plot"),
+                       (("view", SAMPLE, "-o", tmp_path / "v.png"), "the viewer"),
+                       (("ground", SAMPLE, "-o", tmp_path / "g.bvh", "--plot", tmp_path / "g.html"), "--plot")):
+        done = run(*call)
+        assert done.returncode == 2, (call, done.stderr)
+        assert said in done.stderr.decode() and "or give a folder" in done.stderr.decode()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pictures"]
+    done = run("ground", SAMPLE, "-o", tmp_path / "g.bvh", "--plot", f"{tmp_path / 'plots'}/")
+    assert done.returncode == 0 and (tmp_path / "plots" / "sample_walk_in_place.png").exists()

@@ -467,7 +467,7 @@ def ground(
     in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
     jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
     report: Optional[Path] = typer.Option(None, "--report", help="Write one JSON object per file to this .jsonl file."),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="Also draw the result to this PNG (needs matplotlib)."),
+    plot: Optional[str] = typer.Option(None, "--plot", help="Also draw the result to this image: a .png (or .svg, .pdf, .jpg) file, or a folder (needs matplotlib)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
@@ -479,6 +479,9 @@ def ground(
         raise _fail("give an output with -o OUT (or --in-place to overwrite the input)", 2)
     if output is not None and output.startswith("-") and output != "-":
         _check_output(output, force)
+    if plot is not None:
+        _check_output(plot, True, "--plot")
+        plot = Path(_drawing_output(str(plot), inputs[0] if len(inputs) == 1 else None, IMAGE_SUFFIXES, "--plot"))
     for extra, flag in ((report, "--report"), (plot, "--plot")):
         if extra is not None:
             _check_output(str(extra), force, flag)
@@ -646,6 +649,23 @@ def _check_output(output: str, force: bool, what: str = "output") -> None:
         raise _fail(f"{output} exists; add --force to replace it", 1)
 
 
+IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg")  # what plot writes (matplotlib, by the name)
+PAGE_SUFFIXES = (".html", ".htm")  # what view writes
+
+
+def _drawing_output(output: str, source: str | None, suffixes: tuple[str, ...], what: str) -> str:
+    """The file plot (an image) or view (a page) writes for ``-o``: in a folder (one that exists,
+    or a name ending in /), the input's name with the first of ``suffixes``; else the name given,
+    which must end in one of them. A name without one had ".png" added by matplotlib while the
+    report named the file without it (-o out/ wrote out.png), and view wrote its page to x.png."""
+    if output.endswith(("/", os.sep)) or os.path.isdir(output):
+        stem = "stdin" if source in (None, "-") else Path(source).stem
+        return os.path.join(output, stem + suffixes[0])
+    if Path(output).suffix.lower() not in suffixes:
+        raise _fail(f"{what} {output!r}: name it {', '.join(suffixes[:-1])} or {suffixes[-1]}, or give a folder", 2)
+    return output
+
+
 @app.command(epilog="Examples:\n\n  footfall plot grounded.bvh -o grounded.png\n\n"
                     "  footfall plot in_place.bvh capture_with_translation.bvh -o check.png\n\n"
                     "A file with a translation of its own (one footfall wrote) is drawn with it; its contacts and "
@@ -654,7 +674,7 @@ def plot(
     ctx: typer.Context,
     path: str = typer.Argument(..., help="A BVH file: as footfall wrote it, or in place (then grounded now)."),
     truth: Optional[str] = typer.Argument(None, help="Optional: the same take with its true translation."),
-    output: Path = typer.Option(..., "-o", "--output", help="PNG file to write."),
+    output: str = typer.Option(..., "-o", "--output", help="Image to write: a .png (or .svg, .pdf, .jpg) file, or a folder (the input's name, .png)."),
     method: str = _METHOD,
     joint: Optional[str] = _JOINT,
     up: Optional[str] = _UP,
@@ -677,9 +697,11 @@ def plot(
     options = _options(method=method, joint=joint, up=up, units=units, fps=fps, ground_height=ground_height,
                        contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
                        floor=floor, loop=loop)
-    _check_output(str(output), force)
+    _check_output(output, True)  # a name read as a flag; whether it exists, below
+    output = _drawing_output(output, path, IMAGE_SUFFIXES, "the plot")
+    _check_output(output, force)
     try:
-        drawn = _plot(path, truth, output, options, recompute)
+        drawn = _plot(path, truth, Path(output), options, recompute)
     except typer.Exit:
         raise
     except Exception as error:  # noqa: BLE001
@@ -695,7 +717,7 @@ def view(
     ctx: typer.Context,
     before: str = typer.Argument(..., help="The input BVH (as captured, e.g. without translation), or a grounded file."),
     after: Optional[str] = typer.Argument(None, help="Its grounded version (default: BEFORE itself where it has its own translation, else BEFORE grounded now)."),
-    output: Path = typer.Option(..., "-o", "--output", help="HTML file to write (self-contained, works offline)."),
+    output: str = typer.Option(..., "-o", "--output", help="HTML page to write (self-contained, works offline): a .html file, or a folder (the input's name, .html)."),
     method: str = _METHOD,
     joint: Optional[str] = _JOINT,
     up: Optional[str] = _UP,
@@ -719,7 +741,9 @@ def view(
     options = _options(method=method, joint=joint, up=up, units=units, fps=fps, ground_height=ground_height,
                        contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
                        floor=floor, loop=loop)
-    _check_output(str(output), force)
+    _check_output(output, True)
+    output = _drawing_output(output, before, PAGE_SUFFIXES, "the viewer")
+    _check_output(output, force)
     try:
         first = bvh.load(before)
         second = bvh.load(after) if after else None
