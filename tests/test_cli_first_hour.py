@@ -218,3 +218,6 @@ def test_plot_and_view_write_where_they_say(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["pictures"]
     done = run("ground", SAMPLE, "-o", tmp_path / "g.bvh", "--plot", f"{tmp_path / 'plots'}/")
     assert done.returncode == 0 and (tmp_path / "plots" / "sample_walk_in_place.png").exists()
+    for command, output in (("plot", "s.png"), ("view", "s.html")):  # stdin: told, not looked for as a file "-"
+        done = run(command, "-", "-o", tmp_path / output, stdin=SAMPLE.read_bytes())
+        assert done.returncode == 2 and "not stdin ('-')" in done.stderr.decode()

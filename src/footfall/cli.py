@@ -649,6 +649,13 @@ def _check_output(output: str, force: bool, what: str = "output") -> None:
         raise _fail(f"{output} exists; add --force to replace it", 1)
 
 
+def _no_stdin(command: str, *paths: str | None) -> None:
+    """plot and view read files by name: "-" (stdin) is told so, not looked for as a file named "-"."""
+    if "-" in paths:
+        raise _fail(f"{command} reads BVH files by name, not stdin ('-'): write it to a file first "
+                    "(footfall ground - -o take.bvh)", 2)
+
+
 IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg")  # what plot writes (matplotlib, by the name)
 PAGE_SUFFIXES = (".html", ".htm")  # what view writes
 
@@ -697,6 +704,7 @@ def plot(
     options = _options(method=method, joint=joint, up=up, units=units, fps=fps, ground_height=ground_height,
                        contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
                        floor=floor, loop=loop)
+    _no_stdin("plot", path, truth)
     _check_output(output, True)  # a name read as a flag; whether it exists, below
     output = _drawing_output(output, path, IMAGE_SUFFIXES, "the plot")
     _check_output(output, force)
@@ -741,6 +749,7 @@ def view(
     options = _options(method=method, joint=joint, up=up, units=units, fps=fps, ground_height=ground_height,
                        contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
                        floor=floor, loop=loop)
+    _no_stdin("view", before, after)
     _check_output(output, True)
     output = _drawing_output(output, before, PAGE_SUFFIXES, "the viewer")
     _check_output(output, force)
