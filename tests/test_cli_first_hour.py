@@ -10,6 +10,7 @@ import shutil
 import signal
 import subprocess
 import time
+from pathlib import Path
 
 import pytest
 
@@ -221,3 +222,30 @@ def test_plot_and_view_write_where_they_say(tmp_path):
     for command, output in (("plot", "s.png"), ("view", "s.html")):  # stdin: told, not looked for as a file "-"
         done = run(command, "-", "-o", tmp_path / output, stdin=SAMPLE.read_bytes())
         assert done.returncode == 2 and "not stdin ('-')" in done.stderr.decode()
+
+
+def test_a_batch_grounds_in_place_and_reports_into_a_new_folder(tmp_path):
+    """--in-place takes several files (it asked for an output folder): each is written over
+    itself, the same bytes ground -o writes; --report makes its folder (it failed with a
+    traceback); stdin among several inputs, and a negative --jobs, are refused (exit 2)."""
+    takes = tmp_path / "takes"
+    takes.mkdir()
+    shutil.copy(SAMPLE, takes / "a.bvh")
+    assert run("strip", DATA / "cmu_09_06_run.bvh", "-o", takes / "b.bvh").returncode == 0
+    expected = {}
+    for name in ("a.bvh", "b.bvh"):
+        assert run("ground", takes / name, "-o", tmp_path / f"expected_{name}").returncode == 0
+        expected[name] = (tmp_path / f"expected_{name}").read_bytes()
+    report = tmp_path / "new" / "report.jsonl"
+    done = run("ground", takes, "--in-place", "--report", report)
+    assert done.returncode == 0, done.stderr
+    assert {name: (takes / name).read_bytes() for name in expected} == expected
+    assert sorted(p.name for p in takes.iterdir()) == ["a.bvh", "b.bvh"]  # no temporary file left
+    rows = [json.loads(line) for line in report.read_text().splitlines()]
+    assert sorted(Path(r["output"]).name for r in rows) == ["a.bvh", "b.bvh"]
+    done = run("ground", takes, "--in-place")  # grounded files ground again (in place, as asked)
+    assert done.returncode == 0, done.stderr
+    for call in (("ground", "-", SAMPLE, "-o", tmp_path / "out"), ("ground", takes, "-o", tmp_path / "o", "--jobs", "-2")):
+        done = run(*call, stdin=SAMPLE.read_bytes())
+        assert done.returncode == 2, (call, done.stderr)
+    assert not (tmp_path / "out").exists() and not (tmp_path / "o").exists()

@@ -366,7 +366,7 @@ def _ground_one(source: str, target: str, options: Options, force: bool, in_plac
 def _batch_job(args):
     source, target, options, force = args
     try:
-        return source, _ground_one(source, target, options, force, False), None
+        return source, _ground_one(source, target, options, force, target == source), None
     except Exception as error:  # noqa: BLE001 - one file's failure must not stop the batch
         return source, None, _one_line(error, source)
 
@@ -464,7 +464,7 @@ def ground(
     loop: Optional[bool] = _LOOP,
     floor: str = _FLOOR,
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
-    in_place: bool = typer.Option(False, "--in-place", help="Write the result over the input file."),
+    in_place: bool = typer.Option(False, "--in-place", help="Write each result over its input file (one file, or several: files, folders, globs)."),
     jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
     report: Optional[Path] = typer.Option(None, "--report", help="Write one JSON object per file to this .jsonl file."),
     plot: Optional[str] = typer.Option(None, "--plot", help="Also draw the result to this image: a .png (or .svg, .pdf, .jpg) file, or a folder (needs matplotlib)."),
@@ -506,8 +506,19 @@ def ground(
         if report:
             _write_report(report, [summary])
         return
+    if "-" in inputs:
+        raise _fail("stdin ('-') is one input: ground it alone (footfall ground - -o OUT.bvh)", 2)
+    if jobs < 0:
+        raise _fail(f"--jobs is the number of processes, 0 for one per CPU, not {jobs}", 2)
+    if in_place and output is None:  # each file written over itself
+        files = _expand(inputs, written=False)
+        if not files:
+            raise _fail("no .bvh files found in the inputs", 1)
+        _run_batch(files, None, options, True, jobs or os.cpu_count() or 1, report, quiet,
+                   credit=lambda summary: _credit_config(ctx, summary))
+        return
     if output is None or output == "-":
-        raise _fail("several inputs need an output folder: -o OUTDIR", 2)
+        raise _fail("several inputs need an output folder: -o OUTDIR (or --in-place)", 2)
     if output.lower().endswith(".bvh") and not os.path.isdir(output):
         raise _fail(f"several inputs need an output folder, and {output!r} names a .bvh file: -o OUTDIR", 2)
     files = _expand(inputs)
@@ -517,14 +528,16 @@ def ground(
                credit=lambda summary: _credit_config(ctx, summary))
 
 
-def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, report, quiet: bool,
+def _run_batch(files, outdir: Path | None, options: Options, force: bool, jobs: int, report, quiet: bool,
                credit=lambda summary: summary) -> None:
+    """Ground ``files`` ((source, relative path) pairs) under ``outdir``, or each over itself
+    where ``outdir`` is None (--in-place), ``jobs`` at a time; a table, the report, exit 1 if any failed."""
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
     from rich.table import Table
 
     console = Console(stderr=True, quiet=quiet)
-    tasks = [(source, str(outdir / relative), options, force) for source, relative in files]
+    tasks = [(source, source if outdir is None else str(outdir / relative), options, force) for source, relative in files]
     existing = {target for _, target, _, _ in tasks if Path(target).exists()}
     done, failed, rows = 0, 0, []
     started = time.perf_counter()
@@ -549,8 +562,12 @@ def _run_batch(files, outdir: Path, options: Options, force: bool, jobs: int, re
         except KeyboardInterrupt:  # one Ctrl-C: stop now, and report what finished
             interrupted = True
     if interrupted:
-        _remove_partial(outdir)
-        _remove_unreported(tasks, results, existing)
+        if outdir is None:  # beside each input written over itself: its own temporary file only
+            for _, target, _, _ in tasks:
+                _remove_partial(Path(target).parent, f".{Path(target).name}.*.tmp")
+        else:
+            _remove_partial(outdir)
+        _remove_unreported(tasks, results, existing)  # an input written over itself is never removed: it existed
         _err(f"footfall: interrupted: {len(results)} of {len(tasks)} files done, the others not written "
              "(none half-written)" + (f"; {report} has the finished ones" if report else ""))
     order = {source: k for k, (source, _) in enumerate(files)}
@@ -603,9 +620,10 @@ def _parallel(tasks: list, workers: int, finished) -> None:
     pool.shutdown()
 
 
-def _remove_partial(folder: Path) -> None:
-    """The temporary files of outputs stopped mid-write (bvh.write_atomic's, '.NAME.*.tmp')."""
-    for path in folder.rglob(".*.tmp") if folder.is_dir() else ():
+def _remove_partial(folder: Path, pattern: str | None = None) -> None:
+    """The temporary files of outputs stopped mid-write (bvh.write_atomic's, '.NAME.*.tmp'): all
+    of them under an output folder, or those matching ``pattern`` in ``folder`` alone."""
+    for path in (folder.glob(pattern) if pattern else folder.rglob(".*.tmp")) if folder.is_dir() else ():
         try:
             path.unlink()
         except OSError:
@@ -627,6 +645,7 @@ def _remove_unreported(tasks: list, results: list, existing: set) -> None:
 
 def _write_report(path: Path, rows: list[dict]) -> None:
     text = "".join(json.dumps(row, default=float) + "\n" for row in rows)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)  # as -o makes its folders (this failed with a traceback)
     bvh.write_atomic(text.encode(), path)
 
 
