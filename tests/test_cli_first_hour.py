@@ -245,6 +245,10 @@ def test_a_batch_grounds_in_place_and_reports_into_a_new_folder(tmp_path):
     assert sorted(Path(r["output"]).name for r in rows) == ["a.bvh", "b.bvh"]
     done = run("ground", takes, "--in-place")  # grounded files ground again (in place, as asked)
     assert done.returncode == 0, done.stderr
+    before = {name: (takes / name).read_bytes() for name in expected}
+    done = run("ground", takes, "-o", takes)  # the inputs' own folder as -o: never written over without --in-place
+    assert done.returncode == 1 and "the output is the input" in done.stderr.decode()
+    assert {name: (takes / name).read_bytes() for name in expected} == before
     for call in (("ground", "-", SAMPLE, "-o", tmp_path / "out"), ("ground", takes, "-o", tmp_path / "o", "--jobs", "-2")):
         done = run(*call, stdin=SAMPLE.read_bytes())
         assert done.returncode == 2, (call, done.stderr)

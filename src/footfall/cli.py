@@ -364,9 +364,9 @@ def _ground_one(source: str, target: str, options: Options, force: bool, in_plac
 
 
 def _batch_job(args):
-    source, target, options, force = args
+    source, target, options, force, in_place = args
     try:
-        return source, _ground_one(source, target, options, force, target == source), None
+        return source, _ground_one(source, target, options, force, in_place), None
     except Exception as error:  # noqa: BLE001 - one file's failure must not stop the batch
         return source, None, _one_line(error, source)
 
@@ -537,8 +537,9 @@ def _run_batch(files, outdir: Path | None, options: Options, force: bool, jobs: 
     from rich.table import Table
 
     console = Console(stderr=True, quiet=quiet)
-    tasks = [(source, source if outdir is None else str(outdir / relative), options, force) for source, relative in files]
-    existing = {target for _, target, _, _ in tasks if Path(target).exists()}
+    in_place = outdir is None  # only then may a target be its source (_ground_one refuses it otherwise)
+    tasks = [(source, source if in_place else str(outdir / relative), options, force, in_place) for source, relative in files]
+    existing = {target for _, target, _, _, _ in tasks if Path(target).exists()}
     done, failed, rows = 0, 0, []
     started = time.perf_counter()
     with Progress(TextColumn("grounding"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[failed]} failed"),
@@ -562,8 +563,8 @@ def _run_batch(files, outdir: Path | None, options: Options, force: bool, jobs: 
         except KeyboardInterrupt:  # one Ctrl-C: stop now, and report what finished
             interrupted = True
     if interrupted:
-        if outdir is None:  # beside each input written over itself: its own temporary file only
-            for _, target, _, _ in tasks:
+        if in_place:  # beside each input written over itself: its own temporary file only
+            for _, target, _, _, _ in tasks:
                 _remove_partial(Path(target).parent, f".{Path(target).name}.*.tmp")
         else:
             _remove_partial(outdir)
@@ -635,7 +636,7 @@ def _remove_unreported(tasks: list, results: list, existing: set) -> None:
     the batch: new files the report cannot list are removed, so that it lists every file written
     (one that was there before the batch, replaced with --force, stays)."""
     reported = {source for source, _, _ in results}
-    for source, target, _, _ in tasks:
+    for source, target, *_ in tasks:
         if source not in reported and target not in existing:
             try:
                 Path(target).unlink()
