@@ -59,11 +59,10 @@ class Options:
                 raise ValueError(f"--{name} is metres, a number, not {value!r}")
         if not 0.0 <= self.sole < SOLE_MOST:
             raise ValueError(f"--sole is metres of sole under the feet, 0 to {SOLE_MOST:g}, not {self.sole}")
-        for name in ("tpose", "smooth", "loop", "hang", "hold_toes"):
-            value = getattr(self, name)
-            if not (isinstance(value, (bool, np.bool_)) or (value is None and name not in ("hang", "hold_toes"))):
-                raise ValueError(f"{name} is True or False{'' if name in ('hang', 'hold_toes') else ' (or None: inferred)'}, "
-                                 f"not {value!r}")
+        for name, inferred in (("tpose", True), ("smooth", True), ("loop", True), ("hang", False), ("hold_toes", False)):
+            value = getattr(self, name)  # a switch: True or False, or None where footfall infers it
+            if not (isinstance(value, (bool, np.bool_)) or (inferred and value is None)):
+                raise ValueError(f"{name} is True or False{' (or None: inferred)' if inferred else ''}, not {value!r}")
 
 
 def counted(n: int, noun: str) -> str:
