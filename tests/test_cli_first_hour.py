@@ -253,3 +253,22 @@ def test_a_batch_grounds_in_place_and_reports_into_a_new_folder(tmp_path):
         done = run(*call, stdin=SAMPLE.read_bytes())
         assert done.returncode == 2, (call, done.stderr)
     assert not (tmp_path / "out").exists() and not (tmp_path / "o").exists()
+
+
+def test_every_output_makes_its_folder_and_a_missing_classes_file_is_told(tmp_path):
+    """eval's --json and --markdown, ground's --report and strip's -o write into folders they
+    make (eval's and the report failed with a traceback after all the work); a missing --classes
+    file is one line before any scoring, exit 1."""
+    run_clip = DATA / "cmu_09_06_run.bvh"
+    done = run("eval", run_clip, "-m", "footfall", "--json", tmp_path / "a" / "e.json",
+               "--markdown", tmp_path / "b" / "e.md")
+    assert done.returncode == 0, done.stderr
+    assert json.loads((tmp_path / "a" / "e.json").read_text())["clips"][0]["file"].endswith("cmu_09_06_run.bvh")
+    assert "| cmu_09_06_run | run |" in (tmp_path / "b" / "e.md").read_text()
+    done = run("strip", run_clip, "-o", tmp_path / "c" / "d" / "run.bvh")
+    assert done.returncode == 0 and (tmp_path / "c" / "d" / "run.bvh").exists()
+    done = run("ground", SAMPLE, "-o", tmp_path / "g.bvh", "--report", tmp_path / "e" / "r.jsonl")
+    assert done.returncode == 0 and json.loads((tmp_path / "e" / "r.jsonl").read_text())["frames"] == 344
+    done = run("eval", run_clip, "--classes", tmp_path / "none.csv")
+    assert done.returncode == 1 and "none.csv: no such file" in done.stderr.decode()
+    assert "Traceback" not in done.stderr.decode() and "FileNotFoundError" not in done.stderr.decode()

@@ -39,11 +39,7 @@ def save(what: Result | Motion, path: str | os.PathLike) -> None:
     """Write a grounded ``Result`` (or any loaded ``Motion``, such as ``result.motion``) to
     ``path``, atomically: a temporary file beside it, renamed into place; its folder is made
     where missing, as ``footfall ground -o`` does."""
-    from pathlib import Path
-
     from .bvh import write_atomic
-
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
 
     if isinstance(what, Result):
         write_atomic(what.parts(), path)

@@ -700,9 +700,11 @@ def _with_position_channels(line: bytes, joint: Joint) -> bytes:
 
 def write_atomic(data, path: str | os.PathLike) -> None:
     """Write ``data`` (bytes, or an iterable of byte strings) to a temporary file beside
-    ``path`` and rename it into place; on any failure nothing is left behind."""
+    ``path`` and rename it into place; on any failure nothing is left behind. A missing folder
+    is made (as ``-o out/new/walk.bvh`` is; a report or eval's JSON there failed with a traceback)."""
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
+    folder.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
         try:  # mkstemp makes it private: give it the mode a new file (or the replaced one) would have

@@ -354,8 +354,7 @@ def _ground_one(source: str, target: str, options: Options, force: bool, in_plac
                              "unless --in-place is given")
         if os.path.exists(target) and not force and not in_place:
             raise ValueError(f"{target} exists; add --force to replace it")
-        Path(target).parent.mkdir(parents=True, exist_ok=True)
-        bvh.write_atomic(result.parts(), target)
+        bvh.write_atomic(result.parts(), target)  # its folder made where missing
     summary = result.summary()
     summary["file"] = source
     summary["output"] = target
@@ -646,7 +645,6 @@ def _remove_unreported(tasks: list, results: list, existing: set) -> None:
 
 def _write_report(path: Path, rows: list[dict]) -> None:
     text = "".join(json.dumps(row, default=float) + "\n" for row in rows)
-    Path(path).parent.mkdir(parents=True, exist_ok=True)  # as -o makes its folders (this failed with a traceback)
     bvh.write_atomic(text.encode(), path)
 
 
@@ -904,7 +902,6 @@ def _strip_one(path: str, output: str, keep_height: bool, drop_channels: bool, j
         raise ValueError(f"{output}: the output is the input; footfall never overwrites its input")
     if os.path.exists(output) and not force:
         raise ValueError(f"{output} exists; add --force to replace it")
-    Path(output).parent.mkdir(parents=True, exist_ok=True)
     bvh.write_atomic(parts, output)
     carrier = choose_carrier(motion.skeleton, motion.values, joint).value
     what = ("position channels dropped" if drop_channels else
@@ -941,6 +938,8 @@ def eval_command(
         raise _fail(str(error), 1)
     if not files:
         raise _fail("no .bvh files found", 1)
+    if classes is not None and not classes.is_file():  # told before any scoring, not as a traceback after
+        raise _fail(f"{classes}: no such file (--classes is a CSV of file,class)", 1)
     info_rows = evaluate.manifest_for(files, str(classes) if classes else None)
     options = _options(up=up, units=units, fps=fps, hold_toes=hold_toes)
     rows, failures, skipped = [], 0, 0
