@@ -209,6 +209,22 @@ def test_a_blend_in_from_the_rest_pose_is_left_out():
     assert infer_body(bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[1:], motion.frame_time))).motion_start == 0
 
 
+def test_a_set_pose_and_one_pose_is_a_reference_and_a_still_pose():
+    """Two frames, a whole-degree T-pose and one pose (a pose library's or a single image's
+    solve): the set pose alone tells the reference, and the one pose stands still, where the
+    two frames were pinned against each other as motion (0.29 m in one frame, 17 m/s). Two
+    frames of motion (no set pose) are still too few to tell."""
+    import footfall
+    motion = bvh.load(WALK)
+    pair = bvh.parse_bvh(strip_bytes(bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[:2], motion.frame_time))))
+    body = infer_body(pair)
+    assert body.tpose_frame.value == 0 and "the clip's only step" in body.tpose_frame.how
+    result = footfall.ground(pair)
+    assert np.allclose(result.grounding.translation[:, [0, 2]], 0.0)
+    moving = bvh.parse_bvh(bvh.format_bvh(motion.skeleton, motion.values[100:102], motion.frame_time))
+    assert infer_body(moving).tpose_frame.how == "too few frames to tell"
+
+
 def test_reference_pose_detected_at_30_fps():
     """Every 4th frame of a 120 fps clip: the motion steps 4x further per frame, the jump from
     the whole-degree reference pose to the first frame does not."""

@@ -183,20 +183,23 @@ def find_reference_frame(skeleton: Skeleton, values: np.ndarray) -> Inferred:
     angles whole degrees, or all near zero (the skeleton's rest pose: mean angle under a fifth
     of frame 1's). At 30 fps a typical step is 4x a 120 fps one, so the jump from a set pose
     is only ~10 typical steps there."""
-    if values.shape[0] < 3:
+    if values.shape[0] < 2:
         return Inferred(None, "too few frames to tell")
     rotations, step = _rotation_steps(skeleton, values)
     if rotations is None:
         return Inferred(None, "no rotation channels")
-    first, typical = step[0], np.median(step[1:])
     whole = np.abs(rotations[:2] - np.round(rotations[:2])) < 1e-9
     integers = bool(np.all(whole[0]) and not np.all(whole[1]))
     size = np.abs((rotations[:2] + 180.0) % 360.0 - 180.0).mean(axis=1)
     at_rest = bool(size[0] < REST_POSE_SHARE * size[1])
+    if values.shape[0] == 2 and not (integers or at_rest):  # no typical step to compare with
+        return Inferred(None, "too few frames to tell")
+    first, typical = step[0], (np.median(step[1:]) if len(step) > 1 else 0.0)  # two frames: the set pose alone tells
     if first > max((3.0 if integers or at_rest else 15.0) * typical, 1.0):
         why = "integer angles, " if integers else ("near-zero angles, " if at_rest else "")
+        typical_said = f"typical step {typical:.2f} deg" if len(step) > 1 else "the clip's only step"
         return Inferred(0, f"frame 0 is a reference pose ({why}{first:.1f} deg mean jump to frame 1, "
-                           f"typical step {typical:.2f} deg): it is left out of the grounding")
+                           f"{typical_said}): it is left out of the grounding")
     return Inferred(None, "frame 0 is motion")
 
 
