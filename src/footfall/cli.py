@@ -440,6 +440,7 @@ def _expand(inputs: list[str], written: bool = True) -> list[tuple[str, str]]:
 
 @app.command(epilog="Examples:\n\n  footfall ground walk_in_place.bvh -o walk.bvh\n\n"
                     "  footfall ground captures/ -o grounded/ --jobs 4 --report report.jsonl\n\n"
+                    "  footfall ground captures/*.bvh --in-place\n\n"
                     "  cat a.bvh | footfall ground - -o - > b.bvh\n\n"
                     "  footfall ground take.bvh -o out.bvh --units cm --up z --fps 30\n\n"
                     "Frames are 0-based; every range (flights, contact phases, grips, seats, footholds), in the "
@@ -464,7 +465,7 @@ def ground(
     floor: str = _FLOOR,
     force: bool = typer.Option(False, "--force", "-f", help="Replace an existing output file."),
     in_place: bool = typer.Option(False, "--in-place", help="Write each result over its input file (one file, or several: files, folders, globs)."),
-    jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files (default: CPU count)."),
+    jobs: int = typer.Option(0, "--jobs", "-j", help="Parallel processes for several files; 0, the default, is one per CPU."),
     report: Optional[Path] = typer.Option(None, "--report", help="Write one JSON object per file to this .jsonl file."),
     plot: Optional[str] = typer.Option(None, "--plot", help="Also draw the result to this image: a .png (or .svg, .pdf, .jpg) file, or a folder (needs matplotlib)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="Print nothing but errors."),
