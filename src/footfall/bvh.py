@@ -417,11 +417,32 @@ def _parse(data: bytes, path: str | None) -> Motion:
         raise BvhError(f"Frames: 0 but {n_lines} frame lines follow", first_frame_line)
     text = BvhText(data=data, header_lines=tuple(lines), frames_start=frames_start, frames_end=frames_end,
                    bom=bom, newline=newline, first_frame_line=first_frame_line)
-    values = _parse_frames(text, n_lines, skeleton.n_channels)
+    try:
+        values = _parse_frames(text, n_lines, skeleton.n_channels)
+    except BvhError as error:  # a line past the declared frames that is no frame: say it is past them
+        if n_lines > declared and error.line is not None and error.line >= first_frame_line + declared:
+            index, extra = _first_text(data, frames_start, line_break, declared)
+            raise BvhError(f"the header says Frames: {declared}, and after them comes {extra!r}, no frame",
+                           first_frame_line + index) from None
+        raise
     if n_lines != declared:
         where = first_frame_line + min(declared, n_lines) - 1
         raise BvhError(f"the header says Frames: {declared} but {n_lines} frame lines follow", where)
     return Motion(skeleton=skeleton, values=values, frame_time=frame_time, text=text, path=path)
+
+
+def _first_text(data: bytes, start: int, line_break: bytes, index: int, most: int = 40) -> tuple[int, str]:
+    """(its index, its text cut to ``most`` characters) of the first line that is not blank from
+    the ``index``-th (0-based) after byte ``start``."""
+    at = start
+    for _ in range(index):
+        at = data.index(line_break, at) + len(line_break)
+    while True:
+        end = data.find(line_break, at)
+        text = data[at:len(data) if end < 0 else end].decode("utf-8", "replace").strip()
+        if text or end < 0:
+            return index, text[:most]
+        at, index = end + len(line_break), index + 1
 
 
 def _parse_frames(text: BvhText, n_lines: int, n_channels: int) -> np.ndarray:
