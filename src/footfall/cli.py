@@ -480,11 +480,9 @@ def ground(
     if output is not None and output.startswith("-") and output != "-":
         _check_output(output, force)
     if plot is not None:
-        _check_output(plot, True, "--plot")
-        plot = Path(_drawing_output(str(plot), inputs[0] if len(inputs) == 1 else None, IMAGE_SUFFIXES, "--plot"))
-    for extra, flag in ((report, "--report"), (plot, "--plot")):
-        if extra is not None:
-            _check_output(str(extra), force, flag)
+        plot = Path(_drawing_output(plot, inputs[0] if len(inputs) == 1 else None, IMAGE_SUFFIXES, "--plot", force))
+    if report is not None:
+        _check_output(str(report), force, "--report")
     _check_inputs(inputs)
     single = len(inputs) == 1 and (inputs[0] == "-" or os.path.isfile(inputs[0]))
     if plot is not None and not (single and inputs[0] != "-"):
@@ -679,16 +677,19 @@ IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg")  # what plot writes (
 PAGE_SUFFIXES = (".html", ".htm")  # what view writes
 
 
-def _drawing_output(output: str, source: str | None, suffixes: tuple[str, ...], what: str) -> str:
-    """The file plot (an image) or view (a page) writes for ``-o``: in a folder (one that exists,
-    or a name ending in /), the input's name with the first of ``suffixes``; else the name given,
-    which must end in one of them. A name without one had ".png" added by matplotlib while the
-    report named the file without it (-o out/ wrote out.png), and view wrote its page to x.png."""
+def _drawing_output(output: str, source: str | None, suffixes: tuple[str, ...], what: str, force: bool) -> str:
+    """The file plot (an image) or view (a page) writes for ``-o``, checked as _check_output
+    checks every output: in a folder (one that exists, or a name ending in /), the input's name
+    with the first of ``suffixes``; else the name given, which must end in one of them. A name
+    without one had ".png" added by matplotlib while the report named the file without it (-o
+    out/ wrote out.png), and view wrote its page to x.png."""
+    _check_output(output, True, what)  # a name read as a flag; whether the file exists, below
     if output.endswith(("/", os.sep)) or os.path.isdir(output):
         stem = "stdin" if source in (None, "-") else Path(source).stem
-        return os.path.join(output, stem + suffixes[0])
-    if Path(output).suffix.lower() not in suffixes:
+        output = os.path.join(output, stem + suffixes[0])
+    elif Path(output).suffix.lower() not in suffixes:
         raise _fail(f"{what} {output!r}: name it {', '.join(suffixes[:-1])} or {suffixes[-1]}, or give a folder", 2)
+    _check_output(output, force, what)
     return output
 
 
@@ -724,9 +725,7 @@ def plot(
                        contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
                        floor=floor, loop=loop)
     _no_stdin("plot", path, truth)
-    _check_output(output, True)  # a name read as a flag; whether it exists, below
-    output = _drawing_output(output, path, IMAGE_SUFFIXES, "the plot")
-    _check_output(output, force)
+    output = _drawing_output(output, path, IMAGE_SUFFIXES, "the plot", force)
     try:
         drawn = _plot(path, truth, Path(output), options, recompute)
     except typer.Exit:
@@ -769,9 +768,7 @@ def view(
                        contacts=contacts, tpose=tpose, sole=sole, smooth=smooth, hang=hang, hold_toes=hold_toes,
                        floor=floor, loop=loop)
     _no_stdin("view", before, after)
-    _check_output(output, True)
-    output = _drawing_output(output, before, PAGE_SUFFIXES, "the viewer")
-    _check_output(output, force)
+    output = _drawing_output(output, before, PAGE_SUFFIXES, "the viewer", force)
     try:
         first = bvh.load(before)
         second = bvh.load(after) if after else None
