@@ -292,6 +292,43 @@ def _reach_line(rows: list[dict], lead: str) -> str:
             "the truth's: median, quartiles and count): " + "; ".join(parts) + ".\n\n")
 
 
+SAME_RATE = ("toeless", "ankle", "jitter")  # made at each rate from that rate's take; the others from the 120 fps one
+AGAINST_ORIGINALS = {"toeless": 1.3, "ankle": 1.3, **{family: 1.2 for family in WILD}}  # issue 24's, issue 25's
+
+
+def _against_originals(rows: list[dict], lead: str) -> str:
+    """Each skeleton and file variant against the same clips grounded whole (at its own rate for
+    the toe-less, ankle-only and jittered forms; the others were made from the 120 fps takes): the
+    median drift of the variant over the median of those clips' own, per class. The issues' targets
+    are such ratios (issue 24: toe-less and ankle-only within 1.3x per class; issue 25: the wild
+    forms within 1.2x), which a median over other clips would miss (the 23 whole takes' 2.5 %
+    includes the DAZ clips, which the variants have no form of)."""
+    whole = {(r["clip"], r["rate"]): r["methods"][lead]["drift_pct"] for r in rows
+             if r["family"] == "whole" and "error" not in r and lead in r["methods"]}
+    lines = ["| family | fps | " + " | ".join(c for c in CLASSES if c != "terrain") + " | all | target |",
+             "|---|---|" + "---|" * (len(CLASSES) + 1)]
+    for family in [f for f in FAMILY_ORDER if f in AGAINST_ORIGINALS or f.startswith("jitter")]:
+        for rate in sorted({r["rate"] for r in rows if r["family"] == family}, reverse=True):
+            source = rate if family in SAME_RATE else 120
+            cells = []
+            for cls in [c for c in CLASSES if c != "terrain"] + [None]:
+                pairs = [(r["methods"][lead]["drift_pct"], whole[(r["clip"], source)]) for r in rows
+                         if r["family"] == family and r["rate"] == rate and "error" not in r
+                         and (cls is None or r["class"] == cls) and (r["clip"], source) in whole]
+                if not pairs:
+                    cells.append("")
+                    continue
+                variant, original = (float(np.median([p[k] for p in pairs])) for k in (0, 1))
+                cells.append(f"{variant / original:.2f}x ({variant:.1f} / {original:.1f})" if original > 0 else "")
+            target = AGAINST_ORIGINALS.get(family)
+            lines.append(f"| {family} | {rate} | " + " | ".join(cells) + f" | {f'{target}x' if target else ''} |")
+    if len(lines) == 2:
+        return ""
+    return ("Each variant against the same clips grounded whole (median drift of the variant / of those clips, "
+            "%: at the variant's own rate for the toe-less, ankle-only and jittered forms, from the 120 fps takes "
+            "for the others):\n\n" + "\n".join(lines) + "\n\n")
+
+
 def _terrain_table(rows: list[dict], lead: str) -> str:
     """Per terrain take and rate: drift %, vertical RMSE raw and floor-aligned (cm), and the floor
     offset, the lowest surface stood on against the capture's floor (CMU 03_01's and 03_02's lowest
@@ -370,6 +407,7 @@ def markdown(rows: list[dict], methods: list[str]) -> str:
         text += (f"Loop cycles: stride error median {both:.1f} % at 120 and 30 fps (target 2 %)"
                  + (f", {np.median(slow):.1f} % at 20" if slow else "") + f"; runs over 4 %: {', '.join(runs_over) or 'none'}.\n\n")
     text += _reach_line(rows, lead)
+    text += _against_originals(rows, lead)
     airborne_starts = []
     for rate in sorted({r["rate"] for r in rows if r["family"] == "cut-start"}, reverse=True):
         started = [r["methods"][lead] for r in rows if r["family"] == "cut-start" and r["rate"] == rate

@@ -184,3 +184,25 @@ def test_a_flight_carried_short_scores_its_reach():
         share = np.clip((np.arange(len(short)) - a) / (b - a), 0.0, 1.0)
         short[:, [0, 2]] -= share[:, None] * lost
     assert score(truth, short, 0)["flight_reaches"] == pytest.approx([0.8] * 3)
+
+
+def _row(family, clip, rate, cls, drift):
+    return {"family": family, "clip": clip, "rate": rate, "class": cls, "methods": {"footfall": {"drift_pct": drift}}}
+
+
+def test_variants_are_judged_against_the_same_clips_grounded_whole():
+    """The issues' "within 1.2x / 1.3x of the originals" compares each variant with the clips it was
+    made from: the toe-less form at its own rate, a child form (its own frame rate) with the 120 fps
+    take; a clip the variants have no form of (a DAZ take) is left out of the originals' median."""
+    import suite
+
+    rows = [_row("whole", "a", 120, "walk", 2.0), _row("whole", "b", 120, "walk", 4.0),
+            _row("whole", "daz", 120, "walk", 40.0), _row("whole", "a", 30, "walk", 1.0),
+            _row("whole", "b", 30, "walk", 1.0),
+            _row("toeless", "a", 30, "walk", 3.0), _row("toeless", "b", 30, "walk", 3.0),
+            _row("child", "a", 162, "walk", 3.0), _row("child", "b", 162, "walk", 6.0)]
+    table = suite._against_originals(rows, "footfall")
+    toeless = next(line for line in table.splitlines() if line.startswith("| toeless | 30 |"))
+    child = next(line for line in table.splitlines() if line.startswith("| child | 162 |"))
+    assert "3.00x (3.0 / 1.0)" in toeless and toeless.endswith("| 1.3x |")  # the 30 fps takes, not the 120 fps
+    assert "1.50x (4.5 / 3.0)" in child and child.endswith("| 1.2x |")  # a and b at 120 fps, not the DAZ take
