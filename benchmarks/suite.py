@@ -305,13 +305,13 @@ def _against_originals(rows: list[dict], lead: str) -> str:
     includes the DAZ clips, which the variants have no form of)."""
     whole = {(r["clip"], r["rate"]): r["methods"][lead]["drift_pct"] for r in rows
              if r["family"] == "whole" and "error" not in r and lead in r["methods"]}
-    lines = ["| family | fps | " + " | ".join(c for c in CLASSES if c != "terrain") + " | all | target |",
-             "|---|---|" + "---|" * (len(CLASSES) + 1)]
+    classes = [c for c in CLASSES if c != "terrain"]  # the variants are made from the flat takes
+    lines = ["| family | fps | " + " | ".join(classes) + " | all | target |", "|---|---|" + "---|" * (len(classes) + 2)]
     for family in [f for f in FAMILY_ORDER if f in AGAINST_ORIGINALS or f.startswith("jitter")]:
         for rate in sorted({r["rate"] for r in rows if r["family"] == family}, reverse=True):
             source = rate if family in SAME_RATE else 120
             cells = []
-            for cls in [c for c in CLASSES if c != "terrain"] + [None]:
+            for cls in classes + [None]:
                 pairs = [(r["methods"][lead]["drift_pct"], whole[(r["clip"], source)]) for r in rows
                          if r["family"] == family and r["rate"] == rate and "error" not in r
                          and (cls is None or r["class"] == cls) and (r["clip"], source) in whole]

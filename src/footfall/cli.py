@@ -185,7 +185,7 @@ def _validate_config(defaults: dict, where: str) -> None:
             elif key == "fps" and not (isinstance(value, (int, float)) and value > 0):
                 problem = "a frame rate is a positive number"
             if problem:
-                shown = {"ground_height": "ground"}.get(key, key).replace("_", "-")  # as the file (and the flag) has it
+                shown = _CHECKED_BY_OPTIONS.get(key, key).replace("_", "-")  # as the file (and the flag) has it
                 raise _fail(f"{where}: {shown} = {value!r} ({command}): {problem}", 2)
 
 
