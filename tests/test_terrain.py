@@ -111,6 +111,25 @@ def test_a_drop_off_both_feet_comes_down_to_the_floor():
 
 
 @pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_13_playground.bvh").exists(), reason="../shared/terrain is not here")
+def test_a_step_up_the_flat_floor_calls_a_flight_climbs_onto_its_support():
+    """CMU 01_13 at 8 s puts its left foot on a platform 0.37 m up (frame ~960, the truth's pads
+    still there from then on) and pushes off the floor with the right (its toes leave at ~1000).
+    On one flat floor no pad is near it once the right foot lifts, so the first grounding flies
+    1000-1035; the left foot's run starts at that "landing", 0.5 s after the double support, so
+    the search near it found none and the platform began a chain of its own, read as the floor:
+    the body stood 29 cm low for 2.8 s (76 % of the take's squared vertical error). The double
+    support is searched from the flight's start: the step is read across it."""
+    path = SHARED_TERRAIN / "cmu_01_13_playground.bvh"
+    truth, _ = truth_from(bvh.load(path), Options())
+    result = ground_motion(stripped(path))
+    on_platform = next(h for h in result.grounding.footholds if h.foot == 0 and h.start <= 1040 < h.stop)
+    assert on_platform.start < 1000 and on_platform.height > 0.2  # the truth's: 0.31-0.33 over the floor's pads
+    assert not any(a < 1030 and b > 1005 for a, b in result.grounding.flights)
+    error = result.grounding.translation[1040:1120, 1] - truth.translation[1040:1120, 1]
+    assert abs(float(error.mean())) < 0.08  # was -0.29
+
+
+@pytest.mark.skipif(not (SHARED_TERRAIN / "cmu_01_13_playground.bvh").exists(), reason="../shared/terrain is not here")
 def test_feet_lowered_off_a_platform_from_a_bar_leave_it(monkeypatch):
     """CMU 01_13 at 21.1 s stands on a platform 1.25 m up, hands on a bar over it, and lowers
     itself off its edge: the hands stay at 2.0-2.2 m while the feet sink 0.8 m, then it lets go

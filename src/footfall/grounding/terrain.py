@@ -103,11 +103,16 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
     the other is planted before it is the lowest, where the first grounding's contact starts; one
     left on the step above stays planted after it stops being the lowest), and the link's frames
     are those of the window outside the first grounding's flights (which a step down may fake).
+    A later run that starts where a first-grounding flight lands is searched from that flight's
+    start: a foot planted on a support above the other is no pad near the flat floor, so when the
+    lower foot lifts the flat reading falls (CMU 01_13 stepping onto a 0.37 m platform: a "flight"
+    of 0.29 s, the double support 0.2 s before it; the platform read as the floor, 30 cm low).
     Consecutive runs of one foot within HANDOVER_SECONDS are one foothold; a foot's foothold after
     one of its own too brief to be a step's (a stance's last frames at a clip's start), another
     foot standing between them, hands over from that other foot's (_standing_other). Links
     (earlier, later, frames or None for a gap with no double support)."""
     reach = int(round(HANDOVER_SECONDS / dt))
+    took_off = {landing: start for start, landing in mask_runs(airborne)}  # each flight's start, by its landing
     together = _long_flights(airborne, dt)
     windows = {pair: _still_windows(speed, together, dt) for pair, speed in still.items()}
     ends = {pair: [e for _, e in found] for pair, found in windows.items()}
@@ -143,7 +148,8 @@ def _handovers(runs: list, still: dict, airborne: np.ndarray, dt: float) -> tupl
         # before, beside the same other foot), before the earlier foot's next one
         before = next_start[i + 1].get(a_foot, len(airborne))
         pair = tuple(sorted((a_foot, b_foot)))
-        window = _double_support(windows[pair], ends[pair], still[pair], holds[earlier], holds[i], after, before, reach)
+        window = _double_support(windows[pair], ends[pair], still[pair], holds[earlier], holds[i], after, before, reach,
+                                 took_off.get(b_start, b_start))
         frames = None
         if window is not None:
             s, e = window
@@ -173,13 +179,13 @@ def _next_starts(holds: list) -> list[dict[int, int]]:
 
 
 def _double_support(windows: list, ends: list, speed: np.ndarray, earlier: list, later: list, after: int,
-                    before: int, reach: int) -> tuple[int, int] | None:
+                    before: int, reach: int, searched_from: int) -> tuple[int, int] | None:
     """The handover's window (_handovers) among ``windows`` of the two feet still against each
     other (in order and apart, as mask_runs gives them; ``ends``: their stops): near the earlier
-    run's end and the later's start (``reach`` frames), within [``after``, ``before``), the
-    stillest there (``speed``: their relative speed); None without one."""
+    run's end and the later's start, or ``searched_from`` before it (``reach`` frames), within
+    [``after``, ``before``), the stillest there (``speed``: their relative speed); None without one."""
     (a_start, a_stop, _), (b_start, b_stop, _) = earlier, later
-    lo, hi = max(a_start, b_start - reach), min(b_stop, a_stop + reach)
+    lo, hi = max(a_start, min(b_start, searched_from) - reach), min(b_stop, a_stop + reach)
     near, k = [], bisect.bisect_right(ends, lo)  # from the first that ends after lo
     while k < len(windows) and windows[k][0] < hi:
         if max(windows[k][0], after) < min(windows[k][1], before):
