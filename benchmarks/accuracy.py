@@ -48,7 +48,8 @@ def evaluate_variant(files: list[Path], info: dict, step: int, methods: list[str
             if fps is not None:
                 target.write_bytes(_bvh_of(variants.resampled(motion, fps)))
                 clip = dict(info.get(path.name) or {})
-                clip["flights"] = variants.resampled_flights(clip.get("flights") or [], motion.frame_time, fps)
+                if clip.get("flights") is not None:
+                    clip["flights"] = variants.resampled_flights(clip["flights"], motion.frame_time, fps)
                 rows.append(evaluate.evaluate_file(target, methods, Options(), clip))
                 continue
             values = motion.values[::step].copy()
@@ -59,7 +60,8 @@ def evaluate_variant(files: list[Path], info: dict, step: int, methods: list[str
                 values[1:, columns] += noise  # frame 0 kept: it may be the reference pose
             target.write_bytes(bvh.format_bvh(motion.skeleton, values, motion.frame_time * step))
             clip = dict(info.get(path.name) or {})
-            clip["flights"] = [((a + step - 1) // step, b // step) for a, b in clip.get("flights") or []]
+            if clip.get("flights") is not None:
+                clip["flights"] = [((a + step - 1) // step, b // step) for a, b in clip["flights"]]
             rows.append(evaluate.evaluate_file(target, methods, Options(), clip))
     return rows, evaluate.summarise(rows, methods)
 

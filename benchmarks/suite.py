@@ -41,7 +41,8 @@ class Case:
     cls: str  # walk, run, jump, dance, other, terrain
     rate: int  # fps
     motion: bvh.Motion
-    flights: list = field(default_factory=list)  # true flight frames, [a, b) in this clip's frames
+    flights: list | None = field(default_factory=list)  # true flight frames, [a, b) in this clip's frames;
+    # None where the manifest does not know them (the truth's are detected)
     truth: Options = field(default_factory=Options)  # how the truth is read (its known units and up axis)
     loop: bool = False
     expect_units: float | None = None  # metres per unit a correct inference gives
@@ -56,8 +57,11 @@ def _info(folder: Path) -> dict:
     return evaluate.read_manifest(folder / "manifest.csv") if (folder / "manifest.csv").exists() else {}
 
 
-def _shift(flights, start: int, stop: int, step: int = 1) -> list:
-    """Flight frames [a, b) of the source, in a cut [start, stop) taken every ``step``-th frame."""
+def _shift(flights, start: int, stop: int, step: int = 1) -> list | None:
+    """Flight frames [a, b) of the source, in a cut [start, stop) taken every ``step``-th frame
+    (None, unknown, stays None)."""
+    if flights is None:
+        return None
     out = []
     for a, b in flights:
         a2, b2 = max(a, start), min(b, stop)
@@ -86,7 +90,7 @@ def cuts(motion: bvh.Motion, clip: str, cls: str, flights: list) -> list[Case]:
     fps, n = _fps(motion), motion.n_frames
     length = int(CUT_SECONDS * fps)
     out = []
-    usable = [(a, b) for a, b in flights if b - a >= 3]
+    usable = [(a, b) for a, b in flights or [] if b - a >= 3]
     starts = [(a + b) // 2 for a, b in usable if n - (a + b) // 2 >= fps]
     start = starts[0] if starts else _stance_frame(motion, max(1, n // 3))
     stop = min(n, start + length)
@@ -163,7 +167,7 @@ def cases(data: Path, terrain: Path | None = None, families: set[str] | None = N
     for path in sorted(data.glob("*.bvh")):
         motion = bvh.load(path)
         row = info.get(path.name, {})
-        cls, flights, clip = row.get("class") or evaluate.classify(path.name), row.get("flights", []), path.stem
+        cls, flights, clip = row.get("class") or evaluate.classify(path.name), row.get("flights"), path.stem
         cmu = "daz_release" not in path.name
         for step in RATE_STEPS:
             at_rate = motion if step == 1 else variants.decimated(motion, step)
@@ -197,7 +201,7 @@ def cases(data: Path, terrain: Path | None = None, families: set[str] | None = N
         sources += [(p, terrain_info) for p in sorted(terrain.glob("*.bvh"))]
         for path, rows in sources:
             motion = bvh.load(path)
-            flights = rows.get(path.name, {}).get("flights", [])
+            flights = rows.get(path.name, {}).get("flights")
             for step in RATE_STEPS:
                 at_rate = motion if step == 1 else variants.decimated(motion, step)
                 out.append(Case("terrain", path.stem, "terrain", _fps(at_rate), at_rate,

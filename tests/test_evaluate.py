@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from footfall import bvh
-from footfall.evaluate import CONTACT_HEIGHT, classify, fit_floor, oracle_translation, score, truth_from
+from footfall.evaluate import (CONTACT_HEIGHT, classify, evaluate_motion, fit_floor, oracle_translation, read_manifest, score,
+                               truth_from)
 from footfall.pipeline import Options
 
-from conftest import BUNDLED, ODD, flights_of, manifest
+from conftest import BUNDLED, DATA, ODD, flights_of, manifest
 
 JUMP = next(p for p in BUNDLED if "02_04_jump" in p.name)
 WALK = next(p for p in BUNDLED if "02_01_walk" in p.name)
@@ -206,3 +207,20 @@ def test_variants_are_judged_against_the_same_clips_grounded_whole():
     child = next(line for line in table.splitlines() if line.startswith("| child | 162 |"))
     assert "3.00x (3.0 / 1.0)" in toeless and toeless.endswith("| 1.3x |")  # the 30 fps takes, not the 120 fps
     assert "1.50x (4.5 / 3.0)" in child and child.endswith("| 1.2x |")  # a and b at 120 fps, not the DAZ take
+
+
+def test_a_manifest_that_says_a_take_never_leaves_the_floor_is_taken_at_its_word(tmp_path):
+    """CMU 03_01 walks over blocks 5-42 cm high. Its manifest row says "airborne: no", with no
+    flight frames; read as "unknown", the truth's flights were detected from its lowest foot over
+    one flat floor, and the frames it stood on the blocks became "flights" (a 3 s cut of it was
+    counted among the clips that start in the air, at 21 cm vertical RMSE). A row that lists no
+    flights and says nothing of its airborne phases leaves them to be detected."""
+    walk = DATA / "cmu_03_01_walk_uneven_terrain.bvh"
+    rows = read_manifest(DATA / "manifest.csv")
+    assert rows[walk.name]["flights"] == []
+    assert evaluate_motion(bvh.load(walk), ["footfall"], Options(), rows[walk.name])["flights_true"] == []
+    detected = evaluate_motion(bvh.load(walk), ["footfall"], Options(), {"class": "walk", "flights": None})
+    assert detected["flights_true"]  # what the flat floor's detection makes of the blocks
+    (tmp_path / "manifest.csv").write_text("file,motion_type,flight_frames\nx.bvh,walk,\ny.bvh,jump,10-20;30-40\n")
+    unknown = read_manifest(tmp_path / "manifest.csv")
+    assert unknown["x.bvh"]["flights"] is None and unknown["y.bvh"]["flights"] == [(10, 20), (30, 40)]

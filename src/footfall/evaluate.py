@@ -76,7 +76,9 @@ def classify(name: str) -> str:
 
 
 def read_manifest(path: Path) -> dict[str, dict]:
-    """manifest.csv rows by file name (class, flight frame ranges), when a folder has one."""
+    """manifest.csv rows by file name (class, flight frame ranges), when a folder has one. A row's
+    flights are known where it lists them, or says the take is not airborne (``airborne``: no),
+    none then; else None, and the truth's are detected (truth_from)."""
     rows = {}
     with open(path, newline="") as handle:
         for row in csv.DictReader(handle):
@@ -84,6 +86,8 @@ def read_manifest(path: Path) -> dict[str, dict]:
             for part in filter(None, (row.get("flight_frames") or "").split(";")):
                 a, b = part.split("-")
                 flights.append((int(a), int(b)))
+            if not flights and (row.get("airborne") or "").strip().lower() not in ("no", "false", "0"):
+                flights = None
             kind = (row.get("motion_type") or "").lower()
             label = "other" if kind.startswith("odd") else classify(kind or row["file"])
             rows[row["file"]] = {"class": label, "flights": flights}
@@ -290,7 +294,7 @@ def evaluate_motion(motion: bvh.Motion, methods: list[str], options: Options, in
     truth (its units, up axis) when they are known and the grounding is to infer them (a file
     turned or scaled on purpose); the grounded file is then scored in the truth's frame, so a
     wrong guess of units or axes costs what it costs the user."""
-    truth, body = truth_from(motion, truth_options or options, flights=(info or {}).get("flights") or None)
+    truth, body = truth_from(motion, truth_options or options, flights=(info or {}).get("flights"))
     carrier = motion.skeleton.joints[body.carrier.value].name
     _check_plausible(truth, carrier)
     travel = _path_length(truth.translation[truth.first:])
