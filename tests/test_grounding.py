@@ -1127,6 +1127,25 @@ def test_a_take_cut_in_the_air_at_its_start_falls_to_its_first_landing():
 
 
 @needs_shared
+def test_a_jump_shot_cut_in_its_fall_falls_at_its_landings_speed():
+    """CMU 06_15's jump shot cut in its flight (frame 350 of 546, 0.14 s before it lands). The fall
+    before the first landing is read back from the landing's velocity; the fastest fall of the
+    supported body within 20 ms of the touch-down (2.98 m/s: the landing pad settling, a frame's
+    jitter) put the clip's first frame 23 cm above the truth, whose body falls at 1.55 m/s there
+    (13 cm RMSE over the flight). The median fall over the impact is the body's own."""
+    import variants
+
+    motion = bvh.load(SHARED / "cmu_06_15_dribble_jump_shot.bvh")
+    cut = variants.cut(motion, 350, motion.n_frames)
+    truth, _ = truth_from(cut, Options(), flights=[(0, 17)])
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    assert g.starts_in_air and 16 <= g.flights[0][1] <= 21
+    error = g.translation[:18, 1] - truth.translation[:18, 1]
+    assert abs(float(error[0])) < 0.08  # was 0.23
+    assert float(np.sqrt(np.mean(error ** 2))) < 0.05  # was 0.13
+
+
+@needs_shared
 @pytest.mark.parametrize("step", [1, 4])
 def test_a_leap_cut_in_its_split_starts_in_the_air(step):
     """CMU 05_16 (turning leaps) cut in the middle of its first leap (frame 215 at 120 fps, its

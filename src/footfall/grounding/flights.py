@@ -523,7 +523,12 @@ def _touchdown(com_glued: np.ndarray, guess: int, dt: float) -> tuple[int, float
     floor, and it rises), and from the touch-down on it is the body's own, which keeps falling at
     the flight's speed before the legs brake it. The touch-down is the first frame, from a
     frame before the guess to LANDING_SEARCH_SECONDS after it, at which the supported body falls
-    at half its fastest there or faster; its velocity, the fastest fall within the next ~20 ms."""
+    at half its fastest there or faster. Its velocity: the median fall over the impact's frames
+    (IMPACT_SECONDS) where they are two or more; each frame's fall there also holds the landing
+    pad settling and the capture's jitter, and the fastest of them read CMU 06_15's jump shot
+    falling at 2.98 m/s where its truth fell at 1.55 (23 cm too high at the clip's first frame).
+    Under ~40 fps one frame's fall spans the impact and the braking in it, and the faster of the
+    first two is kept."""
     step = np.diff(com_glued) / dt  # transition i -> i+1 at index i
     lo, hi = max(0, guess - 1), min(len(step), guess + max(3, int(round(LANDING_SEARCH_SECONDS / dt))))
     if hi <= lo:
@@ -532,8 +537,10 @@ def _touchdown(com_glued: np.ndarray, guess: int, dt: float) -> tuple[int, float
     if fastest >= 0.0:
         return guess, fastest
     n = lo + int(np.argmax(step[lo:hi] <= 0.5 * fastest))
-    reach = max(1, int(round(0.02 / dt)))
-    return n, float(step[n:n + reach + 1].min())
+    impact = int(round(IMPACT_SECONDS / dt))
+    if impact >= 2 and n + impact <= len(step):
+        return n, float(np.median(step[n:n + impact]))
+    return n, float(step[n:n + 2].min())
 
 
 def vertical_path(com_glued: np.ndarray, com_y: np.ndarray, glued_y: np.ndarray, flights: list[tuple[int, int]],
