@@ -328,6 +328,13 @@ def test_a_foot_planted_inside_a_flight_is_found_and_the_take_off_foot_is_not():
     assert stance_inside(pad, lowest, 10, 40, 16, dt, 0) is None  # 15 planted frames (25-39), 16 asked
     assert stance_inside(pad, np.zeros(frames, int), 10, 40, 12, dt, 0) is None  # the take-off's own foot
     assert stance_inside(pad, None, 10, 40, 12, dt, 0) is None  # no feet known
+    # a body leaving at 1 m/s that lands at 25 and brakes there: its planted foot, read at the
+    # take-off velocity, moves at the speed the body has lost, past half the body's after 11 frames
+    slow = pad / 3.0
+    slow[25:40, 0] = -1.0 + 0.5 * 9.81 * dt * np.arange(15)  # braking at 0.5 g: a shoe's grip
+    assert stance_inside(slow, lowest, 10, 40, 12, dt, 0) == 25
+    slow[25:40, 0] = -1.0 + 2.0 * 9.81 * dt * np.arange(15)  # at 2 g: more than friction gives, no stance
+    assert stance_inside(slow, lowest, 10, 40, 12, dt, 0) is None
 
 
 def test_a_flight_carries_its_velocity_and_shifts_what_follows_by_hand():

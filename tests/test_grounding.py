@@ -131,6 +131,25 @@ def test_a_run_at_any_rate_keeps_half_of_each_stance_on_the_floor(fps):
 
 
 @needs_shared
+def test_a_landed_body_that_brakes_still_stands_on_its_foot():
+    """CMU 06_08's sideways walk, one cycle (frames 258-342, the suite's loop): a skip's coarse
+    flight ran on over the stance after it (48-84, 0.3 s in a walk; vertical RMSE 5.0 cm). Its
+    landed foot, read at the take-off's body velocity, moves ever faster as the body brakes, and
+    passed under half the body's speed for only ~10 frames of the 14 a stance needs. The friction
+    cone's braking since the stance's first frame is allowed it."""
+    import suite
+    import variants
+
+    walk = bvh.load(next(p for p in SHARED_CLIPS if "06_08" in p.name))
+    first, last = suite.loop_cycle(walk)
+    cycle = variants.cut(walk, first, last + 1)
+    truth, _ = truth_from(cycle, Options(), flights=[])
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cycle))).grounding
+    assert max(b - a for a, b in g.flights) * cycle.frame_time < 0.2
+    assert score(truth, g.translation, 0.0)["v_rmse_m"] < 0.03  # was 0.050
+
+
+@needs_shared
 def test_an_ankle_only_leap_lands_where_its_foot_stands():
     """CMU 05_16's leaps with the foot ending at the ankle: a coarse flight ran over the stance
     after a leap, the landing foot planted in it for 0.3 s (drift 28.4 %, vertical RMSE 14.2 cm;

@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from . import _native
-from .model import FRICTION
+from .model import FRICTION, GRAVITY
 from .signal import slope_weights
 
 JITTER = 0.0015  # m: the capture's jitter, below which the supported COM's fall is not evidence
@@ -300,24 +300,32 @@ def _planted_touch_down(pad_velocity: np.ndarray, k: int, n: int, k_next: int, d
 
 
 def stance_inside(pad_velocity: np.ndarray, lowest_foot: np.ndarray | None, k: int, n: int, stance: int,
-                  dt: float, first: int) -> int | None:
+                  dt: float, first: int, gravity: float = GRAVITY) -> int | None:
     """The first frame, an impact or more after the take-off k, from which another foot than the
-    take-off's stands planted through ``stance`` frames inside the coarse flight (k, n): at every
-    transition its lowest pad moves in the world (at the take-off's body velocity,
-    _takeoff_body_velocity) under half as fast as the body. No foot in the air stays put while the
-    body flies on: the flight landed there. None without one (or without the feet: ``lowest_foot``,
-    (F,) the foot of each frame's lowest pad). The supported height alone misses such a stance
-    where the take-off reads fast (the toe's joint centre sinking as the foot turns over): the
-    parabola then flies over it (CMU 09_06 resampled to 90 fps: a 0.4 s flight over a true 0.1 s
-    one and the stance after it, drift 22.9 %)."""
+    take-off's stands planted through ``stance`` frames inside the coarse flight (k, n): its lowest
+    pad moves in the world (at the take-off's body velocity, _takeoff_body_velocity) under half as
+    fast as the body at the stance's first transition, and after it by no more than the braking
+    the friction cone allows since (FRICTION g t), up to the body's whole speed (a body brought
+    to rest): a landed body brakes, and its planted foot's speed, read at the take-off velocity,
+    grows with it (CMU 06_08's sideways skip at 0.97 m/s: its landed foot read 0.2-0.7 m/s, over a
+    fixed half of the body's after 10 frames, and the last 0.18 s of a cut of it flew on, 27 cm
+    up). No foot in the air stays put while the body flies on: the flight landed there. None
+    without one (or without the feet: ``lowest_foot``, (F,) the foot of each frame's lowest pad).
+    The supported height alone misses such a stance where the take-off reads fast (the toe's
+    joint centre sinking as the foot turns over): the parabola then flies over it (CMU 09_06
+    resampled to 90 fps: a 0.4 s flight over a true 0.1 s one and the stance after it, drift
+    22.9 %)."""
     body = _takeoff_body_velocity(pad_velocity, k, dt, first)
     start = k + impact_frames(dt)
     if body is None or lowest_foot is None or n - start < stance:
         return None
     world = np.hypot(*(body[:, None] + pad_velocity[start:n].T))
-    planted = (world < 0.5 * math.hypot(body[0], body[1])) & (lowest_foot[start:n] != lowest_foot[k])
-    planted &= lowest_foot[start + 1:n + 1] != lowest_foot[k]  # the transition's both frames
-    held = np.flatnonzero(np.lib.stride_tricks.sliding_window_view(planted, stance).all(axis=1))
+    speed = math.hypot(body[0], body[1])
+    braking = np.minimum(FRICTION * gravity * dt * np.arange(stance), 0.5 * speed)
+    other = (lowest_foot[start:n] != lowest_foot[k]) & (lowest_foot[start + 1:n + 1] != lowest_foot[k])  # both frames
+    windows = np.lib.stride_tricks.sliding_window_view
+    planted = (windows(world, stance) < 0.5 * speed + braking).all(axis=1) & windows(other, stance).all(axis=1)
+    held = np.flatnonzero(planted)
     return int(start + held[0]) if held.size else None
 
 
@@ -418,7 +426,7 @@ def solve_flights(com_glued: np.ndarray, coarse: list[tuple[int, int]], lever: n
     pending, solved = [], []
     coarse_landing = dict(coarse)
     for k, n in coarse:
-        planted = stance_inside(pad_velocity, lowest_foot, k, n, stance_frames, dt, first)
+        planted = stance_inside(pad_velocity, lowest_foot, k, n, stance_frames, dt, first, gravity)
         if planted is not None:
             n = landed_by[k] = min(n, planted + stance_frames // 2)
         pending.append((k, n))
