@@ -922,7 +922,10 @@ def eval_command(
     hold_toes: bool = typer.Option(False, "--hold-toes/--no-hold-toes", help="Score footfall with planted toes held still (see footfall ground --help)."),
     debug: bool = typer.Option(False, "--debug", help="Show the traceback of an error."),
 ) -> None:
-    """Strip real captures, ground them with each method, and score against the truth."""
+    """Strip real captures, ground them with each method, and score against the truth.
+
+    A manifest.csv beside the files gives each take's class (motion_type) and its true flights (flight_frames: a-b;c-d, or airborne: no for none); without one, the class comes from the file name and the flights from the truth's lowest foot over its floor.
+    """
     from . import evaluate
 
     # "-m footfall,oracle" as "-m footfall -m oracle", each once, in the order given
