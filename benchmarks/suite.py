@@ -85,7 +85,7 @@ def _stance_frame(motion: bvh.Motion, around: int) -> int:
     return around + int(np.argmin(speed[window])) if window.stop > window.start else around
 
 
-def cuts(motion: bvh.Motion, clip: str, cls: str, flights: list) -> list[Case]:
+def cuts(motion: bvh.Motion, clip: str, cls: str, flights: list | None) -> list[Case]:
     """cut-start and cut-end of one clip, at its own rate."""
     fps, n = _fps(motion), motion.n_frames
     length = int(CUT_SECONDS * fps)
@@ -132,7 +132,7 @@ def loop_cycle(motion: bvh.Motion) -> tuple[int, int] | None:
     return best
 
 
-def wild(motion: bvh.Motion, clip: str, cls: str, flights: list, units: float) -> list[Case]:
+def wild(motion: bvh.Motion, clip: str, cls: str, flights: list | None, units: float) -> list[Case]:
     """Issue 25's forms of one clip (CMU units in, its up +Y)."""
     fps = _fps(motion)
     out = []
