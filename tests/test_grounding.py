@@ -1145,6 +1145,42 @@ def test_a_take_cut_in_the_air_at_its_start_falls_to_its_first_landing():
     assert scores["v_rmse_m"] < 0.03 and scores["drift_pct"] < 15.0
 
 
+def test_a_run_cut_three_frames_before_a_landing_at_30_fps_starts_in_the_air():
+    """The bundled run at 30 fps from frame 5: its flight's last 3 frames, a fall of ~3 cm that
+    the supported body reads at 0.36 m/s backwards and 0.48 m/s at the touch-down (0.7 cm: under
+    the 5 cm a cut jump is told by alone). Read as standing, the fall into the first landing was
+    a take-off, and that phantom flight's impact hid the next real take-off: two flights stood in
+    the middle of stances (4-7 and 15-17; the truth's at 10-14), drift 6.8 %, vertical RMSE 4.1
+    cm. The two readings of the landing agree within 2x, so the clip starts in the air, and the
+    take-off the phantom hid is searched again: every flight where the truth's is."""
+    import variants
+
+    run = variants.decimated(bvh.load(RUN), 4)
+    cut = variants.cut(run, 5, run.n_frames)
+    truth, _ = truth_from(cut, Options(), flights=None)
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    assert g.starts_in_air and len(g.flights) == len(truth.flights) == 3, (g.flights, truth.flights)
+    assert all(abs(a - ta) <= 1 and abs(b - tb) <= 1 for (a, b), (ta, tb) in zip(g.flights, truth.flights))
+    scores = score(truth, g.translation, 0.0)
+    assert scores["drift_pct"] < 5.0 and scores["v_rmse_m"] < 0.03, scores
+
+
+@needs_shared
+def test_a_dancers_dip_at_a_cuts_start_is_no_landing():
+    """CMU 05_06 cut at frame 332, in a stance: read backwards, the supported body's first frames
+    rise 2.2 cm (0.66 m/s), a small fall, but at the "touch-down" it falls at 2.5 m/s, the dancer
+    lowering herself. Taken as a landing, the clip fell from 41 cm above the truth (drift 40 %
+    against 23). A fall under 5 cm starts a clip in the air only where both readings agree."""
+    import variants
+
+    motion = bvh.load(SHARED / "cmu_05_06_dance_cartwheel_start_pirouettes_jete.bvh")
+    cut = variants.cut(motion, 332, 332 + 360)
+    truth, _ = truth_from(cut, Options(), flights=[])
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    assert not g.starts_in_air
+    assert float(np.abs(g.translation[:24, 1] - truth.translation[:24, 1]).max()) < 0.15  # was 0.41
+
+
 @needs_shared
 def test_a_jump_shot_cut_in_its_fall_falls_at_its_landings_speed():
     """CMU 06_15's jump shot cut in its flight (frame 350 of 546, 0.14 s before it lands). The fall

@@ -20,6 +20,9 @@ from .signal import slope_weights
 JITTER = 0.0015  # m: the capture's jitter, below which the supported COM's fall is not evidence
 LANDING_WEIGHT = 0.25
 CUT_JUMP_HEIGHT = 0.05  # m: the smallest jump (take-off velocity^2 / 2g) told in a take cut in the air
+# on its own; a smaller fall into a take's first landing (a run cut in its flight: 1-3 cm) is told
+# where its two readings agree within FALLS_AGREE (started_in_air)
+FALLS_AGREE = 2.0
 LANDING_SEARCH_SECONDS = 0.1  # a flight's landing is searched from this long before the first guess
 MIN_STANCE_SECONDS = 0.12  # human ground contacts between flights last longer (sprinters': ~0.09 s)
 
@@ -469,6 +472,7 @@ def _after_landing(com_glued: np.ndarray, pending: list, landing: int, shortest_
     in a leap: searched only up to the next take-off, its next leap had no landing and was read
     as stance, 68.5 % drift)."""
     pending = list(pending)
+    swallowed = False
     while pending and pending[0][0] <= landing + impact:
         if pending[0][1] > landing + shortest_stance:
             stop = pending[1][1] if len(pending) > 1 else len(com_glued)
@@ -476,7 +480,21 @@ def _after_landing(com_glued: np.ndarray, pending: list, landing: int, shortest_
             pending[:1] = [(landing + a, landing + b) for a, b in again]
             continue
         pending.pop(0)
+        swallowed = True
+    if swallowed:  # its landing's impact hid the frames after it from the take-off search
+        return _hidden_takeoffs(com_glued, pending, landing, shortest_stance, dt, gravity) + pending
     return pending
+
+
+def _hidden_takeoffs(com_glued: np.ndarray, pending: list, landing: int, shortest_stance: int, dt: float,
+                     gravity: float) -> list:
+    """Flights taking off between ``landing`` (a stance on) and a stance before the next coarse
+    flight's take-off, searched again: a coarse flight swallowed at ``landing`` had hidden them
+    behind its own landing's impact (CMU 09_06 cut in a flight at 30 fps: the fall into the first
+    landing read as a flight 3-8, whose impact hid the next take-off at 9)."""
+    next_takeoff, stop = pending[0] if pending else (len(com_glued), len(com_glued))
+    again = ballistic_flights(com_glued[landing:stop], dt, gravity, first=0, start=shortest_stance)
+    return [(landing + a, landing + b) for a, b in again if landing + a < next_takeoff - shortest_stance]
 
 
 TAKEOFF_SPEED = 0.6  # m/s up: a take-off this fast (a run's: 0.8-1.3) is no landing read backwards (0-0.3)
@@ -488,7 +506,12 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
                    friction: float = FRICTION) -> tuple[int, float] | None:
     """(landing frame, landing velocity) of a take cut in the air at its start: read backwards,
     its first landing is a take-off whose parabola stays above the supported height to the clip's
-    first frame, on a fall at least CUT_JUMP_HEIGHT high. The parabola may pass its apex and
+    first frame, on a fall at least CUT_JUMP_HEIGHT high, or a smaller one (a run's flight cut
+    three frames before its landing at 30 fps: a 0.7 cm fall read) whose landing's two readings
+    agree: the rise read backwards and the touch-down's fall (_touchdown), within FALLS_AGREE of
+    each other, and at least one frame's free fall (g dt). A supported body's own fast descent is
+    no landing (CMU 05_06 cut in a stance: a 2.2 cm rise backwards, a 2.5 m/s fall forwards: a
+    dancer's dip). The parabola may pass its apex and
     come down below the landing there (a take cut in the rising half of its flight, or the landing
     velocity read slow: CMU 02_04 cut at its jump's apex read 1.2 m/s, its parabola back under
     the landing 0.24 s before it, the clip starting 0.27 s before: one frame more at the start
@@ -511,9 +534,12 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
     if not unlanded:
         return None
     k, v_up = unlanded[0]
-    if v_up * v_up / (2.0 * gravity) < CUT_JUMP_HEIGHT:
+    small = v_up * v_up / (2.0 * gravity) < CUT_JUMP_HEIGHT
+    if small and v_up < gravity * dt:  # not one frame's free fall before the landing
         return None
     landing, v_landing = _touchdown(com_glued, first + len(backwards) - 1 - k, dt)
+    if small and abs(v_landing) > FALLS_AGREE * v_up:
+        return None
     if v_landing * v_landing / (2.0 * gravity) > HIGHEST_FALL:
         return None
     near = int(round(MIN_STANCE_SECONDS / dt))
