@@ -1165,6 +1165,26 @@ def test_a_run_cut_three_frames_before_a_landing_at_30_fps_starts_in_the_air():
     assert scores["drift_pct"] < 5.0 and scores["v_rmse_m"] < 0.03, scores
 
 
+@pytest.mark.parametrize("fps, start", [(60.0, 12), (50.0, 10)])
+def test_a_run_cut_in_a_flight_whose_first_take_off_keeps_its_foot_planted_starts_in_the_air(fps, start):
+    """The bundled run resampled to 60 and 50 fps and cut in the middle of its first flight.
+    Read forwards and backwards, its start looked like a stance and a flight over the stance after
+    it (4-17 at 60 fps; the truth lands at ~5 and takes off at ~17): every later flight came out
+    of phase, 23.4 and 27.2 % drift. The foot that "took off" 0.07 s after the clip's start stays
+    the lowest and moves against the body at the body's one velocity, 3.3 m/s: planted. It was a
+    landing, and the clip starts in the air: 4.2 and 4.5 %, every flight within 2 frames."""
+    import variants
+
+    run = variants.resampled(bvh.load(RUN), fps)
+    cut = variants.cut(run, start, run.n_frames)
+    truth, _ = truth_from(cut, Options(), flights=None)
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    assert g.starts_in_air and len(g.flights) == len(truth.flights) == 3, (g.flights, truth.flights)
+    assert all(abs(a - ta) <= 2 and abs(b - tb) <= 2 for (a, b), (ta, tb) in zip(g.flights, truth.flights))
+    scores = score(truth, g.translation, 0.0)
+    assert scores["drift_pct"] < 6.0 and scores["v_rmse_m"] < 0.025, scores
+
+
 @needs_shared
 def test_a_dancers_dip_at_a_cuts_start_is_no_landing():
     """CMU 05_06 cut at frame 332, in a stance: read backwards, the supported body's first frames

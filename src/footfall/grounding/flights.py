@@ -551,6 +551,42 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
     return landing, v_landing
 
 
+PLANTED_SPREAD = 0.25  # of the body's speed: a planted pad's motion against the COM varies less (a stance's
+# braking and push change a run's speed by ~10 %)
+TELLING_SPEED = 1.0  # m/s: a body slower than a walk's pace moves its feet too little for their stillness to tell
+
+
+def first_takeoff_is_a_landing(com_glued: np.ndarray, flights: list[tuple[int, int]], lever: np.ndarray,
+                               lowest_foot: np.ndarray | None, dt: float, first: int) -> tuple[int, float] | None:
+    """(landing frame, landing velocity) where the take's first flight (k, n) is a landing read
+    as a take-off: it takes off sooner after the clip's start than any stance lasts
+    (MIN_STANCE_SECONDS), and the foot it takes off from stays the lowest and planted from an
+    impact after k through a stance (or the flight's end): its pad moves against the centre of
+    mass at one velocity, the body's (within PLANTED_SPREAD of its speed, itself TELLING_SPEED or
+    more). No foot left behind stays put while the body flies on; the clip fell onto it, and its
+    first frames were in the air (the foot reaching down reads as a supported body rising). Read
+    both ways, such a start looks like a flight over the stance after it: CMU 09_06 at 60 fps cut
+    in a flight flew over its stance 4-17 and grounded every later flight out of phase, 23.4 %
+    drift (the truth lands at ~5). ``lever``: (F, 2) the COM's offset from the lowest pad;
+    ``lowest_foot``: (F,) that pad's foot. None otherwise."""
+    if first > 0 or not flights or lowest_foot is None:
+        return None
+    k, n = flights[0]
+    if (k - first) * dt >= MIN_STANCE_SECONDS:
+        return None
+    start = k + impact_frames(dt)
+    stop = min(n, start + shortest_stance(dt))
+    if stop - start < impact_frames(dt) or not (lowest_foot[start:stop + 1] == lowest_foot[k]).all():
+        return None
+    pad_velocity = -np.diff(lever[start:stop + 1], axis=0) / dt  # the pad's velocity against the COM
+    body = -np.median(pad_velocity, axis=0)
+    speed = math.hypot(body[0], body[1])
+    if speed < TELLING_SPEED or not (np.hypot(*(pad_velocity + body).T) < PLANTED_SPREAD * speed).all():
+        return None
+    landing, v_landing = _touchdown(com_glued, k, dt)
+    return (landing, v_landing) if v_landing < 0.0 else None
+
+
 def _touchdown(com_glued: np.ndarray, guess: int, dt: float) -> tuple[int, float]:
     """(frame, velocity) of the touch-down ending a flight that began before the clip, near
     ``guess``: in the air the supported height follows the legs (the feet come down to meet the

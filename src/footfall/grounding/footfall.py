@@ -15,8 +15,8 @@ import numpy as np
 from . import hanging, seating, terrain
 from .checks import frame_rate_check, is_rate_warning, supported_falls
 from .feet import calibrate_feet, contact_displacements, pad_bottoms, rolling_radii
-from .flights import (after_first_landing, airborne_ranges, ballistic_flights, impact_frames, measured_gravity,
-                      near_flights, solve_flights, started_in_air, vertical_path)
+from .flights import (after_first_landing, airborne_ranges, ballistic_flights, first_takeoff_is_a_landing,
+                      impact_frames, measured_gravity, near_flights, solve_flights, started_in_air, vertical_path)
 from .model import COM_PRIOR_SECONDS, GroundingInput, GroundingResult
 from .momentum import (carry_through_flights, feet_support_lever, flight_allowance, flight_velocities,
                        friction_demand, pendulum_velocity_change, support_lever, weighted_support_lever,
@@ -73,7 +73,7 @@ class Vertical(NamedTuple):
     support: "Support"
     lever: np.ndarray  # (F, 2) the COM's offset from the lowest pad
     flights: list  # (k, n) each flight's take-off and landing
-    leading: tuple | None  # started_in_air's answer
+    leading: tuple | None  # started_in_air's (or first_takeoff_is_a_landing's) answer
     y: np.ndarray  # (F,) the carrier's height
     airborne: np.ndarray  # (F,) the flights' frames
     cut_in_air: bool
@@ -91,8 +91,9 @@ def _vertical(points: np.ndarray, com: np.ndarray, data: GroundingInput, floor) 
     flights = solve_flights(support.com_glued, support.coarse, lever, dt, g, first, feet)
     # heights: the lowest pad on the floor, or the flight's parabola; a take cut in the air flies on,
     # and one that starts in the air falls to its first landing (its flights solved again from there)
-    leading = started_in_air(support.com_glued, dt, g, first, flights,
-                             friction_demand(lever, support.com_glued - support.floor))
+    leading = (started_in_air(support.com_glued, dt, g, first, flights,
+                              friction_demand(lever, support.com_glued - support.floor))
+               or first_takeoff_is_a_landing(support.com_glued, flights, lever, feet, dt, first))
     if leading is not None:
         after = after_first_landing(support.com_glued, support.coarse, leading[0], dt, g)
         flights = solve_flights(support.com_glued, after, lever, dt, g, leading[0], feet)
