@@ -82,7 +82,7 @@ def generalisation(folder: Path) -> str:
     Path("out/suite.json").write_text(json.dumps(rows, indent=1, default=float))
     return ("\n## Generalisation: clips as users bring them\n\n"
             "`benchmarks/suite.py` (every case in out/suite.json): each shared clip at 120, 30 and 20 fps as a whole take, cut to "
-            "start mid-flight (or mid-stance) and to end mid-flight (3 s), one pose-matched loop cycle of each "
+            "start mid-flight (or mid-stance) and to end mid-flight (3 s; these also resampled to 60 and 24 fps), one pose-matched loop cycle of each "
             "walk and run, in a toe-less skeleton (the End Site at the ball) and an ankle-only one, Y-down "
             "(mirrored and turned), Z-up, child-sized (0.55 x and 0.65 x, in inches, time x 0.74 and 0.81) and 2x-sized, with five "
             "toes, on four legs, with a video solve's jitter (1 degree on every joint angle; jitter-30: drawn every 4th frame at 120 "

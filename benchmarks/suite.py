@@ -2,7 +2,7 @@
 
 Families (each at 120, 30 and 20 fps unless said; 20 is text-to-motion's rate): ``whole`` takes;
 ``cut-start`` (starting in the middle of a flight, or of a stance where there is none) and
-``cut-end`` (ending in the middle of a flight), 3 s long; ``loop``, one pose-matched cycle of a walk or run; ``toeless`` (the toes folded
+``cut-end`` (ending in the middle of a flight), 3 s long, also resampled to 60 and 24 fps; ``loop``, one pose-matched cycle of a walk or run; ``toeless`` (the toes folded
 into the foot, the End Site at the ball) and ``ankle`` (the foot ends at the ankle); the wild
 forms of issue 25 at 120 fps (``y-down`` mirrored and turned, ``z-up``, ``child``, ``older-child``
 and ``giant`` scales, ``five-toes``, ``quadruped``); ``jitter``, 1 degree of frame-to-frame noise on every joint
@@ -27,6 +27,7 @@ from footfall.pipeline import Options
 
 CUT_SECONDS = 3.0
 RATE_STEPS = (1, 4, 6)  # every n-th frame of the 120 fps captures: 120, 30 and 20 fps
+RESAMPLED_CUT_RATES = (60.0, 24.0)  # the cuts also at rates no 120 fps capture divides to (resampled)
 LOOP_SECONDS = (0.5, 1.6)  # a cycle's length
 LOOP_MIN_TRAVEL = 0.6  # m the truth moves over the cycle
 JITTER_DEGREES = 1.0  # frame-to-frame noise on every joint angle: a pose-estimation solve's (1-3 degrees)
@@ -192,6 +193,11 @@ def cases(data: Path, terrain: Path | None = None, families: set[str] | None = N
             if cmu and step == 1 and want("jitter-30"):  # a 30 fps solve resampled to 120 fps
                 out.append(Case("jitter-30", clip, cls, fps, variants.jittered(at_rate, JITTER_DEGREES, every=4),
                                 rate_flights))
+        if want("cut-start") or want("cut-end"):  # a game capture's and a film's rates, resampled
+            for fps in RESAMPLED_CUT_RATES:
+                resampled = variants.resampled(motion, fps)
+                moved = None if flights is None else variants.resampled_flights(flights, motion.frame_time, fps)
+                out += [c for c in cuts(resampled, clip, cls, moved) if want(c.family)]
         if cmu:
             out += [c for c in wild(motion, clip, cls, flights, CMU_UNIT) if want(c.family)]
     if terrain is not None and terrain.is_dir() and want("terrain"):
