@@ -1185,6 +1185,23 @@ def test_a_run_cut_in_a_flight_whose_first_take_off_keeps_its_foot_planted_start
     assert scores["drift_pct"] < 6.0 and scores["v_rmse_m"] < 0.025, scores
 
 
+def test_a_run_cut_two_frames_before_a_landing_at_25_fps_starts_in_the_air():
+    """The bundled run resampled to 25 fps (a PAL camera's rate) from frame 6: two frames of its
+    flight's end, the body 4.7 cm above its landing. The rise read backwards is 0.32 m/s and the
+    touch-down's fall 0.50: they agree, but a floor of one frame's free fall (g dt, 0.39 m/s at
+    25 fps) turned the fall down, the clip was read standing, and its landing became a phantom
+    flight (frames 2-5), 9.9 % drift. A 0.5 cm fall is still beyond the capture's jitter."""
+    import variants
+
+    run = variants.resampled(bvh.load(RUN), 25.0)
+    cut = variants.cut(run, 6, run.n_frames)
+    truth, _ = truth_from(cut, Options(), flights=None)
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    assert g.starts_in_air and g.flights[0][0] == 0 and g.flights[0][1] <= 3, g.flights
+    assert not [f for f in g.flights[1:] if f[0] < 6], g.flights  # the truth's next flight: 7-11
+    assert score(truth, g.translation, 0.0)["drift_pct"] < 8.0
+
+
 @needs_shared
 def test_a_dancers_dip_at_a_cuts_start_is_no_landing():
     """CMU 05_06 cut at frame 332, in a stance: read backwards, the supported body's first frames

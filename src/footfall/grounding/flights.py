@@ -509,7 +509,7 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
     first frame, on a fall at least CUT_JUMP_HEIGHT high, or a smaller one (a run's flight cut
     three frames before its landing at 30 fps: a 0.7 cm fall read) whose landing's two readings
     agree: the rise read backwards and the touch-down's fall (_touchdown), within FALLS_AGREE of
-    each other, and at least one frame's free fall (g dt). A supported body's own fast descent is
+    each other, and beyond the capture's jitter (JITTER). A supported body's own fast descent is
     no landing (CMU 05_06 cut in a stance: a 2.2 cm rise backwards, a 2.5 m/s fall forwards: a
     dancer's dip). The parabola may pass its apex and
     come down below the landing there (a take cut in the rising half of its flight, or the landing
@@ -535,7 +535,7 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
         return None
     k, v_up = unlanded[0]
     small = v_up * v_up / (2.0 * gravity) < CUT_JUMP_HEIGHT
-    if small and v_up < gravity * dt:  # not one frame's free fall before the landing
+    if small and v_up * v_up / (2.0 * gravity) < JITTER:  # a fall within the capture's jitter is none
         return None
     landing, v_landing = _touchdown(com_glued, first + len(backwards) - 1 - k, dt)
     if small and abs(v_landing) > FALLS_AGREE * v_up:
