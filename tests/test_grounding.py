@@ -1145,6 +1145,22 @@ def test_a_take_cut_in_the_air_at_its_start_falls_to_its_first_landing():
     assert scores["v_rmse_m"] < 0.03 and scores["drift_pct"] < 15.0
 
 
+def _cut_grounded(motion: bvh.Motion, start: int):
+    """(truth, grounding, scores) of ``motion`` from ``start`` to its end, the truth's flights
+    detected on its own lowest foot."""
+    import variants
+
+    cut = variants.cut(motion, start, motion.n_frames)
+    truth, _ = truth_from(cut, Options(), flights=None)
+    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    return truth, g, score(truth, g.translation, 0.0)
+
+
+def _starts_in_the_air_with_the_truths_flights(g, truth, frames: int) -> None:
+    assert g.starts_in_air and len(g.flights) == len(truth.flights) == 3, (g.flights, truth.flights)
+    assert all(abs(a - ta) <= frames and abs(b - tb) <= frames for (a, b), (ta, tb) in zip(g.flights, truth.flights))
+
+
 def test_a_run_cut_three_frames_before_a_landing_at_30_fps_starts_in_the_air():
     """The bundled run at 30 fps from frame 5: its flight's last 3 frames, a fall of ~3 cm that
     the supported body reads at 0.36 m/s backwards and 0.48 m/s at the touch-down (0.7 cm: under
@@ -1155,13 +1171,8 @@ def test_a_run_cut_three_frames_before_a_landing_at_30_fps_starts_in_the_air():
     take-off the phantom hid is searched again: every flight where the truth's is."""
     import variants
 
-    run = variants.decimated(bvh.load(RUN), 4)
-    cut = variants.cut(run, 5, run.n_frames)
-    truth, _ = truth_from(cut, Options(), flights=None)
-    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
-    assert g.starts_in_air and len(g.flights) == len(truth.flights) == 3, (g.flights, truth.flights)
-    assert all(abs(a - ta) <= 1 and abs(b - tb) <= 1 for (a, b), (ta, tb) in zip(g.flights, truth.flights))
-    scores = score(truth, g.translation, 0.0)
+    truth, g, scores = _cut_grounded(variants.decimated(bvh.load(RUN), 4), 5)
+    _starts_in_the_air_with_the_truths_flights(g, truth, 1)
     assert scores["drift_pct"] < 5.0 and scores["v_rmse_m"] < 0.03, scores
 
 
@@ -1175,13 +1186,8 @@ def test_a_run_cut_in_a_flight_whose_first_take_off_keeps_its_foot_planted_start
     landing, and the clip starts in the air: 4.2 and 4.5 %, every flight within 2 frames."""
     import variants
 
-    run = variants.resampled(bvh.load(RUN), fps)
-    cut = variants.cut(run, start, run.n_frames)
-    truth, _ = truth_from(cut, Options(), flights=None)
-    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
-    assert g.starts_in_air and len(g.flights) == len(truth.flights) == 3, (g.flights, truth.flights)
-    assert all(abs(a - ta) <= 2 and abs(b - tb) <= 2 for (a, b), (ta, tb) in zip(g.flights, truth.flights))
-    scores = score(truth, g.translation, 0.0)
+    truth, g, scores = _cut_grounded(variants.resampled(bvh.load(RUN), fps), start)
+    _starts_in_the_air_with_the_truths_flights(g, truth, 2)
     assert scores["drift_pct"] < 6.0 and scores["v_rmse_m"] < 0.025, scores
 
 
@@ -1193,13 +1199,10 @@ def test_a_run_cut_two_frames_before_a_landing_at_25_fps_starts_in_the_air():
     flight (frames 2-5), 9.9 % drift. A 0.5 cm fall is still beyond the capture's jitter."""
     import variants
 
-    run = variants.resampled(bvh.load(RUN), 25.0)
-    cut = variants.cut(run, 6, run.n_frames)
-    truth, _ = truth_from(cut, Options(), flights=None)
-    g = ground_motion(bvh.parse_bvh(strip_bytes(cut))).grounding
+    truth, g, scores = _cut_grounded(variants.resampled(bvh.load(RUN), 25.0), 6)
     assert g.starts_in_air and g.flights[0][0] == 0 and g.flights[0][1] <= 3, g.flights
     assert not [f for f in g.flights[1:] if f[0] < 6], g.flights  # the truth's next flight: 7-11
-    assert score(truth, g.translation, 0.0)["drift_pct"] < 8.0
+    assert scores["drift_pct"] < 8.0, scores
 
 
 @needs_shared
