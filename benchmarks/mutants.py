@@ -112,7 +112,7 @@ MUTANTS = [  # (what it breaks, file under src/footfall, text, its mutation)
     ("a dancer's dip at a cut's start read as a landing", "grounding/flights.py",
      "    if small and abs(v_landing) > FALLS_AGREE * v_up:", "    if False:"),
     ("a small fall into a first landing floored at a frame's free fall", "grounding/flights.py",
-     "    if small and v_up * v_up / (2.0 * gravity) < JITTER:", "    if small and v_up < gravity * dt:"),
+     "    if fall < JITTER:  # a fall within", "    if small and v_up < gravity * dt:  # a fall within"),
     ("a swallowed flight's landing hiding the next take-off", "grounding/flights.py",
      "    if swallowed:  # its landing's impact hid", "    if False:  # its landing's impact hid"),
     ("a run's first landing read as its take-off", "grounding/footfall.py",

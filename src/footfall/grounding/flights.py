@@ -534,8 +534,9 @@ def started_in_air(com_glued: np.ndarray, dt: float, gravity: float, first: int,
     if not unlanded:
         return None
     k, v_up = unlanded[0]
-    small = v_up * v_up / (2.0 * gravity) < CUT_JUMP_HEIGHT
-    if small and v_up * v_up / (2.0 * gravity) < JITTER:  # a fall within the capture's jitter is none
+    fall = v_up * v_up / (2.0 * gravity)
+    small = fall < CUT_JUMP_HEIGHT
+    if fall < JITTER:  # a fall within the capture's jitter is none
         return None
     landing, v_landing = _touchdown(com_glued, first + len(backwards) - 1 - k, dt)
     if small and abs(v_landing) > FALLS_AGREE * v_up:
